@@ -1,0 +1,12 @@
+add_executable(heliotrope_cli
+  main.cc
+  common.cc
+  summaries.cc
+  cmd_config.cc
+  cmd_currents.cc
+  cmd_recover.cc
+  cmd_studies.cc
+)
+set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(heliotrope_cli PRIVATE heliotrope_io CLI11::CLI11 heliotrope_warnings)

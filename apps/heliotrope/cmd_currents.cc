@@ -1,0 +1,95 @@
+// `heliotrope currents`: the four photocell currents for a Sun direction (SPEC §2).
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "apps/heliotrope/common.h"
+#include "heliotrope/io/format.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/sensor/pyramid_sensor.h"
+
+namespace heliotrope::cli {
+namespace {
+
+struct CurrentsOptions {
+  ConfigOptions config;
+  std::optional<double> alpha_deg;
+  double phi_deg = 0.0;
+  std::optional<std::string> sun;
+  bool json = false;
+};
+
+void Run(const CurrentsOptions& options) {
+  const io::Config config = Load(options.config);
+  const sensor::PyramidSensor sensor(config.sensor);
+  double alpha_deg = 0.0, phi_deg = 0.0;
+  sensor::Currents currents{};
+  double k = 0.0;
+  if (options.sun) {
+    const auto v = io::ParseNumberList(*options.sun, 3);
+    if (!v) {
+      throw UsageError(fmt::format("--sun '{}' is not three numbers X,Y,Z", *options.sun));
+    }
+    Eigen::Vector3d sun_S;
+    try {
+      sun_S = sensor::NormalizeSunVector({(*v)[0], (*v)[1], (*v)[2]});
+    } catch (const std::invalid_argument& error) {
+      throw UsageError(fmt::format("--sun: {}", error.what()));
+    }
+    alpha_deg = RadToDeg(OffBoresightAngle(sun_S));
+    phi_deg = RadToDeg(Azimuth(sun_S));
+    currents = sensor::MeasureCurrents(sensor, sun_S);
+    k = sensor.IlluminationFromCosAlpha(sun_S.x());
+  } else {
+    alpha_deg = *options.alpha_deg;
+    phi_deg = options.phi_deg;
+    if (!std::isfinite(alpha_deg) || alpha_deg < 0.0 || alpha_deg > 180.0) {
+      throw UsageError(fmt::format("--alpha {} is not allowed: an angle in degrees, 0 <= alpha <= 180",
+                                   alpha_deg));
+    }
+    if (!std::isfinite(phi_deg)) {
+      throw UsageError(fmt::format("--phi {} is not allowed: a finite angle in degrees", phi_deg));
+    }
+    const double alpha = DegToRad(alpha_deg);
+    currents = sensor::MeasureCurrentsAt(sensor, alpha, DegToRad(phi_deg));
+    k = alpha >= kHalfPi ? 0.0 : sensor.IlluminationFromCosAlpha(std::cos(alpha));
+  }
+  if (options.json) {
+    fmt::print("{{\"currents\":[{},{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"k\":{}}}\n",
+               io::JsonNumber(currents[0]), io::JsonNumber(currents[1]),
+               io::JsonNumber(currents[2]), io::JsonNumber(currents[3]),
+               io::JsonNumber(alpha_deg), io::JsonNumber(phi_deg), io::JsonNumber(k));
+    return;
+  }
+  fmt::print("sun at alpha = {} deg, phi = {} deg; illumination K = {}\n", alpha_deg, phi_deg, k);
+  fmt::print("i1 = {}\ni2 = {}\ni3 = {}\ni4 = {}\n", currents[0], currents[1], currents[2],
+             currents[3]);
+}
+
+}  // namespace
+
+void AddCurrentsCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "currents", "The four photocell currents for a Sun direction (SPEC section 2)");
+  auto options = std::make_shared<CurrentsOptions>();
+  AddConfigOptions(*command, options->config);
+  auto* alpha = command->add_option("--alpha", options->alpha_deg,
+                                    "[deg] off-boresight angle of the Sun, 0..180");
+  auto* phi = command->add_option("--phi", options->phi_deg,
+                                  "[deg] azimuth of the Sun from +Y towards +Z (default 0)");
+  auto* sun = command->add_option("--sun", options->sun,
+                                  "Sun vector X,Y,Z in the sensor frame (any length but zero)");
+  alpha->excludes(sun);
+  phi->excludes(sun);
+  phi->needs(alpha);
+  command->add_flag("--json", options->json, "Print one JSON object");
+  command->callback([options] {
+    if (!options->alpha_deg && !options->sun) {
+      throw UsageError("currents needs the Sun: --alpha DEG [--phi DEG] or --sun X,Y,Z");
+    }
+    Run(*options);
+  });
+}
+
+}  // namespace heliotrope::cli

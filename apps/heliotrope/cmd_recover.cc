@@ -1,0 +1,77 @@
+// `heliotrope recover`: the Sun direction from four currents (SPEC §3).
+
+#include <fmt/format.h>
+
+#include "apps/heliotrope/common.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/format.h"
+#include "heliotrope/math/angles.h"
+
+namespace heliotrope::cli {
+namespace {
+
+struct RecoverOptions {
+  ConfigOptions config;
+  std::string currents;
+  std::optional<std::string> estimator;
+  bool json = false;
+};
+
+void Run(const RecoverOptions& options) {
+  const io::Config config = Load(options.config);
+  const sensor::PyramidSensor sensor(config.sensor);
+  const auto values = io::ParseNumberList(options.currents, 4);
+  if (!values) {
+    throw UsageError(fmt::format("--currents '{}' is not four numbers i1,i2,i3,i4", options.currents));
+  }
+  const sensor::Currents currents{(*values)[0], (*values)[1], (*values)[2], (*values)[3]};
+  const auto estimator =
+      estimation::MakeEstimator(options.estimator.value_or(config.estimator_name), sensor);
+  const estimation::SunEstimate estimate = estimator->Estimate(currents);
+  const std::string reason = estimation::DescribeStatus(estimate, currents, sensor.params().i_max);
+  const bool bad_input = !estimate.ok() && estimate.status != estimation::EstimateStatus::kNoSun;
+
+  if (options.json) {
+    if (estimate.ok()) {
+      const Eigen::Vector3d& s = estimate.sun_S;
+      fmt::print("{{\"sun_s\":[{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"lit\":{},\"status\":\"ok\"}}\n",
+                 io::JsonNumber(s.x()), io::JsonNumber(s.y()), io::JsonNumber(s.z()),
+                 io::JsonNumber(RadToDeg(estimate.alpha())), io::JsonNumber(RadToDeg(estimate.phi())),
+                 estimate.lit);
+    } else {
+      fmt::print("{{\"sun_s\":null,\"alpha_deg\":null,\"phi_deg\":null,\"lit\":{},\"status\":{},"
+                 "\"reason\":{}}}\n",
+                 estimate.lit, io::JsonString(estimation::StatusName(estimate.status)),
+                 io::JsonString(reason));
+    }
+  } else if (estimate.ok()) {
+    const Eigen::Vector3d& s = estimate.sun_S;
+    fmt::print("status ok ({} estimator), {} lit face{}\n", estimator->name(), estimate.lit,
+               estimate.lit == 1 ? "" : "s");
+    fmt::print("sun_S = ({}, {}, {})\nalpha = {} deg, phi = {} deg\n", s.x(), s.y(), s.z(),
+               RadToDeg(estimate.alpha()), RadToDeg(estimate.phi()));
+  } else if (!bad_input) {
+    fmt::print("status {}: {}\n", estimation::StatusName(estimate.status), reason);
+  }
+  if (bad_input) {
+    throw UsageError(fmt::format("--currents: {} ({})", reason, estimation::StatusName(estimate.status)));
+  }
+}
+
+}  // namespace
+
+void AddRecoverCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "recover", "The Sun direction in the sensor frame from four currents (SPEC section 3)");
+  auto options = std::make_shared<RecoverOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--currents", options->currents,
+                      "i1,i2,i3,i4 in the unit of sensor.i_max (nan and inf are judged, not parsed away)")
+      ->required();
+  command->add_option("--estimator", options->estimator,
+                      "Estimator name (default: config key estimator.name): paper");
+  command->add_flag("--json", options->json, "Print one JSON object");
+  command->callback([options] { Run(*options); });
+}
+
+}  // namespace heliotrope::cli

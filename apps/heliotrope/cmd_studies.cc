@@ -1,0 +1,162 @@
+// The two studies of the paper's section on the sensor (Figs. 4-7):
+//   `heliotrope characteristic`: the Sun moving in the XZ plane (Figs. 4 and 5);
+//   `heliotrope errmap`: the largest recovery errors over azimuth, per α (Figs. 6 and 7);
+//   `heliotrope studies`: both, into a folder, with their summaries (the main job for now).
+
+#include <chrono>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "apps/heliotrope/common.h"
+#include "apps/heliotrope/summaries.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/study_csv.h"
+#include "heliotrope/study/characteristic.h"
+#include "heliotrope/study/error_map.h"
+
+namespace heliotrope::cli {
+namespace {
+
+struct CharacteristicOptions {
+  ConfigOptions config;
+  double step_deg = 0.1;
+  std::optional<std::string> out;
+};
+
+struct ErrmapOptions {
+  ConfigOptions config;
+  study::ErrorMapGrid grid;
+  std::optional<std::string> estimator;
+  int threads = DefaultThreads();
+  std::optional<std::string> out;
+};
+
+struct StudiesOptions {
+  ConfigOptions config;
+  std::string out = "results";
+  int threads = DefaultThreads();
+};
+
+// Without --out the CSV goes to stdout and the summary to stderr, so the CSV can be piped.
+void Emit(const std::optional<std::string>& out, const std::string& csv, const std::string& summary) {
+  if (out) {
+    WriteFileAtomically(*out, csv);
+    fmt::print("wrote {}\n{}", *out, summary);
+  } else {
+    fmt::print("{}", csv);
+    fmt::print(stderr, "{}", summary);
+  }
+}
+
+struct ErrmapRun {
+  std::vector<study::ErrorMapRow> rows;
+  std::string summary;
+};
+
+ErrmapRun RunErrmap(const sensor::PyramidSensor& sensor, std::string_view estimator_name,
+                    const study::ErrorMapGrid& grid, int threads) {
+  const auto estimator = estimation::MakeEstimator(estimator_name, sensor);
+  const auto start = std::chrono::steady_clock::now();
+  ErrmapRun run;
+  run.rows = study::ComputeErrorMap(sensor, *estimator, grid, threads);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::size_t n_phi =
+      static_cast<std::size_t>(std::max(1.0, std::ceil(360.0 / grid.phi_step_deg - 1e-9)));
+  run.summary = fmt::format(
+      "errmap: {} alpha x {} phi = {:.3g} points (alpha {}..{} step {}, phi step {} deg), "
+      "estimator {}, {} thread{}, {:.3f} s wall\n",
+      run.rows.size(), n_phi, static_cast<double>(run.rows.size() * n_phi), grid.alpha_min_deg,
+      grid.alpha_max_deg, grid.alpha_step_deg, grid.phi_step_deg, estimator->name(), threads,
+      threads == 1 ? "" : "s", wall_s);
+  run.summary += ErrorMapSummaryText(sensor, study::SummarizeErrorMap(run.rows));
+  return run;
+}
+
+void AddThreadsOption(CLI::App& command, int& threads) {
+  command.add_option("--threads", threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+}
+
+}  // namespace
+
+void AddCharacteristicCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "characteristic",
+      "K*cos(eps1) and i1 - i2 for the Sun moving in the sensor's XZ plane (Figs. 4 and 5)");
+  auto options = std::make_shared<CharacteristicOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--step", options->step_deg, "[deg] step of the signed angle alpha (default 0.1)");
+  command->add_option("--out", options->out, "CSV file to write (default: stdout)");
+  command->callback([options] {
+    const sensor::PyramidSensor sensor(Load(options->config).sensor);
+    const auto rows = study::ComputeCharacteristic(sensor, options->step_deg);
+    Emit(options->out, io::CharacteristicCsv(rows),
+         CharacteristicSummaryText(sensor, study::SummarizeCharacteristic(rows)));
+  });
+}
+
+void AddErrmapCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "errmap", "Largest recovery errors over azimuth, for each alpha (Figs. 6 and 7)");
+  auto options = std::make_shared<ErrmapOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--alpha-min", options->grid.alpha_min_deg, "[deg] first alpha (default 60)");
+  command->add_option("--alpha-max", options->grid.alpha_max_deg,
+                      "[deg] alpha stays below this (default 90)");
+  command->add_option("--alpha-step", options->grid.alpha_step_deg, "[deg] alpha step (default 0.1)");
+  command->add_option("--phi-step", options->grid.phi_step_deg,
+                      "[deg] azimuth step over [0, 360) (default 0.1)");
+  command->add_option("--estimator", options->estimator,
+                      "Estimator name (default: config key estimator.name): paper");
+  AddThreadsOption(*command, options->threads);
+  command->add_option("--out", options->out, "CSV file to write (default: stdout)");
+  command->callback([options] {
+    const io::Config config = Load(options->config);
+    const sensor::PyramidSensor sensor(config.sensor);
+    const ErrmapRun run = RunErrmap(sensor, options->estimator.value_or(config.estimator_name),
+                                    options->grid, options->threads);
+    Emit(options->out, io::ErrorMapCsv(run.rows), run.summary);
+  });
+}
+
+void AddStudiesCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "studies",
+      "Run the characteristic and the error map with the configured sensor, write both CSVs "
+      "into --out, and print what they show against the paper's claims");
+  auto options = std::make_shared<StudiesOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--out", options->out, "Folder for characteristic.csv and errmap.csv (default results)");
+  AddThreadsOption(*command, options->threads);
+  command->callback([options] {
+    const io::Config config = Load(options->config);
+    const sensor::PyramidSensor sensor(config.sensor);
+    std::error_code error;
+    std::filesystem::create_directories(options->out, error);
+    if (error) {
+      throw UsageError(fmt::format("--out {}: cannot create the folder: {}", options->out,
+                                   error.message()));
+    }
+    const auto& p = config.sensor;
+    fmt::print("sensor: beta = {} deg, alpha_M = {} deg, eps_PR = {} deg, I_max = {}\n\n",
+               RadToDeg(p.beta), RadToDeg(p.alpha_m), RadToDeg(p.eps_pr), p.i_max);
+
+    const auto characteristic = study::ComputeCharacteristic(sensor, 0.1);
+    const std::string characteristic_path = options->out + "/characteristic.csv";
+    WriteFileAtomically(characteristic_path, io::CharacteristicCsv(characteristic));
+    fmt::print("Characteristic (Figs. 4, 5): heliotrope characteristic --step 0.1 --out {}\n{}\n",
+               characteristic_path,
+               CharacteristicSummaryText(sensor, study::SummarizeCharacteristic(characteristic)));
+
+    const study::ErrorMapGrid grid;  // 60..90 deg, 0.1 x 0.1 deg
+    const ErrmapRun run = RunErrmap(sensor, config.estimator_name, grid, options->threads);
+    const std::string errmap_path = options->out + "/errmap.csv";
+    WriteFileAtomically(errmap_path, io::ErrorMapCsv(run.rows));
+    fmt::print("Error map (Figs. 6, 7): heliotrope errmap --estimator {} --out {}\n{}",
+               config.estimator_name, errmap_path, run.summary);
+  });
+}
+
+}  // namespace heliotrope::cli

@@ -1,0 +1,66 @@
+#include "apps/heliotrope/common.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+namespace heliotrope::cli {
+
+void AddConfigOptions(CLI::App& command, ConfigOptions& options) {
+  command.add_option("--config", options.config_path,
+                     "TOML configuration file (see `heliotrope config` for every key)");
+  command.add_option("--set", options.sets,
+                     "Override one key, written as in TOML: --set sensor.beta_deg=60 "
+                     "(repeatable, applied after --config)")
+      ->allow_extra_args(false);
+}
+
+io::Config Load(const ConfigOptions& options) {
+  io::Config config;
+  try {
+    config = io::LoadConfig(options.config_path, options.sets);
+  } catch (const io::ConfigError& error) {
+    throw UsageError(error.what());
+  }
+  for (const std::string& warning : config.warnings) {
+    fmt::print(stderr, "heliotrope: warning: {}\n", warning);
+  }
+  return config;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path temporary = fs::path(path + ".partial");
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw UsageError(fmt::format("cannot write '{}': the folder does not exist or is not writable",
+                                   path));
+    }
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      throw UsageError(fmt::format("cannot write '{}': the write failed (disk full?)", path));
+    }
+  }
+  std::error_code error;
+  fs::rename(temporary, target, error);
+  if (error) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw UsageError(fmt::format("cannot write '{}': {}", path, error.message()));
+  }
+}
+
+int DefaultThreads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+}  // namespace heliotrope::cli

@@ -1,0 +1,48 @@
+#pragma once
+// What every subcommand shares: the configuration options, the error that means "exit 2",
+// and writing results to a file or to stdout.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "heliotrope/io/config.h"
+
+namespace heliotrope::cli {
+
+/// A usage error or bad input: main prints "heliotrope: error: <what>" and exits 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ConfigOptions {
+  std::optional<std::string> config_path;
+  std::vector<std::string> sets;
+};
+
+/// Adds --config FILE and --set key=value (repeatable) to `command`.
+void AddConfigOptions(CLI::App& command, ConfigOptions& options);
+
+/// Loads the configuration; prints its warnings to stderr.
+io::Config Load(const ConfigOptions& options);
+
+/// Writes `text` to `path` through a temporary file renamed into place, so that a reader
+/// never sees a partial file. Throws UsageError when the file cannot be written.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
+/// The hardware's thread count, at least 1.
+int DefaultThreads();
+
+// Each subcommand registers itself on the application.
+void AddConfigCommand(CLI::App& app);
+void AddCurrentsCommand(CLI::App& app);
+void AddRecoverCommand(CLI::App& app);
+void AddCharacteristicCommand(CLI::App& app);
+void AddErrmapCommand(CLI::App& app);
+void AddStudiesCommand(CLI::App& app);
+
+}  // namespace heliotrope::cli

@@ -1,0 +1,48 @@
+// heliotrope: the command line. A thin layer: parse, call the library, print or write.
+
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "apps/heliotrope/common.h"
+#include "heliotrope/core/parameter_error.h"
+
+int main(int argc, char** argv) {
+  using namespace heliotrope::cli;
+  CLI::App app{
+      "heliotrope: a four-cell pyramid sun sensor, its Sun recovery and the studies of "
+      "Zhukov & Yaroshevsky (2019), Luna-Glob.",
+      "heliotrope"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "heliotrope 0.1.0");
+  AddConfigCommand(app);
+  AddCurrentsCommand(app);
+  AddRecoverCommand(app);
+  AddCharacteristicCommand(app);
+  AddErrmapCommand(app);
+  AddStudiesCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "heliotrope: error: {} (see --help)\n", e.what());
+    return 2;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "heliotrope: error: {}\n", e.what());
+    return 2;
+  } catch (const heliotrope::ParameterError& e) {
+    fmt::print(stderr, "heliotrope: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "heliotrope: internal error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,23 @@
+# The core library: sensor model, estimators and the studies built on them.
+# Eigen and fmt only; no file I/O, no command line, no globals.
+add_library(heliotrope
+  sensor/pyramid_sensor.cc
+  estimation/sun_estimate.cc
+  estimation/paper_estimator.cc
+  estimation/registry.cc
+  study/characteristic.cc
+  study/error_map.cc
+)
+target_include_directories(heliotrope PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heliotrope PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
+                      PRIVATE heliotrope_warnings)
+
+# Configuration (TOML) and writers: a layer on top of the core.
+add_library(heliotrope_io
+  io/config.cc
+  io/format.cc
+  io/study_csv.cc
+)
+target_include_directories(heliotrope_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heliotrope_io PUBLIC heliotrope PRIVATE tomlplusplus::tomlplusplus
+                      heliotrope_warnings)

@@ -1,0 +1,32 @@
+#include "heliotrope/estimation/registry.h"
+
+#include <algorithm>
+#include <array>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/estimation/paper_estimator.h"
+
+namespace heliotrope::estimation {
+namespace {
+constexpr std::array<std::string_view, 1> kNames = {"paper"};
+}  // namespace
+
+std::span<const std::string_view> EstimatorNames() { return kNames; }
+
+void ValidateEstimatorName(std::string_view name) {
+  if (std::find(kNames.begin(), kNames.end(), name) == kNames.end()) {
+    throw ParameterError("estimator", fmt::format("\"{}\"", name),
+                         fmt::format("one of: {}", fmt::join(kNames, ", ")));
+  }
+}
+
+std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
+                                            const sensor::PyramidSensor& sensor) {
+  ValidateEstimatorName(name);
+  return std::make_unique<PaperEstimator>(sensor);
+}
+
+}  // namespace heliotrope::estimation

@@ -1,0 +1,75 @@
+#include "heliotrope/estimation/sun_estimate.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace heliotrope::estimation {
+
+std::string_view StatusName(EstimateStatus status) {
+  switch (status) {
+    case EstimateStatus::kOk:
+      return "ok";
+    case EstimateStatus::kNoSun:
+      return "no_sun";
+    case EstimateStatus::kNotFinite:
+      return "not_finite";
+    case EstimateStatus::kNegative:
+      return "negative";
+    case EstimateStatus::kOverRange:
+      return "over_range";
+  }
+  return "unknown";
+}
+
+EstimateStatus CheckCurrents(const sensor::Currents& currents, double i_max, int* bad_face) {
+  const double limit = i_max * (1.0 + kOverRangeTolerance);
+  bool any_lit = false;
+  for (int n = 0; n < 4; ++n) {
+    const double i = currents[n];
+    EstimateStatus status = EstimateStatus::kOk;
+    if (!std::isfinite(i)) {
+      status = EstimateStatus::kNotFinite;
+    } else if (i < 0.0) {
+      status = EstimateStatus::kNegative;
+    } else if (i > limit) {
+      status = EstimateStatus::kOverRange;
+    }
+    if (status != EstimateStatus::kOk) {
+      *bad_face = n;
+      return status;
+    }
+    any_lit = any_lit || i > 0.0;
+  }
+  *bad_face = -1;
+  return any_lit ? EstimateStatus::kOk : EstimateStatus::kNoSun;
+}
+
+std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& currents,
+                           double i_max) {
+  const int n = estimate.bad_face;
+  const double i = (n >= 0 && n < 4) ? currents[n] : 0.0;
+  switch (estimate.status) {
+    case EstimateStatus::kOk:
+      return {};
+    case EstimateStatus::kNoSun:
+      return "all four currents are zero: the Sun is outside the sensor's field of view";
+    case EstimateStatus::kNotFinite:
+      return fmt::format("current i{} = {} is not finite; currents must be finite numbers",
+                         n + 1, i);
+    case EstimateStatus::kNegative:
+      return fmt::format("current i{} = {} is negative; currents must be >= 0", n + 1, i);
+    case EstimateStatus::kOverRange:
+      return fmt::format(
+          "current i{} = {} exceeds I_max = {} by more than the relative tolerance {}; "
+          "currents must be <= {}",
+          n + 1, i, i_max, kOverRangeTolerance, i_max * (1.0 + kOverRangeTolerance));
+  }
+  return "unknown status";
+}
+
+Eigen::Vector3d UnitOrBoresight(const Eigen::Vector3d& v) {
+  return TryNormalize(v).value_or(Eigen::Vector3d::UnitX());
+}
+
+}  // namespace heliotrope::estimation

@@ -1,0 +1,68 @@
+#pragma once
+/// What every sun-direction estimator returns, the checks on its input currents that all
+/// estimators share, and the interface they implement (SPEC §3).
+
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "heliotrope/math/angles.h"
+#include "heliotrope/sensor/pyramid_sensor.h"
+
+namespace heliotrope::estimation {
+
+/// Relative tolerance above I_max before a current counts as over range: a reading up to
+/// I_max·(1 + kOverRangeTolerance) is accepted (and treated as at most I_max).
+inline constexpr double kOverRangeTolerance = 1e-6;
+
+enum class EstimateStatus {
+  kOk,          ///< sun_S is the estimate
+  kNoSun,       ///< all four currents are zero: the Sun is out of the field of view
+  kNotFinite,   ///< a current is NaN or infinite
+  kNegative,    ///< a current is below zero
+  kOverRange,   ///< a current exceeds I_max by more than kOverRangeTolerance
+};
+
+/// The status as written in JSON and CSV: "ok", "no_sun", "not_finite", "negative",
+/// "over_range".
+std::string_view StatusName(EstimateStatus status);
+
+struct SunEstimate {
+  Eigen::Vector3d sun_S{1.0, 0.0, 0.0};  ///< [-] unit sun vector in S; the boresight unless ok
+  int lit = 0;                           ///< number of faces with a non-zero current, 0…4
+  EstimateStatus status = EstimateStatus::kNoSun;
+  int bad_face = -1;  ///< for a bad-input status, the face (0…3) whose current is bad
+
+  bool ok() const { return status == EstimateStatus::kOk; }
+  /// [rad] off-boresight angle of sun_S, in [0, π].
+  double alpha() const { return OffBoresightAngle(sun_S); }
+  /// [rad] azimuth of sun_S, in [0, 2π).
+  double phi() const { return Azimuth(sun_S); }
+};
+
+/// Checks the four currents face by face, in order: the first face whose current is
+/// non-finite, negative or over range decides the status; otherwise all zero gives kNoSun,
+/// anything else kOk. On a bad status `bad_face` is set to that face. Pure.
+EstimateStatus CheckCurrents(const sensor::Currents& currents, double i_max, int* bad_face);
+
+/// One line saying why an estimate has its status, naming the current and the allowed
+/// range ("current i3 = -0.2 is negative; currents must be >= 0"). Empty when ok.
+std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& currents,
+                           double i_max);
+
+/// A snapshot estimator: four currents in, one estimate out. Implementations are
+/// immutable after construction, so one instance serves many threads.
+class SunEstimator {
+ public:
+  virtual ~SunEstimator() = default;
+  /// Never returns NaN or a non-unit sun_S, whatever the input. Allocation-free.
+  virtual SunEstimate Estimate(const sensor::Currents& currents) const = 0;
+  /// The name that selects it (`--estimator NAME`).
+  virtual std::string_view name() const = 0;
+};
+
+/// The unit vector along `v` (TryNormalize); the boresight for a zero or non-finite `v`.
+Eigen::Vector3d UnitOrBoresight(const Eigen::Vector3d& v);
+
+}  // namespace heliotrope::estimation

@@ -1,0 +1,48 @@
+#pragma once
+/// The configuration: an embedded default TOML document (what `heliotrope config` prints),
+/// overlaid by a file (--config) and then by `key=value` settings (--set), in that order.
+///
+/// The default document is the schema: a key it does not have is unknown, and a value must
+/// have the type of the default (an integer is accepted where a number is expected). Every
+/// error names where the value came from (file and line, or the --set argument), the key,
+/// the value and what is allowed.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "heliotrope/sensor/pyramid_sensor.h"
+
+namespace heliotrope::io {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One key's final value, as TOML text, and where it came from ("default", "FILE:LINE",
+/// "--set 'key=value'").
+struct ResolvedKey {
+  std::string key;
+  std::string value;
+  std::string origin;
+};
+
+struct Config {
+  sensor::PyramidSensorParams sensor;  ///< [sensor] table, converted to radians
+  std::string estimator_name;          ///< estimator.name
+  std::vector<std::string> warnings;   ///< advice that is not an error (e.g. small ε_PR)
+  std::vector<ResolvedKey> resolved;   ///< every key, in document order
+};
+
+/// The embedded default configuration, commented with units.
+std::string_view DefaultConfigToml();
+
+/// Loads the default, then `path` (if given), then each `sets` entry ("key=value", the value
+/// written as in TOML; a bare word that is not a number or boolean is a string). Throws
+/// ConfigError with a one-line message.
+Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets);
+
+}  // namespace heliotrope::io

@@ -1,0 +1,24 @@
+#pragma once
+/// Text formats shared by the CLI's writers and readers: numbers in shortest round-trip
+/// form (what fmt's "{}" gives), JSON strings, and comma-separated number lists.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace heliotrope::io {
+
+/// A double in the shortest form that reads back to the same value ("0.1", "1e-300");
+/// "null" for NaN or infinity, which JSON cannot hold.
+std::string JsonNumber(double value);
+
+/// A JSON string literal, quoted and escaped.
+std::string JsonString(std::string_view text);
+
+/// Parses "a,b,c" into numbers (spaces around items allowed; "nan" and "inf" accepted, so
+/// that bad readings can be passed on and judged). Returns nothing when an item is not a
+/// number or the count is not `count`.
+std::optional<std::vector<double>> ParseNumberList(std::string_view text, std::size_t count);
+
+}  // namespace heliotrope::io

@@ -1,0 +1,21 @@
+#pragma once
+/// CSV text of the two sensor studies, with the exact headers the CLI promises.
+
+#include <string>
+#include <vector>
+
+#include "heliotrope/study/characteristic.h"
+#include "heliotrope/study/error_map.h"
+
+namespace heliotrope::io {
+
+inline constexpr const char* kCharacteristicHeader = "alpha_deg,k_cos_eps1,i1_minus_i2";
+inline constexpr const char* kErrorMapHeader =
+    "alpha_deg,max_alpha_err_deg,max_phi_err_deg,max_angle_err_deg,lit_min,lit_max";
+
+/// Header line, then one line per row; numbers in shortest round-trip form.
+std::string CharacteristicCsv(const std::vector<study::CharacteristicRow>& rows);
+/// Header line, then one line per row; errors in degrees.
+std::string ErrorMapCsv(const std::vector<study::ErrorMapRow>& rows);
+
+}  // namespace heliotrope::io

@@ -1,0 +1,18 @@
+#pragma once
+/// Grid points of the studies, in degrees as the user types them.
+
+#include <cmath>
+
+namespace heliotrope::study {
+
+/// The finest step a study grid takes. [deg]
+inline constexpr double kMinStepDeg = 1e-4;
+
+/// start + k·step, rounded to 1e-9 so that 60 + 3·0.1 is written 60.3, not
+/// 60.300000000000004; far below any step a study uses, and the rounded value is the one
+/// the study evaluates, so what the CSV shows is exactly what was computed.
+inline double GridPoint(double start, long k, double step) {
+  return std::round((start + static_cast<double>(k) * step) * 1e9) / 1e9;
+}
+
+}  // namespace heliotrope::study
