@@ -34,7 +34,9 @@ if(HELIOTROPE_BUILD_TESTS)
     add_executable(${name} ${source})
     target_link_libraries(${name} PRIVATE heliotrope heliotrope_warnings GTest::gtest_main
                           rapidcheck rapidcheck_gtest)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    # RapidCheck: 2,000 random cases per property (its default is 100).
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=2000")
   endfunction()
   add_subdirectory(heliotrope/math/test)
   add_subdirectory(heliotrope/sensor/test)

@@ -1,0 +1,4 @@
+# Google Benchmark programs: `cmake --build --preset release --target bench_sensor` then run
+# ./build/release/bench/bench_sensor (see docs/performance.md).
+add_executable(bench_sensor sensor_bench.cc)
+target_link_libraries(bench_sensor PRIVATE heliotrope heliotrope_warnings benchmark::benchmark)

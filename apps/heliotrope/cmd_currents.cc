@@ -1,8 +1,8 @@
 // `heliotrope currents`: the four photocell currents for a Sun direction (SPEC §2).
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/io/format.h"
@@ -45,8 +45,8 @@ void Run(const CurrentsOptions& options) {
     alpha_deg = *options.alpha_deg;
     phi_deg = options.phi_deg;
     if (!std::isfinite(alpha_deg) || alpha_deg < 0.0 || alpha_deg > 180.0) {
-      throw UsageError(fmt::format("--alpha {} is not allowed: an angle in degrees, 0 <= alpha <= 180",
-                                   alpha_deg));
+      throw UsageError(fmt::format(
+          "--alpha {} is not allowed: an angle in degrees, 0 <= alpha <= 180", alpha_deg));
     }
     if (!std::isfinite(phi_deg)) {
       throw UsageError(fmt::format("--phi {} is not allowed: a finite angle in degrees", phi_deg));
@@ -58,8 +58,8 @@ void Run(const CurrentsOptions& options) {
   if (options.json) {
     fmt::print("{{\"currents\":[{},{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"k\":{}}}\n",
                io::JsonNumber(currents[0]), io::JsonNumber(currents[1]),
-               io::JsonNumber(currents[2]), io::JsonNumber(currents[3]),
-               io::JsonNumber(alpha_deg), io::JsonNumber(phi_deg), io::JsonNumber(k));
+               io::JsonNumber(currents[2]), io::JsonNumber(currents[3]), io::JsonNumber(alpha_deg),
+               io::JsonNumber(phi_deg), io::JsonNumber(k));
     return;
   }
   fmt::print("sun at alpha = {} deg, phi = {} deg; illumination K = {}\n", alpha_deg, phi_deg, k);

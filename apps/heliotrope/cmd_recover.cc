@@ -22,7 +22,8 @@ void Run(const RecoverOptions& options) {
   const sensor::PyramidSensor sensor(config.sensor);
   const auto values = io::ParseNumberList(options.currents, 4);
   if (!values) {
-    throw UsageError(fmt::format("--currents '{}' is not four numbers i1,i2,i3,i4", options.currents));
+    throw UsageError(
+        fmt::format("--currents '{}' is not four numbers i1,i2,i3,i4", options.currents));
   }
   const sensor::Currents currents{(*values)[0], (*values)[1], (*values)[2], (*values)[3]};
   const auto estimator =
@@ -34,15 +35,17 @@ void Run(const RecoverOptions& options) {
   if (options.json) {
     if (estimate.ok()) {
       const Eigen::Vector3d& s = estimate.sun_S;
-      fmt::print("{{\"sun_s\":[{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"lit\":{},\"status\":\"ok\"}}\n",
-                 io::JsonNumber(s.x()), io::JsonNumber(s.y()), io::JsonNumber(s.z()),
-                 io::JsonNumber(RadToDeg(estimate.alpha())), io::JsonNumber(RadToDeg(estimate.phi())),
-                 estimate.lit);
+      fmt::print(
+          "{{\"sun_s\":[{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"lit\":{},\"status\":\"ok\"}}\n",
+          io::JsonNumber(s.x()), io::JsonNumber(s.y()), io::JsonNumber(s.z()),
+          io::JsonNumber(RadToDeg(estimate.alpha())), io::JsonNumber(RadToDeg(estimate.phi())),
+          estimate.lit);
     } else {
-      fmt::print("{{\"sun_s\":null,\"alpha_deg\":null,\"phi_deg\":null,\"lit\":{},\"status\":{},"
-                 "\"reason\":{}}}\n",
-                 estimate.lit, io::JsonString(estimation::StatusName(estimate.status)),
-                 io::JsonString(reason));
+      fmt::print(
+          "{{\"sun_s\":null,\"alpha_deg\":null,\"phi_deg\":null,\"lit\":{},\"status\":{},"
+          "\"reason\":{}}}\n",
+          estimate.lit, io::JsonString(estimation::StatusName(estimate.status)),
+          io::JsonString(reason));
     }
   } else if (estimate.ok()) {
     const Eigen::Vector3d& s = estimate.sun_S;
@@ -54,7 +57,8 @@ void Run(const RecoverOptions& options) {
     fmt::print("status {}: {}\n", estimation::StatusName(estimate.status), reason);
   }
   if (bad_input) {
-    throw UsageError(fmt::format("--currents: {} ({})", reason, estimation::StatusName(estimate.status)));
+    throw UsageError(
+        fmt::format("--currents: {} ({})", reason, estimation::StatusName(estimate.status)));
   }
 }
 
@@ -65,8 +69,10 @@ void AddRecoverCommand(CLI::App& app) {
       "recover", "The Sun direction in the sensor frame from four currents (SPEC section 3)");
   auto options = std::make_shared<RecoverOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--currents", options->currents,
-                      "i1,i2,i3,i4 in the unit of sensor.i_max (nan and inf are judged, not parsed away)")
+  command
+      ->add_option(
+          "--currents", options->currents,
+          "i1,i2,i3,i4 in the unit of sensor.i_max (nan and inf are judged, not parsed away)")
       ->required();
   command->add_option("--estimator", options->estimator,
                       "Estimator name (default: config key estimator.name): paper");

@@ -3,10 +3,10 @@
 //   `heliotrope errmap`: the largest recovery errors over azimuth, per α (Figs. 6 and 7);
 //   `heliotrope studies`: both, into a folder, with their summaries (the main job for now).
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/summaries.h"
@@ -39,7 +39,8 @@ struct StudiesOptions {
 };
 
 // Without --out the CSV goes to stdout and the summary to stderr, so the CSV can be piped.
-void Emit(const std::optional<std::string>& out, const std::string& csv, const std::string& summary) {
+void Emit(const std::optional<std::string>& out, const std::string& csv,
+          const std::string& summary) {
   if (out) {
     WriteFileAtomically(*out, csv);
     fmt::print("wrote {}\n{}", *out, summary);
@@ -87,7 +88,8 @@ void AddCharacteristicCommand(CLI::App& app) {
       "K*cos(eps1) and i1 - i2 for the Sun moving in the sensor's XZ plane (Figs. 4 and 5)");
   auto options = std::make_shared<CharacteristicOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--step", options->step_deg, "[deg] step of the signed angle alpha (default 0.1)");
+  command->add_option("--step", options->step_deg,
+                      "[deg] step of the signed angle alpha (default 0.1)");
   command->add_option("--out", options->out, "CSV file to write (default: stdout)");
   command->callback([options] {
     const sensor::PyramidSensor sensor(Load(options->config).sensor);
@@ -105,7 +107,8 @@ void AddErrmapCommand(CLI::App& app) {
   command->add_option("--alpha-min", options->grid.alpha_min_deg, "[deg] first alpha (default 60)");
   command->add_option("--alpha-max", options->grid.alpha_max_deg,
                       "[deg] alpha stays below this (default 90)");
-  command->add_option("--alpha-step", options->grid.alpha_step_deg, "[deg] alpha step (default 0.1)");
+  command->add_option("--alpha-step", options->grid.alpha_step_deg,
+                      "[deg] alpha step (default 0.1)");
   command->add_option("--phi-step", options->grid.phi_step_deg,
                       "[deg] azimuth step over [0, 360) (default 0.1)");
   command->add_option("--estimator", options->estimator,
@@ -128,7 +131,8 @@ void AddStudiesCommand(CLI::App& app) {
       "into --out, and print what they show against the paper's claims");
   auto options = std::make_shared<StudiesOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--out", options->out, "Folder for characteristic.csv and errmap.csv (default results)");
+  command->add_option("--out", options->out,
+                      "Folder for characteristic.csv and errmap.csv (default results)");
   AddThreadsOption(*command, options->threads);
   command->callback([options] {
     const io::Config config = Load(options->config);
@@ -136,8 +140,8 @@ void AddStudiesCommand(CLI::App& app) {
     std::error_code error;
     std::filesystem::create_directories(options->out, error);
     if (error) {
-      throw UsageError(fmt::format("--out {}: cannot create the folder: {}", options->out,
-                                   error.message()));
+      throw UsageError(
+          fmt::format("--out {}: cannot create the folder: {}", options->out, error.message()));
     }
     const auto& p = config.sensor;
     fmt::print("sensor: beta = {} deg, alpha_M = {} deg, eps_PR = {} deg, I_max = {}\n\n",

@@ -1,20 +1,21 @@
 #include "apps/heliotrope/common.h"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
-
-#include <fmt/format.h>
 
 namespace heliotrope::cli {
 
 void AddConfigOptions(CLI::App& command, ConfigOptions& options) {
   command.add_option("--config", options.config_path,
                      "TOML configuration file (see `heliotrope config` for every key)");
-  command.add_option("--set", options.sets,
-                     "Override one key, written as in TOML: --set sensor.beta_deg=60 "
-                     "(repeatable, applied after --config)")
+  command
+      .add_option("--set", options.sets,
+                  "Override one key, written as in TOML: --set sensor.beta_deg=60 "
+                  "(repeatable, applied after --config)")
       ->allow_extra_args(false);
 }
 
@@ -38,8 +39,8 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) {
-      throw UsageError(fmt::format("cannot write '{}': the folder does not exist or is not writable",
-                                   path));
+      throw UsageError(
+          fmt::format("cannot write '{}': the folder does not exist or is not writable", path));
     }
     out << text;
     out.flush();

@@ -2,12 +2,11 @@
 // What every subcommand shares: the configuration options, the error that means "exit 2",
 // and writing results to a file or to stdout.
 
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "heliotrope/io/config.h"
 

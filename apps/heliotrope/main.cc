@@ -1,10 +1,11 @@
 // heliotrope: the command line. A thin layer: parse, call the library, print or write.
 
-#include <cstdio>
-#include <exception>
+#include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
+#include <cstdio>
+#include <exception>
+#include <string>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/core/parameter_error.h"
@@ -23,6 +24,19 @@ int main(int argc, char** argv) {
   AddCharacteristicCommand(app);
   AddErrmapCommand(app);
   AddStudiesCommand(app);
+  // CLI11 would call an unknown command a missing one; say what was typed instead.
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
+    if (!known) {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands({})) {
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      fmt::print(stderr, "heliotrope: error: unknown command '{}'; commands: {}\n", argv[1], names);
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

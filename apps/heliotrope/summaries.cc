@@ -19,7 +19,8 @@ std::string CharacteristicSummaryText(const sensor::PyramidSensor& sensor,
       "when beta <= alpha_M = {:.1f} deg)\n",
       s.peak_value, s.peak_alpha_deg, RadToDeg(p.beta), RadToDeg(p.alpha_m));
   out += fmt::format(
-      "i1 - i2: largest {:.6f} at alpha = {:.2f} deg; odd in alpha to {:.1e} (max |f(a) + f(-a)|)\n",
+      "i1 - i2: largest {:.6f} at alpha = {:.2f} deg; odd in alpha to {:.1e} (max |f(a) + "
+      "f(-a)|)\n",
       s.max_difference, s.max_difference_alpha_deg, s.max_odd_residual);
   return out;
 }
@@ -35,13 +36,15 @@ std::string ErrorMapSummaryText(const sensor::PyramidSensor& sensor,
         "(theory: alpha_gr = arccot(sqrt 2 cot beta) = {:.4f} deg)\n",
         *s.largest_exact_alpha_deg, alpha_gr_deg);
   } else {
-    out += fmt::format("not exact even at the first alpha of the grid (theory: alpha_gr = {:.4f} deg)\n",
-                       alpha_gr_deg);
+    out += fmt::format(
+        "not exact even at the first alpha of the grid (theory: alpha_gr = {:.4f} deg)\n",
+        alpha_gr_deg);
   }
   const auto peak = [&](const char* what, const study::ErrorPeak& e) {
-    out += fmt::format("peak {} error {:.3f} deg at alpha = {} deg, phi = {} deg "
-                       "(alpha_M = {:.1f} deg)\n",
-                       what, RadToDeg(e.value), e.alpha_deg, e.phi_deg, RadToDeg(p.alpha_m));
+    out += fmt::format(
+        "peak {} error {:.3f} deg at alpha = {} deg, phi = {} deg "
+        "(alpha_M = {:.1f} deg)\n",
+        what, RadToDeg(e.value), e.alpha_deg, e.phi_deg, RadToDeg(p.alpha_m));
   };
   peak("alpha", s.alpha_err);
   peak("phi  ", s.phi_err);

@@ -9,8 +9,7 @@ namespace heliotrope::estimation {
 
 int PaperEstimator::PairIndex(int a, int b) {
   // (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) → 0…5, for a < b.
-  static constexpr int kIndex[4][4] = {
-      {-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
+  static constexpr int kIndex[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
   return kIndex[a][b];
 }
 
@@ -90,8 +89,8 @@ SunEstimate PaperEstimator::Estimate(const sensor::Currents& currents) const {
       const int n = lit_faces[0];
       const double root = std::sqrt((1.0 - i[n]) * (1.0 + i[n]));
       const double cos_alpha = i[n] * sensor_.cos_beta() - root * sensor_.sin_beta();
-      const double sin_alpha = cos_alpha > 0.0 ? i[n] * sensor_.sin_beta() + root * sensor_.cos_beta()
-                                               : 1.0;
+      const double sin_alpha =
+          cos_alpha > 0.0 ? i[n] * sensor_.sin_beta() + root * sensor_.cos_beta() : 1.0;
       sun = {std::max(cos_alpha, 0.0), sin_alpha * face_cos_phi_[n], sin_alpha * face_sin_phi_[n]};
       break;
     }

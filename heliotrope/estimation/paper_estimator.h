@@ -13,10 +13,9 @@
 ///   the root consistent with both neighbouring faces dark (the paper gives no method);
 /// and the result is normalised, which makes the 3- and 4-face cases exact under shading.
 
+#include <Eigen/Core>
 #include <array>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "heliotrope/estimation/sun_estimate.h"
 #include "heliotrope/sensor/pyramid_sensor.h"

@@ -1,10 +1,10 @@
 #include "heliotrope/estimation/registry.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/paper_estimator.h"

@@ -1,8 +1,8 @@
 #include "heliotrope/estimation/sun_estimate.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 namespace heliotrope::estimation {
 
@@ -55,8 +55,8 @@ std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& 
     case EstimateStatus::kNoSun:
       return "all four currents are zero: the Sun is outside the sensor's field of view";
     case EstimateStatus::kNotFinite:
-      return fmt::format("current i{} = {} is not finite; currents must be finite numbers",
-                         n + 1, i);
+      return fmt::format("current i{} = {} is not finite; currents must be finite numbers", n + 1,
+                         i);
     case EstimateStatus::kNegative:
       return fmt::format("current i{} = {} is negative; currents must be >= 0", n + 1, i);
     case EstimateStatus::kOverRange:

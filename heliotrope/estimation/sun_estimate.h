@@ -2,10 +2,9 @@
 /// What every sun-direction estimator returns, the checks on its input currents that all
 /// estimators share, and the interface they implement (SPEC §3).
 
+#include <Eigen/Core>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
@@ -17,11 +16,11 @@ namespace heliotrope::estimation {
 inline constexpr double kOverRangeTolerance = 1e-6;
 
 enum class EstimateStatus {
-  kOk,          ///< sun_S is the estimate
-  kNoSun,       ///< all four currents are zero: the Sun is out of the field of view
-  kNotFinite,   ///< a current is NaN or infinite
-  kNegative,    ///< a current is below zero
-  kOverRange,   ///< a current exceeds I_max by more than kOverRangeTolerance
+  kOk,         ///< sun_S is the estimate
+  kNoSun,      ///< all four currents are zero: the Sun is out of the field of view
+  kNotFinite,  ///< a current is NaN or infinite
+  kNegative,   ///< a current is below zero
+  kOverRange,  ///< a current exceeds I_max by more than kOverRangeTolerance
 };
 
 /// The status as written in JSON and CSV: "ok", "no_sun", "not_finite", "negative",

@@ -1,11 +1,11 @@
 #include "heliotrope/io/config.h"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <fstream>
 #include <map>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
@@ -15,7 +15,8 @@ namespace heliotrope::io {
 namespace {
 
 // Keep every key documented with its unit: this text is what `heliotrope config` prints.
-constexpr std::string_view kDefaultToml = R"(# heliotrope configuration. Print it with `heliotrope config`, edit a copy, pass it with
+constexpr std::string_view kDefaultToml =
+    R"(# heliotrope configuration. Print it with `heliotrope config`, edit a copy, pass it with
 # --config FILE, and override single keys with --set key=value.
 
 [sensor]
@@ -95,7 +96,8 @@ void Store(toml::table& parent, std::string_view key, const toml::node& expected
 std::vector<std::string> LeafKeys(const toml::table& table, const std::string& prefix = "") {
   std::vector<std::string> keys;
   for (const auto& [key, node] : table) {
-    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    const std::string path =
+        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
     if (const auto* sub = node.as_table()) {
       auto more = LeafKeys(*sub, path);
       keys.insert(keys.end(), more.begin(), more.end());
@@ -114,7 +116,8 @@ class Builder {
 
   // Applies the leaves of `overlay` below `prefix`; `fallback` names the source when a node
   // carries no line (a --set value).
-  void Apply(const toml::table& overlay, const std::string& fallback, const std::string& prefix = "") {
+  void Apply(const toml::table& overlay, const std::string& fallback,
+             const std::string& prefix = "") {
     for (const auto& [key, node] : overlay) {
       const std::string path =
           prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
@@ -137,9 +140,8 @@ class Builder {
                                     Describe(*expected), Describe(node), Show(node)));
     }
     const std::size_t dot = path.rfind('.');
-    toml::table* parent = dot == std::string::npos
-                              ? &merged_
-                              : merged_.at_path(path.substr(0, dot)).as_table();
+    toml::table* parent =
+        dot == std::string::npos ? &merged_ : merged_.at_path(path.substr(0, dot)).as_table();
     Store(*parent, dot == std::string::npos ? path : path.substr(dot + 1), *expected, node);
     origin_[path] = where;
   }
@@ -223,8 +225,8 @@ Config LoadConfig(const std::optional<std::string>& path, const std::vector<std:
     try {
       table = toml::parse(text.str(), *path);
     } catch (const toml::parse_error& error) {
-      throw ConfigError(fmt::format("{}:{}: {}", *path, error.source().begin.line,
-                                    error.description()));
+      throw ConfigError(
+          fmt::format("{}:{}: {}", *path, error.source().begin.line, error.description()));
     }
     builder.Apply(table, *path);
   }
@@ -242,7 +244,8 @@ Config LoadConfig(const std::optional<std::string>& path, const std::vector<std:
     estimation::ValidateEstimatorName(config.estimator_name);
   } catch (const ParameterError& error) {
     throw ConfigError(fmt::format("{}: estimator.name = {} is not allowed: {}",
-                                  builder.Origin("estimator.name"), error.value(), error.allowed()));
+                                  builder.Origin("estimator.name"), error.value(),
+                                  error.allowed()));
   }
   const double min_eps_pr = sensor::MinEpsPrWithoutSingleFace(config.sensor.beta);
   if (config.sensor.eps_pr < min_eps_pr) {

@@ -1,8 +1,8 @@
 #include "heliotrope/io/study_csv.h"
 
-#include <iterator>
-
 #include <fmt/format.h>
+
+#include <iterator>
 
 #include "heliotrope/math/angles.h"
 

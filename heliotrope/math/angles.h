@@ -6,12 +6,11 @@
 /// cos α = X (paper eq. 3) and its azimuth φ runs from +Y towards +Z, so
 /// X = cos α, Y = sin α cos φ, Z = sin α sin φ (paper eq. 6).
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <optional>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace heliotrope {
 
@@ -45,11 +44,12 @@ inline double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 /// Scales by the largest component first, so that huge or subnormal components neither
 /// overflow nor underflow when squared.
 inline std::optional<Eigen::Vector3d> TryNormalize(const Eigen::Vector3d& v) {
+  if (!v.allFinite()) return std::nullopt;
   // Fast path: a squared norm well inside the normal range cannot have lost precision.
   const double norm2 = v.squaredNorm();
   if (norm2 > 1e-280 && norm2 < 1e280) return v / std::sqrt(norm2);
   const double largest = v.cwiseAbs().maxCoeff();
-  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;  // also NaN
+  if (!(largest > 0.0)) return std::nullopt;
   const Eigen::Vector3d scaled = v / largest;
   return scaled / scaled.norm();
 }

@@ -1,9 +1,9 @@
 #include "heliotrope/sensor/pyramid_sensor.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -30,8 +30,7 @@ void CheckAngle(const char* field, double value_rad, bool allow_right_angle) {
 double DefaultBeta() { return std::atan(std::sqrt(6.0)); }
 
 PyramidSensorParams DefaultPyramidSensorParams() {
-  return {.beta = DefaultBeta(), .alpha_m = DegToRad(70.0), .eps_pr = DegToRad(85.0),
-          .i_max = 1.0};
+  return {.beta = DefaultBeta(), .alpha_m = DegToRad(70.0), .eps_pr = DegToRad(85.0), .i_max = 1.0};
 }
 
 void ValidatePyramidSensorParams(const PyramidSensorParams& params) {
@@ -40,7 +39,7 @@ void ValidatePyramidSensorParams(const PyramidSensorParams& params) {
   CheckAngle("eps_pr_deg", params.eps_pr, true);
   if (!std::isfinite(params.i_max) || !(params.i_max > 0.0)) {
     throw ParameterError("i_max", fmt::format("{}", params.i_max),
-                         "a finite current greater than 0");
+                         "a finite current with 0 < i_max");
   }
 }
 
@@ -55,10 +54,9 @@ PyramidSensor::PyramidSensor(const PyramidSensorParams& params) : params_(params
   cos_beta_ = std::cos(params.beta);
   sin_beta_ = std::sin(params.beta);
   tan_beta_ = std::tan(params.beta);
-  normals_ = {Eigen::Vector3d(cos_beta_, 0.0, sin_beta_),
-              Eigen::Vector3d(cos_beta_, 0.0, -sin_beta_),
-              Eigen::Vector3d(cos_beta_, sin_beta_, 0.0),
-              Eigen::Vector3d(cos_beta_, -sin_beta_, 0.0)};
+  normals_ = {
+      Eigen::Vector3d(cos_beta_, 0.0, sin_beta_), Eigen::Vector3d(cos_beta_, 0.0, -sin_beta_),
+      Eigen::Vector3d(cos_beta_, sin_beta_, 0.0), Eigen::Vector3d(cos_beta_, -sin_beta_, 0.0)};
   cos_alpha_m_ = std::cos(params.alpha_m);
   k_numerator_ = 1.0 + tan_beta_ * std::tan(params.alpha_m);
   cos_eps_pr_ = std::cos(params.eps_pr);
@@ -76,8 +74,8 @@ Currents MeasureCurrents(const PyramidSensor& sensor, const Eigen::Vector3d& sun
   return MeasureCurrentsWithIllumination(sensor, sun_S, sensor.IlluminationFromCosAlpha(sun_S.x()));
 }
 
-Currents MeasureCurrentsWithIllumination(const PyramidSensor& sensor,
-                                         const Eigen::Vector3d& sun_S, double k) {
+Currents MeasureCurrentsWithIllumination(const PyramidSensor& sensor, const Eigen::Vector3d& sun_S,
+                                         double k) {
   Currents currents{0.0, 0.0, 0.0, 0.0};
   if (k == 0.0) return currents;
   const double scale = sensor.params().i_max * k;
@@ -97,8 +95,7 @@ Eigen::Vector3d NormalizeSunVector(const Eigen::Vector3d& v) {
   if (auto unit = TryNormalize(v)) return *unit;
   const char* why = v.allFinite() ? "is zero; give a non-zero vector"
                                   : "has a non-finite component; all three must be finite";
-  throw std::invalid_argument(
-      fmt::format("sun vector ({}, {}, {}) {}", v.x(), v.y(), v.z(), why));
+  throw std::invalid_argument(fmt::format("sun vector ({}, {}, {}) {}", v.x(), v.y(), v.z(), why));
 }
 
 }  // namespace heliotrope::sensor

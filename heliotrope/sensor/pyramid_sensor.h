@@ -11,9 +11,8 @@
 /// K = (1 + tan β tan α_M) / (1 + tan β tan α); cos ε_n = s · n_n (eq. 2); and
 /// i_n = 0 if ε_n ≥ ε_PR (total reflection), else I_max K cos ε_n (eq. 5).
 
-#include <array>
-
 #include <Eigen/Core>
+#include <array>
 
 namespace heliotrope::sensor {
 
@@ -84,8 +83,8 @@ Currents MeasureCurrents(const PyramidSensor& sensor, const Eigen::Vector3d& sun
 
 /// MeasureCurrents with the illumination coefficient K already known (K = 0: all zero), for
 /// studies that sweep many azimuths at one α. `k` must be IlluminationFromCosAlpha(X).
-Currents MeasureCurrentsWithIllumination(const PyramidSensor& sensor,
-                                         const Eigen::Vector3d& sun_S, double k);
+Currents MeasureCurrentsWithIllumination(const PyramidSensor& sensor, const Eigen::Vector3d& sun_S,
+                                         double k);
 
 /// Currents for the Sun at off-boresight angle α and azimuth φ (eq. 6). α ≥ π/2 gives
 /// zero currents exactly, as the paper's step 2 says, whatever cos α rounds to.

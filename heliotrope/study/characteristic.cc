@@ -1,9 +1,9 @@
 #include "heliotrope/study/characteristic.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -25,7 +25,8 @@ std::vector<CharacteristicRow> ComputeCharacteristic(const sensor::PyramidSensor
   auto add = [&](double alpha_deg) {
     // Signed α: the Sun on the +Z side (φ = 90°) for α ≥ 0, on the −Z side (φ = 270°) below.
     const double phi = alpha_deg >= 0.0 ? kHalfPi : 3.0 * kHalfPi;
-    const sensor::Currents i = sensor::MeasureCurrentsAt(sensor, DegToRad(std::abs(alpha_deg)), phi);
+    const sensor::Currents i =
+        sensor::MeasureCurrentsAt(sensor, DegToRad(std::abs(alpha_deg)), phi);
     rows.push_back({alpha_deg, i[0] / i_max, (i[0] - i[1]) / i_max});
   };
   for (long k = 0; k <= steps; ++k) add(std::min(90.0, GridPoint(-90.0, k, step_deg)));
@@ -56,8 +57,8 @@ CharacteristicSummary SummarizeCharacteristic(const std::vector<CharacteristicRo
   // The grid is symmetric about 0 when the step divides 90°; pair rows from both ends.
   for (std::size_t a = 0, b = rows.size() - 1; a < b; ++a, --b) {
     if (rows[a].alpha_deg != -rows[b].alpha_deg) continue;
-    summary.max_odd_residual = std::max(summary.max_odd_residual,
-                                        std::abs(rows[a].i1_minus_i2 + rows[b].i1_minus_i2));
+    summary.max_odd_residual =
+        std::max(summary.max_odd_residual, std::abs(rows[a].i1_minus_i2 + rows[b].i1_minus_i2));
   }
   return summary;
 }

@@ -22,13 +22,13 @@ std::vector<CharacteristicRow> ComputeCharacteristic(const sensor::PyramidSensor
 
 /// What the characteristic shows, read off the computed rows.
 struct CharacteristicSummary {
-  double first_lit_alpha_deg;  ///< [deg] first α at which face 1 gives current (the jump)
-  double jump_value;           ///< [-] K·cos ε1 there
-  double peak_alpha_deg;       ///< [deg] α of the largest K·cos ε1
-  double peak_value;           ///< [-] the largest K·cos ε1
-  double max_difference;       ///< [-] the largest i1 − i2
+  double first_lit_alpha_deg;       ///< [deg] first α at which face 1 gives current (the jump)
+  double jump_value;                ///< [-] K·cos ε1 there
+  double peak_alpha_deg;            ///< [deg] α of the largest K·cos ε1
+  double peak_value;                ///< [-] the largest K·cos ε1
+  double max_difference;            ///< [-] the largest i1 − i2
   double max_difference_alpha_deg;  ///< [deg] where it occurs
-  double max_odd_residual;     ///< [-] max |f(α) + f(−α)| for f = i1 − i2 (0: odd in α)
+  double max_odd_residual;          ///< [-] max |f(α) + f(−α)| for f = i1 − i2 (0: odd in α)
 };
 
 CharacteristicSummary SummarizeCharacteristic(const std::vector<CharacteristicRow>& rows);

@@ -1,11 +1,11 @@
 #include "heliotrope/study/error_map.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <thread>
-
-#include <fmt/format.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -85,7 +85,9 @@ ErrorMapRow ComputeRow(const sensor::PyramidSensor& sensor,
   row.alpha_deg = alpha_deg;
   row.lit_min = lit_min;
   row.lit_max = lit_max;
-  const auto phi_deg = [&](std::size_t j) { return GridPoint(0.0, static_cast<long>(j), phi_step_deg); };
+  const auto phi_deg = [&](std::size_t j) {
+    return GridPoint(0.0, static_cast<long>(j), phi_step_deg);
+  };
   if (max_chord3 >= 0.0) {
     row.max_angle_err = AngleFromChord2(max_chord3);
     row.phi_at_angle_err_deg = phi_deg(at_chord3);
@@ -111,7 +113,8 @@ ErrorMapRow ComputeRow(const sensor::PyramidSensor& sensor,
 
 void ValidateErrorMapGrid(const ErrorMapGrid& grid) {
   const auto check = [](const char* field, double value, bool ok, const char* allowed) {
-    if (!std::isfinite(value) || !ok) throw ParameterError(field, fmt::format("{}", value), allowed);
+    if (!std::isfinite(value) || !ok)
+      throw ParameterError(field, fmt::format("{}", value), allowed);
   };
   check("alpha_max_deg", grid.alpha_max_deg, grid.alpha_max_deg > 0.0 && grid.alpha_max_deg <= 90.0,
         "a finite angle in degrees with 0 < alpha_max <= 90");

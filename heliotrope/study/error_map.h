@@ -20,25 +20,25 @@ namespace heliotrope::study {
 /// The grid, in degrees because it is what the user types and what the CSV shows:
 /// α = alpha_min_deg + k·alpha_step_deg < alpha_max_deg, φ = j·phi_step_deg < 360.
 struct ErrorMapGrid {
-  double alpha_min_deg = 60.0;   ///< [deg] first α, 0 ≤ α_min < α_max
-  double alpha_max_deg = 90.0;   ///< [deg] α stays below this, ≤ 90
-  double alpha_step_deg = 0.1;   ///< [deg] ≥ kMinStepDeg
-  double phi_step_deg = 0.1;     ///< [deg] kMinStepDeg ≤ step ≤ 360
+  double alpha_min_deg = 60.0;  ///< [deg] first α, 0 ≤ α_min < α_max
+  double alpha_max_deg = 90.0;  ///< [deg] α stays below this, ≤ 90
+  double alpha_step_deg = 0.1;  ///< [deg] ≥ kMinStepDeg
+  double phi_step_deg = 0.1;    ///< [deg] kMinStepDeg ≤ step ≤ 360
 };
 
 /// Throws ParameterError naming the field unless the grid is as documented above.
 void ValidateErrorMapGrid(const ErrorMapGrid& grid);
 
 struct ErrorMapRow {
-  double alpha_deg;          ///< [deg] true off-boresight angle of the row
-  double max_alpha_err;      ///< [rad] largest |α_rec − α_true| over φ
-  double max_phi_err;        ///< [rad] largest |φ_rec − φ_true|, wrapped, over φ (0 at α = 0)
-  double max_angle_err;      ///< [rad] largest angle between recovered and true direction
+  double alpha_deg;      ///< [deg] true off-boresight angle of the row
+  double max_alpha_err;  ///< [rad] largest |α_rec − α_true| over φ
+  double max_phi_err;    ///< [rad] largest |φ_rec − φ_true|, wrapped, over φ (0 at α = 0)
+  double max_angle_err;  ///< [rad] largest angle between recovered and true direction
   double phi_at_alpha_err_deg;  ///< [deg] the φ where max_alpha_err occurs
   double phi_at_phi_err_deg;    ///< [deg] the φ where max_phi_err occurs
   double phi_at_angle_err_deg;  ///< [deg] the φ where max_angle_err occurs
-  int lit_min;               ///< fewest lit faces over φ
-  int lit_max;               ///< most lit faces over φ
+  int lit_min;                  ///< fewest lit faces over φ
+  int lit_max;                  ///< most lit faces over φ
 };
 
 /// One row per α of the grid, in order. `threads` ≥ 1 workers share the rows; the result

@@ -1,0 +1,4 @@
+heliotrope_test(config_test config_test.cc)
+target_link_libraries(config_test PRIVATE heliotrope_io)
+heliotrope_test(format_test format_test.cc)
+target_link_libraries(format_test PRIVATE heliotrope_io)

@@ -1,0 +1,1 @@
+heliotrope_test(angles_test angles_test.cc)

@@ -1,0 +1,1 @@
+heliotrope_test(pyramid_sensor_test pyramid_sensor_test.cc)

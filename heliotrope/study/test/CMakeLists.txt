@@ -1,0 +1,2 @@
+heliotrope_test(error_map_test error_map_test.cc)
+heliotrope_test(characteristic_test characteristic_test.cc)

@@ -1,0 +1,174 @@
+// End-to-end tests of the `heliotrope` command: the output shapes users rely on, and exit
+// status 2 with one line on stderr for every usage error or bad input.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "heliotrope/estimation/paper_estimator.h"
+#include "heliotrope/math/angles.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+fs::path TempDir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("heliotrope_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+Result RunCli(const std::string& args) {
+  static int counter = 0;
+  const fs::path out = TempDir() / ("out" + std::to_string(counter));
+  const fs::path err = TempDir() / ("err" + std::to_string(counter++));
+  const std::string command = std::string(HELIOTROPE_CLI) + " " + args + " >" + out.string() +
+                              " 2>" + err.string() + " </dev/null";
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Slurp(out), Slurp(err)};
+}
+
+int Lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+void ExpectUsageError(const std::string& args, const std::string& mention) {
+  const Result r = RunCli(args);
+  EXPECT_EQ(r.status, 2) << args;
+  EXPECT_EQ(Lines(r.err), 1) << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(mention), std::string::npos) << args << "\n" << r.err;
+}
+
+TEST(CliTest, CurrentsJsonHasTheDocumentedShape) {
+  const Result r = RunCli("currents --alpha 75 --phi 10 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::regex shape(
+      R"(\{"currents":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":75,"phi_deg":10,"k":[0-9.e-]+\}\n)");
+  EXPECT_TRUE(std::regex_match(r.out, shape)) << r.out;
+}
+
+TEST(CliTest, CurrentsFromAVectorAgreeWithTheAngles) {
+  const Result a = RunCli("currents --sun 0.5,0.5,0.5 --json");
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_NE(a.out.find("\"phi_deg\":45"), std::string::npos) << a.out;
+}
+
+TEST(CliTest, RecoverRoundTripsTheCurrents) {
+  const auto sensor =
+      heliotrope::sensor::PyramidSensor(heliotrope::sensor::DefaultPyramidSensorParams());
+  const auto i = heliotrope::sensor::MeasureCurrentsAt(sensor, heliotrope::DegToRad(40.0),
+                                                       heliotrope::DegToRad(100.0));
+  std::ostringstream args;
+  args.precision(17);
+  args << "recover --json --currents " << i[0] << "," << i[1] << "," << i[2] << "," << i[3];
+  const Result r = RunCli(args.str());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::regex shape(
+      R"(\{"sun_s":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":([-0-9.e]+),"phi_deg":([-0-9.e]+),"lit":([0-4]),"status":"ok"\}\n)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(r.out, m, shape)) << r.out;
+  EXPECT_NEAR(std::stod(m[1]), 40.0, 1e-9);
+  EXPECT_NEAR(std::stod(m[2]), 100.0, 1e-9);
+}
+
+TEST(CliTest, RecoverReportsNoSunAndBadCurrents) {
+  const Result none = RunCli("recover --currents 0,0,0,0 --json");
+  EXPECT_EQ(none.status, 0);
+  EXPECT_NE(none.out.find("\"status\":\"no_sun\""), std::string::npos) << none.out;
+  for (const auto& [currents, status] :
+       std::initializer_list<std::pair<const char*, const char*>>{{"0.1,nan,0,0", "not_finite"},
+                                                                  {"0.1,inf,0,0", "not_finite"},
+                                                                  {"0.1,-0.2,0,0", "negative"},
+                                                                  {"0.1,1.5,0,0", "over_range"}}) {
+    const Result r = RunCli(std::string("recover --json --currents ") + currents);
+    EXPECT_EQ(r.status, 2) << currents;
+    EXPECT_NE(r.out.find(std::string("\"status\":\"") + status + "\""), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("\"reason\":"), std::string::npos) << r.out;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+  }
+}
+
+TEST(CliTest, StudiesWriteTheirExactHeaders) {
+  const fs::path characteristic = TempDir() / "characteristic.csv";
+  const Result c = RunCli("characteristic --step 1 --out " + characteristic.string());
+  ASSERT_EQ(c.status, 0) << c.err;
+  const std::string text = Slurp(characteristic);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "alpha_deg,k_cos_eps1,i1_minus_i2");
+  EXPECT_EQ(Lines(text), 182);
+
+  const fs::path errmap = TempDir() / "errmap.csv";
+  const Result e =
+      RunCli("errmap --alpha-step 1 --phi-step 1 --threads 2 --out " + errmap.string());
+  ASSERT_EQ(e.status, 0) << e.err;
+  const std::string map = Slurp(errmap);
+  EXPECT_EQ(map.substr(0, map.find('\n')),
+            "alpha_deg,max_alpha_err_deg,max_phi_err_deg,max_angle_err_deg,lit_min,lit_max");
+  EXPECT_EQ(Lines(map), 31);
+  EXPECT_NE(e.out.find("up to 60 deg"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("peak alpha error"), std::string::npos) << e.out;
+}
+
+TEST(CliTest, DefaultConfigLoadsBackAndSetIsApplied) {
+  const Result def = RunCli("config");
+  ASSERT_EQ(def.status, 0);
+  const fs::path file = TempDir() / "default.toml";
+  std::ofstream(file) << def.out;
+  const Result back = RunCli("config --config " + file.string() + " --set sensor.alpha_m_deg=72");
+  ASSERT_EQ(back.status, 0) << back.err;
+  EXPECT_NE(back.out.find("sensor.alpha_m_deg = 72"), std::string::npos) << back.out;
+  EXPECT_NE(back.out.find("--set 'sensor.alpha_m_deg=72'"), std::string::npos) << back.out;
+}
+
+TEST(CliTest, UsageErrorsExitTwoWithOneLine) {
+  ExpectUsageError("", "subcommand");
+  ExpectUsageError("fly", "fly");
+  ExpectUsageError("recover", "--currents");
+  ExpectUsageError("recover --currents 1,2", "four numbers");
+  ExpectUsageError("recover --currents 0.1,0,0,0 --estimator kalman", "one of: paper");
+  ExpectUsageError("currents", "--alpha");
+  ExpectUsageError("currents --alpha abc", "--alpha");
+  ExpectUsageError("currents --alpha 200", "0 <= alpha <= 180");
+  ExpectUsageError("currents --sun 0,0,0", "zero");
+  ExpectUsageError("currents --sun 1,nan,0", "non-finite");
+  ExpectUsageError("currents --alpha 10 --sun 1,0,0", "excludes");
+  ExpectUsageError("currents --alpha 10 --set sensor.beta_deg=95", "sensor.beta_deg = 95");
+  ExpectUsageError("currents --alpha 10 --set sensor.colour=red", "unknown key 'sensor.colour'");
+  ExpectUsageError("currents --alpha 10 --config /nonexistent.toml", "cannot read");
+  ExpectUsageError("errmap --alpha-step 0", "alpha_step_deg");
+  ExpectUsageError("errmap --threads 0", "--threads");
+  ExpectUsageError("characteristic --step -1", "step_deg");
+  ExpectUsageError("characteristic --out /nonexistent/dir/x.csv", "cannot write");
+  EXPECT_FALSE(fs::exists("/nonexistent/dir/x.csv"));
+}
+
+TEST(CliTest, HelpAndVersionExitZero) {
+  EXPECT_EQ(RunCli("--help").status, 0);
+  EXPECT_EQ(RunCli("errmap --help").status, 0);
+  EXPECT_EQ(RunCli("--version").status, 0);
+}
+
+}  // namespace

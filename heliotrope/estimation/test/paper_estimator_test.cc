@@ -1,0 +1,254 @@
+#include "heliotrope/estimation/paper_estimator.h"
+
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "heliotrope/math/angles.h"
+#include "heliotrope/testing/generators.h"
+
+namespace heliotrope::estimation {
+namespace {
+
+using sensor::Currents;
+using sensor::MeasureCurrents;
+using sensor::PyramidSensor;
+using sensor::PyramidSensorParams;
+
+// "Exact": within 1e-6° as atan2(|a×b|, a·b) measures it.
+const double kExact = DegToRad(1e-6);
+
+PyramidSensorParams Params(double beta_deg, double alpha_m_deg, double eps_pr_deg) {
+  return {DegToRad(beta_deg), DegToRad(alpha_m_deg), DegToRad(eps_pr_deg), 1.0};
+}
+
+// Sensors for which the paper's claim applies: α_gr ≤ α_M (no shading below α_gr) and
+// ε_PR ≥ arccos(cos α_gr cos β) (no single lit face below α_gr).
+std::vector<PyramidSensorParams> ClaimSensors() {
+  return {sensor::DefaultPyramidSensorParams(), Params(45.0, 50.0, 60.0), Params(55.0, 60.0, 80.0),
+          Params(75.0, 75.0, 89.0), Params(30.0, 40.0, 90.0)};
+}
+
+RC_GTEST_PROP(PaperEstimatorProperty, ExactForEveryAzimuthUpToAlphaGr, ()) {
+  const auto sensors = ClaimSensors();
+  const auto& params = sensors[*rc::gen::inRange<std::size_t>(0, sensors.size())];
+  const PyramidSensor sensor(params);
+  RC_PRE(sensor::AlphaGr(params.beta) <= params.alpha_m);
+  RC_PRE(params.eps_pr >= sensor::MinEpsPrWithoutSingleFace(params.beta));
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, sensor::AlphaGr(params.beta));
+  const SunEstimate estimate = PaperEstimator(sensor).Estimate(MeasureCurrents(sensor, sun));
+  RC_ASSERT(estimate.ok());
+  RC_ASSERT(estimate.lit >= 2);
+  RC_ASSERT(AngleBetween(estimate.sun_S, sun) <= kExact);
+}
+
+// At α_gr itself the two-face root is the square root of a discriminant that vanishes, so
+// rounding of 1e-16 in the currents moves the direction by up to √1e-16 = 1e-8 rad: that
+// is the conditioning of the data, not of the method. 6e-8 rad (3.4e-6°) bounds it.
+constexpr double kAtAlphaGr = 6e-8;
+
+TEST(PaperEstimatorTest, ExactAtAlphaGrOnTheDiagonal) {
+  for (const PyramidSensorParams& params : ClaimSensors()) {
+    const PyramidSensor sensor(params);
+    const PaperEstimator estimator(sensor);
+    const double alpha_gr = sensor::AlphaGr(params.beta);
+    for (double phi_deg : {45.0, 135.0, 225.0, 315.0}) {
+      const Eigen::Vector3d at = SunFromAngles(alpha_gr, DegToRad(phi_deg));
+      const SunEstimate exact = estimator.Estimate(MeasureCurrents(sensor, at));
+      EXPECT_LE(AngleBetween(exact.sun_S, at), kAtAlphaGr) << "beta " << RadToDeg(params.beta);
+      const Eigen::Vector3d below = SunFromAngles(alpha_gr - DegToRad(1e-4), DegToRad(phi_deg));
+      EXPECT_LE(AngleBetween(estimator.Estimate(MeasureCurrents(sensor, below)).sun_S, below),
+                kExact);
+    }
+  }
+}
+
+TEST(PaperEstimatorTest, NotExactJustAboveAlphaGrOnTheDiagonal) {
+  // α_gr is sharp where the two faces opposite the lit pair are dark at α_gr on the
+  // diagonal: cos α_gr (2 cos²β − sin²β) / (2 cos β) ≤ cos ε_PR, true for every β ≥ arctan √2
+  // (the default). For a flatter pyramid all four faces are still lit there, and exact.
+  for (const PyramidSensorParams& params : ClaimSensors()) {
+    const double cb = std::cos(params.beta), sb = std::sin(params.beta);
+    const double alpha_gr = sensor::AlphaGr(params.beta);
+    const bool sharp =
+        std::cos(alpha_gr) * (2 * cb * cb - sb * sb) / (2 * cb) <= std::cos(params.eps_pr);
+    const PyramidSensor sensor(params);
+    const PaperEstimator estimator(sensor);
+    for (double phi_deg : {45.0, 135.0, 225.0, 315.0}) {
+      const Eigen::Vector3d above = SunFromAngles(alpha_gr + DegToRad(0.05), DegToRad(phi_deg));
+      const SunEstimate estimate = estimator.Estimate(MeasureCurrents(sensor, above));
+      if (sharp) {
+        EXPECT_EQ(estimate.lit, 2);
+        EXPECT_GT(AngleBetween(estimate.sun_S, above), DegToRad(0.01))
+            << "beta " << RadToDeg(params.beta);
+      } else {
+        EXPECT_EQ(estimate.lit, 4);
+        EXPECT_LE(AngleBetween(estimate.sun_S, above), kExact);
+      }
+    }
+  }
+}
+
+RC_GTEST_PROP(PaperEstimatorProperty, ThreeLitFacesAreExactEverywhereShadedOrNot, ()) {
+  const auto sensors = ClaimSensors();
+  const PyramidSensor sensor(sensors[*rc::gen::inRange<std::size_t>(0, sensors.size())]);
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, DegToRad(89.999));
+  const SunEstimate estimate = PaperEstimator(sensor).Estimate(MeasureCurrents(sensor, sun));
+  RC_PRE(estimate.lit == 3);
+  RC_ASSERT(AngleBetween(estimate.sun_S, sun) <= kExact);
+}
+
+TEST(PaperEstimatorTest, ThreeLitFacesOccurInTheShadedBand) {
+  // The property above must see shaded three-face cases: check that they exist.
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const Eigen::Vector3d sun = SunFromAngles(DegToRad(75.0), 0.0);  // aligned with face 3
+  const Currents i = MeasureCurrents(sensor, sun);
+  EXPECT_LT(sensor.IlluminationFromCosAlpha(sun.x()), 1.0);
+  const SunEstimate estimate = PaperEstimator(sensor).Estimate(i);
+  EXPECT_EQ(estimate.lit, 3);
+  EXPECT_LE(AngleBetween(estimate.sun_S, sun), kExact);
+}
+
+RC_GTEST_PROP(PaperEstimatorProperty, RoundTripWhereExact, ()) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, DegToRad(89.9));
+  const Currents measured = MeasureCurrents(sensor, sun);
+  const SunEstimate estimate = PaperEstimator(sensor).Estimate(measured);
+  RC_PRE(estimate.ok() && AngleBetween(estimate.sun_S, sun) <= kExact);
+  const Currents again = MeasureCurrents(sensor, estimate.sun_S);
+  for (int n = 0; n < 4; ++n) {
+    // The same faces lit, and the same currents; near α_gr the direction itself is only
+    // good to ~1e-8 rad (the vanishing discriminant), so the currents are too.
+    RC_ASSERT((again[n] > 0.0) == (measured[n] > 0.0) ||
+              std::abs(sun.dot(sensor.normals()[n]) - sensor.cos_eps_pr()) < 1e-7);
+    RC_ASSERT(std::abs(again[n] - measured[n]) <= 1e-7);
+  }
+}
+
+TEST(PaperEstimatorTest, RoundTripIsTightAwayFromAlphaGr) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator estimator(sensor);
+  for (double alpha_deg : {0.0, 5.0, 20.0, 40.0, 55.0}) {
+    for (double phi_deg = 0.0; phi_deg < 360.0; phi_deg += 7.5) {
+      const Eigen::Vector3d sun = SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg));
+      const Currents measured = MeasureCurrents(sensor, sun);
+      const SunEstimate estimate = estimator.Estimate(measured);
+      EXPECT_LE(AngleBetween(estimate.sun_S, sun), 1e-13) << alpha_deg << " " << phi_deg;
+      const Currents again = MeasureCurrents(sensor, estimate.sun_S);
+      for (int n = 0; n < 4; ++n) EXPECT_NEAR(again[n], measured[n], 1e-14);
+    }
+  }
+}
+
+TEST(PaperEstimatorTest, SingleFaceUsesTheFaceAzimuthAndBetaPlusArccos) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator estimator(sensor);
+  const double beta = sensor.params().beta;
+  // Face 3 (+Y) alone at i = 0.3: α = β + arccos 0.3 ≥ 90° → 90°, φ = 0.
+  SunEstimate e = estimator.Estimate({0.0, 0.0, 0.3, 0.0});
+  EXPECT_EQ(e.lit, 1);
+  EXPECT_NEAR(e.alpha(), std::min(kHalfPi, beta + std::acos(0.3)), 1e-15);
+  EXPECT_NEAR(e.phi(), 0.0, 1e-15);
+  // Face 1 (+Z) alone at i = 0.999: α = β + arccos 0.999 < 90°, φ = 90°.
+  e = estimator.Estimate({0.999, 0.0, 0.0, 0.0});
+  EXPECT_NEAR(e.alpha(), beta + std::acos(0.999), 1e-14);
+  EXPECT_NEAR(e.phi(), kHalfPi, 1e-15);
+  // Face 2 (−Z) and face 4 (−Y).
+  EXPECT_NEAR(estimator.Estimate({0.0, 1.0, 0.0, 0.0}).phi(), 3.0 * kHalfPi, 1e-15);
+  EXPECT_NEAR(estimator.Estimate({0.0, 0.0, 0.0, 1.0}).phi(), kPi, 1e-15);
+  EXPECT_NEAR(estimator.Estimate({0.0, 0.0, 0.0, 1.0}).alpha(), beta, 1e-15);
+}
+
+TEST(PaperEstimatorTest, SingleFaceBelowAlphaGrNeedsSmallEpsPr) {
+  // SPEC §3: one lit face first appears on the aligned azimuth, where the side faces see
+  // the Sun at cos ε = cos α cos β; below arccos(cos α_gr cos β) ≈ 79.1° it happens under α_gr.
+  const PyramidSensor low(Params(RadToDeg(sensor::DefaultBeta()), 70.0, 75.0));
+  const Eigen::Vector3d sun = SunFromAngles(DegToRad(59.0), 0.0);
+  EXPECT_EQ(PaperEstimator(low).Estimate(MeasureCurrents(low, sun)).lit, 1);
+  const PyramidSensor def(sensor::DefaultPyramidSensorParams());
+  EXPECT_EQ(PaperEstimator(def).Estimate(MeasureCurrents(def, sun)).lit, 3);
+}
+
+TEST(PaperEstimatorTest, FourLitFacesUseLeastSquares) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator estimator(sensor);
+  // Inconsistent currents (noise): the closed form of SPEC §3, normalised.
+  const Currents i{0.40, 0.36, 0.39, 0.35};
+  const double cb = sensor.cos_beta(), sb = sensor.sin_beta();
+  const Eigen::Vector3d expected =
+      Eigen::Vector3d((0.40 + 0.36 + 0.39 + 0.35) / (4 * cb), (0.39 - 0.35) / (2 * sb),
+                      (0.40 - 0.36) / (2 * sb))
+          .normalized();
+  const SunEstimate e = estimator.Estimate(i);
+  EXPECT_EQ(e.lit, 4);
+  EXPECT_LE(AngleBetween(e.sun_S, expected), 1e-15);
+}
+
+TEST(PaperEstimatorTest, BadCurrentsGetTheirStatusAndFace) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator estimator(sensor);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    Currents currents;
+    EstimateStatus status;
+    int face;
+  };
+  const Case cases[] = {
+      {{0.1, nan, 0.1, 0.1}, EstimateStatus::kNotFinite, 1},
+      {{inf, 0.1, 0.1, 0.1}, EstimateStatus::kNotFinite, 0},
+      {{0.1, 0.1, 0.1, -inf}, EstimateStatus::kNotFinite, 3},
+      {{0.1, 0.1, -1e-9, 0.1}, EstimateStatus::kNegative, 2},
+      {{0.1, 1.0 + 2e-6, 0.1, 0.1}, EstimateStatus::kOverRange, 1},
+      {{0.0, 0.0, 0.0, 0.0}, EstimateStatus::kNoSun, -1},
+      {{0.0, -0.0, 0.0, 0.0}, EstimateStatus::kNoSun, -1},
+  };
+  for (const Case& c : cases) {
+    const SunEstimate e = estimator.Estimate(c.currents);
+    EXPECT_EQ(e.status, c.status) << StatusName(e.status);
+    EXPECT_EQ(e.bad_face, c.face);
+    EXPECT_TRUE(e.sun_S.allFinite());
+    EXPECT_NEAR(e.sun_S.norm(), 1.0, 1e-15);
+    EXPECT_FALSE(DescribeStatus(e, c.currents, 1.0).empty());
+  }
+  // Within the stated tolerance a current at I_max is accepted and treated as I_max.
+  const SunEstimate at_limit = estimator.Estimate({0.0, 0.0, 1.0 + 5e-7, 0.0});
+  EXPECT_TRUE(at_limit.ok());
+  EXPECT_NEAR(at_limit.alpha(), sensor.params().beta, 1e-15);
+}
+
+RC_GTEST_PROP(PaperEstimatorProperty, AnyInputGivesAUnitVectorAndAConsistentStatus,
+              (double a, double b, double c, double d)) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const Currents i{a, b, c, d};
+  const SunEstimate e = PaperEstimator(sensor).Estimate(i);
+  RC_ASSERT(e.sun_S.allFinite());
+  RC_ASSERT(std::abs(e.sun_S.norm() - 1.0) <= 1e-15);
+  RC_ASSERT(std::isfinite(e.alpha()) && std::isfinite(e.phi()));
+  bool any_bad = false, any_lit = false;
+  for (double x : i) {
+    any_bad = any_bad || !std::isfinite(x) || x < 0.0 || x > 1.0 + kOverRangeTolerance;
+    any_lit = any_lit || x > 0.0;
+  }
+  if (any_bad) {
+    RC_ASSERT(!e.ok() && e.status != EstimateStatus::kNoSun);
+  } else {
+    RC_ASSERT(e.status == (any_lit ? EstimateStatus::kOk : EstimateStatus::kNoSun));
+  }
+}
+
+RC_GTEST_PROP(PaperEstimatorProperty, InRangeCurrentsAlwaysEstimate, ()) {
+  // Physically impossible but in-range readings (e.g. two opposite faces lit) still give
+  // a unit vector, never NaN.
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  Currents i{};
+  for (double& x : i) x = *rc::gen::oneOf(rc::gen::just(0.0), testing::UniformReal(0.0, 1.0));
+  const SunEstimate e = PaperEstimator(sensor).Estimate(i);
+  RC_ASSERT(e.sun_S.allFinite());
+  RC_ASSERT(std::abs(e.sun_S.norm() - 1.0) <= 1e-15);
+}
+
+}  // namespace
+}  // namespace heliotrope::estimation

@@ -1,0 +1,17 @@
+#!/bin/sh
+# Installs, with apt-get, whichever of heliotrope's Debian 12 build and test packages are
+# missing; does nothing (and needs no network) when all are there. Run as root.
+set -eu
+packages="cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev libfmt-dev \
+libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev"
+missing=""
+for p in $packages; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "heliotrope: installing:$missing" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  # shellcheck disable=SC2086
+  apt-get install -y -q --no-install-recommends $missing
+fi
