@@ -1,0 +1,67 @@
+// The per-step path (sensor model and estimator) must not allocate: a counting global
+// operator new, armed only around the calls under test.
+
+#include <atomic>
+#include <cstdlib>
+#include <limits>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/sensor/pyramid_sensor.h"
+
+// The replaced operators pair malloc with free by design; GCC cannot see that through inlining.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<bool> g_armed{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace heliotrope {
+namespace {
+
+TEST(AllocationTest, SensorModelAndEstimatorDoNotAllocate) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const auto estimator = estimation::MakeEstimator("paper", sensor);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double sink = 0.0;
+  g_allocations = 0;
+  g_armed = true;
+  for (int a = 0; a <= 180; a += 3) {
+    for (int p = 0; p < 360; p += 7) {
+      const sensor::Currents i =
+          sensor::MeasureCurrentsAt(sensor, DegToRad(a * 0.5), DegToRad(static_cast<double>(p)));
+      sink += estimator->Estimate(i).sun_S.x();
+    }
+  }
+  for (const sensor::Currents& bad : {sensor::Currents{nan, 0, 0, 0}, sensor::Currents{-1, 0, 0, 0},
+                                      sensor::Currents{2, 0, 0, 0}, sensor::Currents{0, 0, 0, 0}}) {
+    sink += estimator->Estimate(bad).sun_S.x();
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(sink, 0.0);
+}
+
+TEST(AllocationTest, TheCounterCounts) {
+  g_allocations = 0;
+  g_armed = true;
+  auto* p = new double(1.0);
+  g_armed = false;
+  delete p;
+  EXPECT_EQ(g_allocations.load(), 1);
+}
+
+}  // namespace
+}  // namespace heliotrope
