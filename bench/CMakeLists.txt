@@ -2,3 +2,5 @@
 # ./build/release/bench/bench_sensor (see docs/performance.md).
 add_executable(bench_sensor sensor_bench.cc)
 target_link_libraries(bench_sensor PRIVATE heliotrope heliotrope_warnings benchmark::benchmark)
+add_executable(bench_sim sim_bench.cc)
+target_link_libraries(bench_sim PRIVATE heliotrope heliotrope_warnings benchmark::benchmark)

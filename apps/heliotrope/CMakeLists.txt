@@ -6,6 +6,7 @@ add_executable(heliotrope_cli
   cmd_currents.cc
   cmd_recover.cc
   cmd_studies.cc
+  cmd_simulate.cc
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -43,5 +43,6 @@ void AddRecoverCommand(CLI::App& app);
 void AddCharacteristicCommand(CLI::App& app);
 void AddErrmapCommand(CLI::App& app);
 void AddStudiesCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

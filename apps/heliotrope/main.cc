@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   AddCharacteristicCommand(app);
   AddErrmapCommand(app);
   AddStudiesCommand(app);
+  AddSimulateCommand(app);
   // CLI11 would call an unknown command a missing one; say what was typed instead.
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

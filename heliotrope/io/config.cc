@@ -3,11 +3,15 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "heliotrope/core/parameter_error.h"
+#include "heliotrope/dynamics/rigid_body.h"
+#include "heliotrope/dynamics/thrusters.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
 
@@ -31,9 +35,105 @@ eps_pr_deg = 85.0
 # [current unit, e.g. mA] current of a fully lit cell at normal incidence, > 0
 i_max = 1.0
 
+# [-] sensor-to-body rotation R_BS, row by row (eq. 7); a proper rotation. SF +X is BF -Z.
+r_bs = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0]
+
 [estimator]
 # Sun-direction recovery: "paper" (SPEC section 3, the paper's method).
 name = "paper"
+
+[initial]
+# The state at the start of `heliotrope simulate` (the default test turn, SPEC section 5).
+# [deg] where the Sun is first seen in the sensor frame: off-boresight angle, 0..180
+sun_alpha_deg = 85.0
+# [deg] ... and its azimuth from +Y towards +Z
+sun_phi_deg = 30.0
+# [deg/s] initial body rate, body frame (x, y, z)
+rate_deg_s = [0.05, -0.03, 0.02]
+# [-] initial attitude q_NB as (w, x, y, z), instead of the two Sun angles; [] to use the angles
+attitude = []
+
+[spacecraft]
+# [kg m^2] inertia tensor in the body frame, row by row; symmetric, positive definite.
+# Ours: Luna-25's inertia is not published (launch mass 1,750 kg).
+inertia_kg_m2 = [700.0, 0.0, 0.0, 0.0, 650.0, 0.0, 0.0, 0.0, 550.0]
+# [-] the Sun direction in the inertial frame (fixed)
+sun_n = [1.0, 0.0, 0.0]
+# [N m] constant disturbance torque, body frame
+disturbance_n_m = [0.0, 0.0, 0.0]
+
+[thrusters]
+# The default layout: 12 thrusters in six pure couples, +/- torque about each body axis.
+# [N] thrust of each thruster
+thrust_n = 5.0
+# [m] lever arm of each couple's thrusters (a couple gives 2 * thrust * arm)
+lever_arm_m = 1.0
+# [s] minimum on-time (shortest pulse), at most control.period_s
+min_on_time_s = 0.02
+# [s] specific impulse, for fuel = impulse / (Isp g0)
+isp_s = 220.0
+# Instead of the couples: a list of thrusters, each
+# [x_m, y_m, z_m, dir_x, dir_y, dir_z, thrust_n, min_on_time_s, isp_s]; [] for the couples.
+custom = []
+
+[gyro]
+# The angular-rate sensor; the default is ideal.
+# [deg/h] constant bias per body axis
+bias_deg_h = [0.0, 0.0, 0.0]
+# [deg/sqrt(h)] angle random walk (white rate noise), >= 0
+arw_deg_sqrt_h = 0.0
+# [deg/s] output resolution, >= 0 (0: none)
+quantisation_deg_s = 0.0
+# [s] sample period, > 0
+sample_period_s = 0.1
+
+[control]
+# The CSO controller (SPEC section 5; docs/control.md). false: a torque-free body.
+enabled = true
+# [s] control cycle
+period_s = 0.1
+# [rad/s] natural frequency of each axis' attitude loop; [-] its damping ratio
+bandwidth_rad_s = 0.1
+damping = 1.0
+# [deg/s] turn-rate limit
+rate_limit_deg_s = 1.0
+# [deg/s] relay dead band on the rate error; [-] hysteresis: it stops below deadband * (1 - h)
+rate_deadband_deg_s = 0.015
+hysteresis = 0.67
+# [deg/s] rate damping starts when a rate component exceeds enter, ends when all are below exit
+rate_damping_enter_deg_s = 1.2
+rate_damping_exit_deg_s = 0.8
+# [deg/s] search rate when no face is lit, about search_axis_b (perpendicular to the boresight)
+search_rate_deg_s = 0.5
+search_axis_b = [1.0, 0.0, 0.0]
+# [deg] hold starts when the estimated angle to the target is below enter, ends above exit
+hold_enter_deg = 1.0
+hold_exit_deg = 3.0
+# [-] the commanded Sun direction in the body frame (eq. 8): solar panels (-Z) at the Sun
+e_target_b = [0.0, 0.0, -1.0]
+# Steer by the estimate only when the sensor model fed with it gives back the readings
+# (each current within consistency_tolerance * I_max); otherwise by the lit faces' normals.
+guard_estimate = true
+consistency_tolerance = 0.001
+
+[sim]
+# [s] integration step (RK4); a whole number of nanoseconds dividing control.period_s
+step_s = 0.1
+# [s] the run ends here if it has not succeeded
+time_limit_s = 3600.0
+# end the run when the success window completes
+stop_at_success = true
+# [deg] azimuth errors count only where the true off-boresight angle is at least this
+phi_err_min_alpha_deg = 5.0
+# the run's random seed (gyro noise)
+seed = 1
+
+[success]
+# SPEC section 5: the true Sun within angle_deg of e_target and every rate component within
+# rate_deg_s, for window_s without a break.
+angle_deg = 2.0
+rate_deg_s = 0.05
+window_s = 100.0
 )";
 
 std::string Where(const toml::node& node, std::string_view fallback) {
@@ -152,6 +252,48 @@ class Builder {
   std::string String(const std::string& path) const {
     return merged_.at_path(path).value<std::string>().value();
   }
+  bool Bool(const std::string& path) const { return merged_.at_path(path).value<bool>().value(); }
+  std::int64_t Integer(const std::string& path) const {
+    return merged_.at_path(path).value<std::int64_t>().value();
+  }
+  // An array of numbers; `count` > 0 demands exactly that many (an error names the key).
+  std::vector<double> Numbers(const std::string& path, std::size_t count = 0) const {
+    std::vector<double> out;
+    for (const toml::node& item : *merged_.at_path(path).as_array()) out.push_back(item.value<double>().value());
+    if (count > 0 && out.size() != count) {
+      throw ConfigError(fmt::format("{}: key '{}' must be an array of {} numbers, got {}", Origin(path),
+                                    path, count, out.size()));
+    }
+    return out;
+  }
+  Eigen::Vector3d Vector3(const std::string& path) const {
+    const auto v = Numbers(path, 3);
+    return {v[0], v[1], v[2]};
+  }
+  Eigen::Matrix3d Matrix3(const std::string& path) const {
+    const auto v = Numbers(path, 9);
+    Eigen::Matrix3d m;
+    m << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+    return m;
+  }
+  // An array of arrays of `count` numbers each.
+  std::vector<std::vector<double>> Rows(const std::string& path, std::size_t count) const {
+    std::vector<std::vector<double>> rows;
+    for (const toml::node& row : *merged_.at_path(path).as_array()) {
+      const toml::array* items = row.as_array();
+      std::vector<double> values;
+      if (items != nullptr) {
+        for (const toml::node& item : *items) {
+          if (auto v = item.value<double>()) values.push_back(*v);
+        }
+      }
+      if (items == nullptr || values.size() != count || items->size() != count) {
+        throw ConfigError(fmt::format("{}: key '{}' must list arrays of {} numbers each", Origin(path), path, count));
+      }
+      rows.push_back(values);
+    }
+    return rows;
+  }
   const std::string& Origin(const std::string& path) const { return origin_.at(path); }
 
   std::vector<ResolvedKey> Resolved() const {
@@ -197,15 +339,119 @@ void ApplySet(Builder& builder, const std::string& setting) {
   builder.Set(key, *parsed.get("v"), where);
 }
 
+// Runs `fn`; a ParameterError it throws becomes a ConfigError naming the key (`section`.field,
+// unless `keys` maps the field elsewhere) and where its value came from.
 template <typename Fn>
-void WithOrigin(const Builder& builder, const std::string& section, Fn&& fn) {
+void WithOrigin(const Builder& builder, const std::string& section, Fn&& fn,
+                const std::map<std::string, std::string>& keys = {}) {
   try {
     fn();
   } catch (const ParameterError& error) {
-    const std::string key = section + "." + error.field();
+    const auto mapped = keys.find(error.field());
+    const std::string key = mapped != keys.end() ? mapped->second : section + "." + error.field();
     throw ConfigError(fmt::format("{}: {} = {} is not allowed: {}", builder.Origin(key), key,
                                   error.value(), error.allowed()));
   }
+}
+
+void ReadScenario(const Builder& b, Config* config) {
+  sim::Scenario& s = config->scenario;
+  const double deg = DegToRad(1.0);
+  s.sensor = config->sensor;
+  s.estimator_name = config->estimator_name;
+
+  s.control.R_BS = b.Matrix3("sensor.r_bs");
+  s.control.period_s = b.Number("control.period_s");
+  s.control.bandwidth_rad_s = b.Number("control.bandwidth_rad_s");
+  s.control.damping = b.Number("control.damping");
+  s.control.rate_limit_rad_s = b.Number("control.rate_limit_deg_s") * deg;
+  s.control.rate_deadband_rad_s = b.Number("control.rate_deadband_deg_s") * deg;
+  s.control.hysteresis = b.Number("control.hysteresis");
+  s.control.rate_damping_enter_rad_s = b.Number("control.rate_damping_enter_deg_s") * deg;
+  s.control.rate_damping_exit_rad_s = b.Number("control.rate_damping_exit_deg_s") * deg;
+  s.control.search_rate_rad_s = b.Number("control.search_rate_deg_s") * deg;
+  s.control.search_axis_B = b.Vector3("control.search_axis_b");
+  s.control.hold_enter_rad = b.Number("control.hold_enter_deg") * deg;
+  s.control.hold_exit_rad = b.Number("control.hold_exit_deg") * deg;
+  s.control.e_target_B = b.Vector3("control.e_target_b");
+  WithOrigin(b, "control", [&] { control::ValidateControllerParams(s.control); }, {{"r_bs", "sensor.r_bs"}});
+  s.control_enabled = b.Bool("control.enabled");
+  s.guard_estimate = b.Bool("control.guard_estimate");
+  s.consistency_tolerance = b.Number("control.consistency_tolerance");
+
+  s.inertia_kg_m2 = b.Matrix3("spacecraft.inertia_kg_m2");
+  WithOrigin(b, "spacecraft", [&] { dynamics::RigidBody check(s.inertia_kg_m2); });
+  s.sun_N = b.Vector3("spacecraft.sun_n");
+  s.disturbance_B = b.Vector3("spacecraft.disturbance_n_m");
+
+  const auto custom = b.Rows("thrusters.custom", 9);
+  if (custom.empty()) {
+    s.thrusters = dynamics::CouplesLayout(b.Number("thrusters.thrust_n"), b.Number("thrusters.lever_arm_m"),
+                                          b.Number("thrusters.min_on_time_s"), b.Number("thrusters.isp_s"));
+    const double arm = b.Number("thrusters.lever_arm_m");
+    if (!std::isfinite(arm) || !(arm > 0.0)) {
+      throw ConfigError(fmt::format("{}: thrusters.lever_arm_m = {} is not allowed: a finite arm > 0 in m",
+                                    b.Origin("thrusters.lever_arm_m"), arm));
+    }
+  } else {
+    s.thrusters.clear();
+    for (const auto& r : custom) {
+      s.thrusters.push_back({{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, r[6], r[7], r[8]});
+    }
+  }
+  try {
+    dynamics::ThrusterSet check(s.thrusters);
+  } catch (const ParameterError& error) {
+    const std::string key = custom.empty() ? "thrusters" : "thrusters.custom";
+    throw ConfigError(fmt::format("{}: {}: {} is not allowed: {}", b.Origin(custom.empty() ? "thrusters.thrust_n" : key),
+                                  key, error.value(), error.allowed()));
+  }
+
+  s.gyro.bias_rad_s = b.Vector3("gyro.bias_deg_h") * (deg / 3600.0);
+  s.gyro.arw_rad_sqrt_s = b.Number("gyro.arw_deg_sqrt_h") * (deg / 60.0);
+  s.gyro.quantum_rad_s = b.Number("gyro.quantisation_deg_s") * deg;
+  s.gyro.sample_period_s = b.Number("gyro.sample_period_s");
+  WithOrigin(b, "gyro", [&] { dynamics::ValidateGyroParams(s.gyro); });
+
+  s.step_s = b.Number("sim.step_s");
+  s.time_limit_s = b.Number("sim.time_limit_s");
+  s.stop_at_success = b.Bool("sim.stop_at_success");
+  s.phi_err_min_alpha_rad = b.Number("sim.phi_err_min_alpha_deg") * deg;
+  s.seed = static_cast<std::uint64_t>(b.Integer("sim.seed"));
+  s.success.angle_rad = b.Number("success.angle_deg") * deg;
+  s.success.rate_rad_s = b.Number("success.rate_deg_s") * deg;
+  s.success.window_s = b.Number("success.window_s");
+
+  const Eigen::Vector3d rate = b.Vector3("initial.rate_deg_s");
+  s.w_NB_B = rate * deg;
+  const auto attitude = b.Numbers("initial.attitude");
+  if (attitude.empty()) {
+    const double alpha_deg = b.Number("initial.sun_alpha_deg");
+    const double phi_deg = b.Number("initial.sun_phi_deg");
+    if (!std::isfinite(alpha_deg) || alpha_deg < 0.0 || alpha_deg > 180.0) {
+      throw ConfigError(fmt::format("{}: initial.sun_alpha_deg = {} is not allowed: an angle in deg, 0 <= alpha <= 180",
+                                    b.Origin("initial.sun_alpha_deg"), alpha_deg));
+    }
+    if (!std::isfinite(phi_deg)) {
+      throw ConfigError(fmt::format("{}: initial.sun_phi_deg = {} is not allowed: a finite angle in deg",
+                                    b.Origin("initial.sun_phi_deg"), phi_deg));
+    }
+    s.q_NB = sim::AttitudeFromSunAngles(alpha_deg * deg, phi_deg * deg, s.control.R_BS, s.sun_N.normalized());
+  } else {
+    const Eigen::Vector4d q(attitude.size() == 4 ? attitude[1] : 0.0, attitude.size() == 4 ? attitude[2] : 0.0,
+                            attitude.size() == 4 ? attitude[3] : 0.0, attitude.size() == 4 ? attitude[0] : 0.0);
+    if (attitude.size() != 4 || !q.allFinite() || !(q.norm() > 0.0)) {
+      throw ConfigError(fmt::format("{}: initial.attitude is not allowed: [] or four finite numbers w, x, y, z, not all zero",
+                                    b.Origin("initial.attitude")));
+    }
+    s.q_NB.coeffs() = q.normalized();  // Eigen's coefficient order is (x, y, z, w)
+  }
+  WithOrigin(b, "sim", [&] { sim::ValidateScenario(s); },
+             {{"angle_deg", "success.angle_deg"}, {"rate_deg_s", "success.rate_deg_s"},
+              {"window_s", "success.window_s"}, {"disturbance_n_m", "spacecraft.disturbance_n_m"},
+              {"sun_n", "spacecraft.sun_n"}, {"initial_rate_deg_s", "initial.rate_deg_s"},
+              {"consistency_tolerance", "control.consistency_tolerance"},
+              {"min_on_time_s", "thrusters.min_on_time_s"}});
 }
 
 }  // namespace
@@ -240,6 +486,7 @@ Config LoadConfig(const std::optional<std::string>& path, const std::vector<std:
   WithOrigin(builder, "sensor", [&] { sensor::ValidatePyramidSensorParams(config.sensor); });
   config.estimator_name = builder.String("estimator.name");
   config.resolved = builder.Resolved();
+  ReadScenario(builder, &config);
   try {
     estimation::ValidateEstimatorName(config.estimator_name);
   } catch (const ParameterError& error) {

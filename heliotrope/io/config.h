@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/sim/simulation.h"
 
 namespace heliotrope::io {
 
@@ -33,6 +34,7 @@ struct ResolvedKey {
 struct Config {
   sensor::PyramidSensorParams sensor;  ///< [sensor] table, converted to radians
   std::string estimator_name;          ///< estimator.name
+  sim::Scenario scenario;              ///< everything `simulate` needs, validated
   std::vector<std::string> warnings;   ///< advice that is not an error (e.g. small ε_PR)
   std::vector<ResolvedKey> resolved;   ///< every key, in document order
 };

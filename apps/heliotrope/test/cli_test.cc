@@ -165,6 +165,43 @@ TEST(CliTest, UsageErrorsExitTwoWithOneLine) {
   EXPECT_FALSE(fs::exists("/nonexistent/dir/x.csv"));
 }
 
+TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
+  const Result json = RunCli("simulate --json");
+  ASSERT_EQ(json.status, 0) << json.err;
+  const std::regex shape(
+      R"(\{"success":true,"acquisition_time_s":[0-9.e+-]+,"fuel_kg":[0-9.e+-]+,"pulses":[0-9]+,)"
+      R"("max_alpha_err_deg":[0-9.e+-]+,"max_phi_err_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
+      R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+\}\n)");
+  EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
+
+  const fs::path a = TempDir() / "sim_a", b = TempDir() / "sim_b";
+  ASSERT_EQ(RunCli("simulate --out " + a.string()).status, 0);
+  ASSERT_EQ(RunCli("simulate --out " + b.string()).status, 0);
+  const std::string trace = Slurp(a / "trace.csv");
+  EXPECT_EQ(trace.substr(0, trace.find('\n')),
+            "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
+            "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg");
+  EXPECT_EQ(trace, Slurp(b / "trace.csv")) << "the same configuration gives the same trace";
+  EXPECT_GT(Lines(trace), 1000);
+
+  const Result behind = RunCli("simulate --json --set initial.sun_alpha_deg=150");
+  EXPECT_NE(behind.out.find("\"success\":true"), std::string::npos) << behind.out;
+  const Result quaternion = RunCli("simulate --json --set initial.attitude=[1,0,0,0] --set sim.time_limit_s=50");
+  EXPECT_EQ(quaternion.status, 0) << quaternion.err;
+}
+
+TEST(CliTest, SimulateRejectsBadKeys) {
+  ExpectUsageError("simulate --set control.period_s=0", "control.period_s = 0");
+  ExpectUsageError("simulate --set sim.step_s=0.03", "sim.step_s");
+  ExpectUsageError("simulate --set spacecraft.inertia_kg_m2=[1,2,3]", "9 numbers");
+  ExpectUsageError("simulate --set spacecraft.inertia_kg_m2=[700,1,0,0,650,0,0,0,550]", "symmetric");
+  ExpectUsageError("simulate --set initial.attitude=[0,0,0,0]", "initial.attitude");
+  ExpectUsageError("simulate --set control.search_axis_b=[0,0,1]", "control.search_axis_b");
+  ExpectUsageError("simulate --set sensor.r_bs=[1,0,0,0,1,0,0,0,2]", "sensor.r_bs");
+  ExpectUsageError("simulate --set thrusters.min_on_time_s=0.5", "thrusters.min_on_time_s");
+  ExpectUsageError("simulate --set control.enabled=3", "must be true or false");
+}
+
 TEST(CliTest, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);
   EXPECT_EQ(RunCli("errmap --help").status, 0);

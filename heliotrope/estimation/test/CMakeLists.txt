@@ -1,3 +1,2 @@
 heliotrope_test(paper_estimator_test paper_estimator_test.cc)
 heliotrope_test(sun_estimate_test sun_estimate_test.cc)
-heliotrope_test(allocation_test allocation_test.cc)

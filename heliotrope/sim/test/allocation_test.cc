@@ -1,4 +1,4 @@
-// The per-step path (sensor model and estimator) must not allocate: a counting global
+// The per-step path (sensor model, estimator, guidance, control law, propagation) must not allocate: a counting global
 // operator new, armed only around the calls under test.
 
 #include <atomic>
@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "heliotrope/control/controller.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
@@ -52,6 +53,34 @@ TEST(AllocationTest, SensorModelAndEstimatorDoNotAllocate) {
   g_armed = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_GT(sink, 0.0);
+}
+
+TEST(AllocationTest, ControlCycleDoesNotAllocate) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const auto estimator = estimation::MakeEstimator("paper", sensor);
+  const dynamics::RigidBody body(Eigen::Vector3d(700, 650, 550).asDiagonal());
+  const dynamics::ThrusterSet thrusters(dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0));
+  const control::CsoController controller(control::ControllerParams{}, body, thrusters);
+  control::ControllerState state;
+  dynamics::BodyState x;
+  x.w_NB_B = Eigen::Vector3d(0.01, -0.02, 0.005);
+  dynamics::ThrusterTally tally;
+  std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
+  g_allocations = 0;
+  g_armed = true;
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector3d sun_S = SunFromAngles(DegToRad(0.17 * k), DegToRad(7.0 * k));
+    const sensor::Currents i = sensor::MeasureCurrents(sensor, sun_S);
+    const estimation::SunEstimate e = estimator->Estimate(i);
+    const Eigen::Vector3d guide = e.ok() ? control::SelectGuidanceVector(sensor, i, e, 1e-3).sun_S : e.sun_S;
+    const control::ControlOutput out = controller.Step({.sun_valid = e.ok(), .sun_S = guide, .w_B = x.w_NB_B}, &state);
+    const int n = controller.Pulses(out, pulses);
+    x = dynamics::PropagateCycle(body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n)), 0.1, 0.05,
+                                 Eigen::Vector3d::Zero(), &tally);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(tally.pulses, 0);
 }
 
 TEST(AllocationTest, TheCounterCounts) {

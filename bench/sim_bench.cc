@@ -1,0 +1,42 @@
+// Simulated seconds per wall second of the default test turn (`heliotrope simulate`), trace
+// off, on one core: flown to the time limit (3600 s) and to success.
+
+#include <benchmark/benchmark.h>
+
+#include "heliotrope/math/angles.h"
+#include "heliotrope/sim/simulation.h"
+
+namespace heliotrope {
+namespace {
+
+sim::Scenario TestTurn() {
+  sim::Scenario s;
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.control.R_BS, s.sun_N);
+  s.w_NB_B = Eigen::Vector3d(DegToRad(0.05), DegToRad(-0.03), DegToRad(0.02));
+  return s;
+}
+
+void Run(benchmark::State& state, const sim::Scenario& scenario) {
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    const sim::RunResult r = sim::RunSimulation(scenario);
+    simulated_s += r.sim_time_s;
+    benchmark::DoNotOptimize(r.fuel_kg);
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+}
+
+void BM_TestTurnTo3600s(benchmark::State& state) {
+  sim::Scenario s = TestTurn();
+  s.stop_at_success = false;
+  Run(state, s);
+}
+BENCHMARK(BM_TestTurnTo3600s)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_TestTurnToSuccess(benchmark::State& state) { Run(state, TestTurn()); }
+BENCHMARK(BM_TestTurnToSuccess)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+}  // namespace heliotrope
+
+BENCHMARK_MAIN();

@@ -1,0 +1,146 @@
+#include "heliotrope/control/controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/math/rotation.h"
+
+namespace heliotrope::control {
+
+std::string_view ModeName(Mode mode) {
+  switch (mode) {
+    case Mode::kRateDamping:
+      return "rate_damping";
+    case Mode::kSearch:
+      return "search";
+    case Mode::kTurn:
+      return "turn";
+    case Mode::kHold:
+      return "hold";
+  }
+  return "unknown";
+}
+
+void ValidateControllerParams(const ControllerParams& p) {
+  const auto positive = [](const char* field, double value, double scale, const char* unit) {
+    if (!std::isfinite(value) || !(value > 0.0)) {
+      throw ParameterError(field, fmt::format("{}", value * scale), fmt::format("a finite value > 0 in {}", unit));
+    }
+  };
+  const double deg = RadToDeg(1.0);
+  positive("period_s", p.period_s, 1.0, "s");
+  positive("bandwidth_rad_s", p.bandwidth_rad_s, 1.0, "rad/s");
+  positive("damping", p.damping, 1.0, "(dimensionless)");
+  positive("rate_limit_deg_s", p.rate_limit_rad_s, deg, "deg/s");
+  positive("rate_deadband_deg_s", p.rate_deadband_rad_s, deg, "deg/s");
+  positive("rate_damping_enter_deg_s", p.rate_damping_enter_rad_s, deg, "deg/s");
+  positive("rate_damping_exit_deg_s", p.rate_damping_exit_rad_s, deg, "deg/s");
+  positive("search_rate_deg_s", p.search_rate_rad_s, deg, "deg/s");
+  positive("hold_enter_deg", p.hold_enter_rad, deg, "deg");
+  positive("hold_exit_deg", p.hold_exit_rad, deg, "deg");
+  if (!std::isfinite(p.hysteresis) || p.hysteresis < 0.0 || p.hysteresis >= 1.0) {
+    throw ParameterError("hysteresis", fmt::format("{}", p.hysteresis), "a fraction with 0 <= hysteresis < 1");
+  }
+  if (p.rate_damping_exit_rad_s > p.rate_damping_enter_rad_s) {
+    throw ParameterError("rate_damping_exit_deg_s", fmt::format("{}", p.rate_damping_exit_rad_s * deg),
+                         fmt::format("at most rate_damping_enter_deg_s = {}", p.rate_damping_enter_rad_s * deg));
+  }
+  if (p.hold_exit_rad < p.hold_enter_rad) {
+    throw ParameterError("hold_exit_deg", fmt::format("{}", p.hold_exit_rad * deg),
+                         fmt::format("at least hold_enter_deg = {}", p.hold_enter_rad * deg));
+  }
+  if (!IsProperRotation(p.R_BS)) {
+    throw ParameterError("r_bs", "the given matrix", "an orthonormal matrix with determinant +1 (row by row)");
+  }
+  if (!TryNormalize(p.e_target_B)) {
+    throw ParameterError("e_target_b", "a zero or non-finite vector", "a non-zero finite vector in the body frame");
+  }
+  const auto axis = TryNormalize(p.search_axis_B);
+  const Eigen::Vector3d boresight_B = p.R_BS.col(0);
+  if (!axis || std::abs(axis->dot(boresight_B)) > 1e-9) {
+    throw ParameterError("search_axis_b", fmt::format("[{}, {}, {}]", p.search_axis_B.x(), p.search_axis_B.y(), p.search_axis_B.z()),
+                         fmt::format("a non-zero body axis perpendicular to the sensor boresight [{}, {}, {}]",
+                                     boresight_B.x(), boresight_B.y(), boresight_B.z()));
+  }
+}
+
+CsoController::CsoController(const ControllerParams& params, const dynamics::RigidBody& body,
+                             const dynamics::ThrusterSet& thrusters)
+    : params_(params), thrusters_(&thrusters) {
+  ValidateControllerParams(params_);
+  params_.e_target_B.normalize();
+  search_B_ = params_.search_axis_B.normalized();
+  const Eigen::Vector3d j = body.inertia().diagonal();
+  kd_ = 2.0 * params_.damping * params_.bandwidth_rad_s * j;
+  rate_gain_ = 2.0 * params_.bandwidth_rad_s / params_.damping;  // (4 J ω_n²) / (2 ζ J ω_n)
+}
+
+ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state) const {
+  ControlOutput out;
+  CsoError error;
+  if (in.sun_valid) error = ComputeCsoError(params_.R_BS * in.sun_S, params_.e_target_B);  // eq. (10)
+  const double w_max = in.w_B.cwiseAbs().maxCoeff();
+
+  Mode& mode = state->mode;
+  if (!in.sun_valid) {
+    mode = Mode::kSearch;
+  } else if (mode == Mode::kRateDamping ? w_max > params_.rate_damping_exit_rad_s
+                                        : w_max > params_.rate_damping_enter_rad_s) {
+    mode = Mode::kRateDamping;
+  } else if (mode == Mode::kHold) {
+    if (error.alpha_c > params_.hold_exit_rad) mode = Mode::kTurn;
+  } else {
+    mode = error.alpha_c < params_.hold_enter_rad ? Mode::kHold : Mode::kTurn;
+  }
+  out.mode = mode;
+  out.alpha_c_rad = in.sun_valid ? error.alpha_c : 0.0;
+
+  Eigen::Vector3d w_cmd = Eigen::Vector3d::Zero();
+  if (mode == Mode::kSearch) {
+    w_cmd = params_.search_rate_rad_s * search_B_;
+  } else if (mode == Mode::kTurn || mode == Mode::kHold) {
+    w_cmd = -rate_gain_ * error.sigma;
+    const double norm = w_cmd.norm();
+    if (norm > params_.rate_limit_rad_s) w_cmd *= params_.rate_limit_rad_s / norm;
+  }
+
+  const double on_level = params_.rate_deadband_rad_s;
+  const double off_level = on_level * (1.0 - params_.hysteresis);
+  for (int i = 0; i < 3; ++i) {
+    const double e = w_cmd[i] - in.w_B[i];
+    const int sign = e > 0.0 ? 1 : -1;
+    int& firing = state->firing[static_cast<std::size_t>(i)];
+    if (firing == sign && std::abs(e) > off_level) {
+      // keep firing
+    } else if (std::abs(e) > on_level) {
+      firing = sign;
+    } else {
+      firing = 0;
+    }
+    out.sign[static_cast<std::size_t>(i)] = firing;
+    if (firing == 0) continue;
+    const double torque = thrusters_->group_torque(i, firing);
+    const double wanted = kd_[i] * std::abs(e) * params_.period_s / torque;
+    out.on_time_s[static_cast<std::size_t>(i)] =
+        std::clamp(wanted, thrusters_->group_min_on_time(i, firing), params_.period_s);
+  }
+  return out;
+}
+
+int CsoController::Pulses(const ControlOutput& output, std::span<dynamics::Pulse, dynamics::kMaxPulses> pulses) const {
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int sign = output.sign[static_cast<std::size_t>(i)];
+    if (sign == 0) continue;
+    for (int k : thrusters_->group(i, sign)) {
+      if (n < dynamics::kMaxPulses) pulses[static_cast<std::size_t>(n++)] = {k, 0.0, output.on_time_s[static_cast<std::size_t>(i)]};
+    }
+  }
+  return n;
+}
+
+}  // namespace heliotrope::control

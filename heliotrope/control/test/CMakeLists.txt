@@ -1,0 +1,2 @@
+heliotrope_test(cso_guidance_test cso_guidance_test.cc)
+heliotrope_test(controller_test controller_test.cc)

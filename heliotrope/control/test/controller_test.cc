@@ -1,0 +1,91 @@
+#include "heliotrope/control/controller.h"
+
+#include <gtest/gtest.h>
+
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/math/angles.h"
+
+namespace heliotrope::control {
+namespace {
+
+struct Fixture {
+  dynamics::RigidBody body{Eigen::Vector3d(700, 650, 550).asDiagonal()};
+  dynamics::ThrusterSet thrusters{dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0)};
+  ControllerParams params;
+};
+
+ControlInput SunAt(double alpha_deg, double phi_deg, const Eigen::Vector3d& w_B = Eigen::Vector3d::Zero()) {
+  return {.sun_valid = true, .sun_S = SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg)), .w_B = w_B};
+}
+
+TEST(ControllerTest, ModesFollowTheSunAndTheRates) {
+  Fixture f;
+  const CsoController c(f.params, f.body, f.thrusters);
+  ControllerState s;
+  EXPECT_EQ(c.Step({.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d::Zero()}, &s).mode, Mode::kSearch);
+  EXPECT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kTurn);
+  EXPECT_EQ(c.Step(SunAt(0.5, 10), &s).mode, Mode::kHold);
+  EXPECT_EQ(c.Step(SunAt(2.0, 10), &s).mode, Mode::kHold);  // hysteresis: hold until 3°
+  EXPECT_EQ(c.Step(SunAt(4.0, 10), &s).mode, Mode::kTurn);
+  const Eigen::Vector3d fast(DegToRad(1.5), 0, 0);
+  EXPECT_EQ(c.Step(SunAt(4.0, 10, fast), &s).mode, Mode::kRateDamping);
+  EXPECT_EQ(c.Step(SunAt(4.0, 10, fast * 0.7), &s).mode, Mode::kRateDamping);  // above exit
+  EXPECT_EQ(c.Step(SunAt(4.0, 10, fast * 0.5), &s).mode, Mode::kTurn);
+}
+
+TEST(ControllerTest, RelayHasADeadBandHysteresisAndMinimumImpulse) {
+  Fixture f;
+  const CsoController c(f.params, f.body, f.thrusters);
+  ControllerState s;
+  s.mode = Mode::kRateDamping;
+  const double db = f.params.rate_deadband_rad_s;
+  const auto rate_x = [&](double w) {
+    return c.Step({.sun_valid = true, .sun_S = Eigen::Vector3d::UnitX(), .w_B = Eigen::Vector3d(w, 0, 0)}, &s);
+  };
+  s.mode = Mode::kHold;  // on target: the rate command is zero
+  EXPECT_EQ(rate_x(0.9 * db).sign[0], 0);          // inside the dead band
+  ControlOutput out = rate_x(1.1 * db);            // outside: fire −X, at least the minimum on-time
+  EXPECT_EQ(out.sign[0], -1);
+  EXPECT_DOUBLE_EQ(out.on_time_s[0], 0.02);
+  EXPECT_EQ(rate_x(0.5 * db).sign[0], -1);         // hysteresis keeps firing above deadband·(1 − h)
+  EXPECT_EQ(rate_x(0.3 * db).sign[0], 0);          // and stops below it
+  out = rate_x(DegToRad(50.0));                    // saturated: the whole period
+  EXPECT_DOUBLE_EQ(out.on_time_s[0], f.params.period_s);
+  std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
+  EXPECT_EQ(c.Pulses(out, pulses), 2);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(pulses[static_cast<std::size_t>(k)].start_s, 0.0);
+    EXPECT_LT(f.thrusters.torque(pulses[static_cast<std::size_t>(k)].thruster).x(), 0.0);
+  }
+}
+
+TEST(ControllerTest, TurnRateIsLimited) {
+  Fixture f;
+  const CsoController c(f.params, f.body, f.thrusters);
+  ControllerState s;
+  s.mode = Mode::kTurn;
+  // At the rate limit along the commanded direction, a large error asks for no more rate.
+  const Eigen::Vector3d sun_B = f.params.R_BS * SunFromAngles(DegToRad(80.0), 0.0);
+  const CsoError e = ComputeCsoError(sun_B, f.params.e_target_B);
+  const Eigen::Vector3d w = -e.sigma.normalized() * f.params.rate_limit_rad_s;
+  const ControlOutput out = c.Step(SunAt(80.0, 0.0, w), &s);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(out.sign[static_cast<std::size_t>(i)], 0) << i;
+}
+
+TEST(ControllerTest, ParametersAreValidated) {
+  Fixture f;
+  f.params.search_axis_B = Eigen::Vector3d(0, 0, 1);  // along the boresight (body −Z)
+  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+  f.params = ControllerParams{};
+  f.params.hysteresis = 1.0;
+  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+  f.params = ControllerParams{};
+  f.params.R_BS(0, 0) = 0.5;
+  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+  f.params = ControllerParams{};
+  f.params.hold_exit_rad = 0.5 * f.params.hold_enter_rad;
+  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+}
+
+}  // namespace
+}  // namespace heliotrope::control

@@ -1,0 +1,158 @@
+#include "heliotrope/sim/simulation.h"
+
+#include <cmath>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/math/rotation.h"
+
+namespace heliotrope::sim {
+namespace {
+
+std::int64_t ToNanoseconds(double s) { return std::llround(s * 1e9); }
+
+}  // namespace
+
+Eigen::Quaterniond AttitudeFromSunAngles(double alpha, double phi, const Eigen::Matrix3d& R_BS,
+                                         const Eigen::Vector3d& sun_N) {
+  const Eigen::Vector3d sun_B = R_BS * SunFromAngles(alpha, phi);
+  return Eigen::Quaterniond::FromTwoVectors(sun_B, sun_N.normalized()).normalized();
+}
+
+void ValidateScenario(const Scenario& s) {
+  const auto fail = [](const char* field, double value, const std::string& allowed) {
+    throw ParameterError(field, fmt::format("{}", value), allowed);
+  };
+  if (!std::isfinite(s.step_s) || !(s.step_s > 0.0)) fail("step_s", s.step_s, "a finite step > 0 in s");
+  if (!std::isfinite(s.time_limit_s) || !(s.time_limit_s > 0.0)) fail("time_limit_s", s.time_limit_s, "a finite time > 0 in s");
+  const std::int64_t period_ns = ToNanoseconds(s.control.period_s);
+  const std::int64_t step_ns = ToNanoseconds(s.step_s);
+  if (step_ns <= 0 || period_ns % step_ns != 0 ||
+      std::abs(static_cast<double>(step_ns) - s.step_s * 1e9) > 1e-3) {
+    fail("step_s", s.step_s, fmt::format("a whole number of nanoseconds that divides the control period {} s", s.control.period_s));
+  }
+  if (!std::isfinite(s.success.angle_rad) || !(s.success.angle_rad > 0.0)) fail("angle_deg", RadToDeg(s.success.angle_rad), "a finite angle > 0 in deg");
+  if (!std::isfinite(s.success.rate_rad_s) || !(s.success.rate_rad_s > 0.0)) fail("rate_deg_s", RadToDeg(s.success.rate_rad_s), "a finite rate > 0 in deg/s");
+  if (!std::isfinite(s.success.window_s) || s.success.window_s < 0.0) fail("window_s", s.success.window_s, "a finite time >= 0 in s");
+  if (!s.w_NB_B.allFinite()) fail("initial_rate_deg_s", 0.0, "three finite rates in deg/s");
+  if (!s.disturbance_B.allFinite()) fail("disturbance_n_m", 0.0, "three finite torques in N·m");
+  if (!TryNormalize(s.sun_N)) fail("sun_n", 0.0, "a non-zero finite direction");
+  if (!std::isfinite(s.consistency_tolerance) || !(s.consistency_tolerance > 0.0)) {
+    fail("consistency_tolerance", s.consistency_tolerance, "a finite fraction of I_max > 0");
+  }
+  const dynamics::ThrusterSet thrusters(s.thrusters);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sign : {+1, -1}) {
+      if (thrusters.group_min_on_time(axis, sign) > s.control.period_s) {
+        fail("min_on_time_s", thrusters.group_min_on_time(axis, sign),
+             fmt::format("at most the control period {} s", s.control.period_s));
+      }
+    }
+  }
+}
+
+RunResult RunSimulation(const Scenario& scenario, const std::function<void(const TraceRow&)>& trace) {
+  ValidateScenario(scenario);
+  const sensor::PyramidSensor sensor(scenario.sensor);
+  const auto estimator = estimation::MakeEstimator(scenario.estimator_name, sensor);
+  const dynamics::RigidBody body(scenario.inertia_kg_m2);
+  const dynamics::ThrusterSet thrusters(scenario.thrusters);
+  dynamics::ValidateGyroParams(scenario.gyro);
+  const control::CsoController controller(scenario.control, body, thrusters);
+  const control::ControllerParams& cp = controller.params();
+  const Eigen::Matrix3d R_SB = cp.R_BS.transpose();
+  const Eigen::Vector3d sun_N = scenario.sun_N.normalized();
+
+  const std::int64_t period_ns = ToNanoseconds(cp.period_s);
+  const std::int64_t limit_ns = ToNanoseconds(scenario.time_limit_s);
+  const std::int64_t window_ns = ToNanoseconds(scenario.success.window_s);
+  const std::int64_t gyro_period_ns = std::max<std::int64_t>(1, ToNanoseconds(scenario.gyro.sample_period_s));
+
+  std::mt19937_64 rng(scenario.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+
+  dynamics::BodyState x{scenario.q_NB.normalized(), scenario.w_NB_B};
+  control::ControllerState cstate;
+  dynamics::ThrusterTally tally;
+  RunResult result;
+  std::optional<std::int64_t> window_start;
+  Eigen::Vector3d w_meas = Eigen::Vector3d::Zero();
+  std::int64_t next_gyro_ns = 0;
+  std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
+
+  std::int64_t t_ns = 0;
+  for (;; t_ns += period_ns) {
+    const Eigen::Vector3d sun_B = x.q_NB.conjugate() * sun_N;
+    const Eigen::Vector3d sun_S = R_SB * sun_B;
+    const sensor::Currents currents = sensor::MeasureCurrents(sensor, sun_S);
+    const estimation::SunEstimate estimate = estimator->Estimate(currents);
+    if (t_ns >= next_gyro_ns) {
+      const Eigen::Vector3d draw = dynamics::IsIdeal(scenario.gyro)
+                                       ? Eigen::Vector3d::Zero()
+                                       : Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      w_meas = dynamics::MeasureRate(scenario.gyro, x.w_NB_B, draw);
+      next_gyro_ns += gyro_period_ns;
+    }
+    const double t_s = static_cast<double>(t_ns) / 1e9;
+    const double alpha_true = OffBoresightAngle(sun_S);
+    if (t_ns == 0) result.sun_in_view_at_start = estimate.ok();
+    if (estimate.ok()) {
+      result.max_alpha_err_rad = std::max(result.max_alpha_err_rad, std::abs(estimate.alpha() - alpha_true));
+      if (alpha_true >= scenario.phi_err_min_alpha_rad) {
+        result.max_phi_err_rad =
+            std::max(result.max_phi_err_rad, std::abs(WrapPi(estimate.phi() - Azimuth(sun_S))));
+      }
+    }
+
+    control::Mode mode = control::Mode::kRateDamping;
+    int n_pulses = 0;
+    if (scenario.control_enabled) {
+      Eigen::Vector3d guide_S = estimate.sun_S;
+      if (estimate.ok() && scenario.guard_estimate) {
+        guide_S = control::SelectGuidanceVector(sensor, currents, estimate, scenario.consistency_tolerance).sun_S;
+      }
+      const control::ControlOutput out =
+          controller.Step({.sun_valid = estimate.ok(), .sun_S = guide_S, .w_B = w_meas}, &cstate);
+      mode = out.mode;
+      n_pulses = controller.Pulses(out, pulses);
+      if (result.modes.empty() || result.modes.back().mode != mode) result.modes.push_back({t_s, mode});
+    }
+    if (trace) {
+      trace({.t_s = t_s, .alpha_true_rad = alpha_true, .phi_true_rad = Azimuth(sun_S),
+             .estimate_valid = estimate.ok(), .alpha_est_rad = estimate.alpha(), .phi_est_rad = estimate.phi(),
+             .sun_B = sun_B, .w_B = x.w_NB_B, .q_NB = x.q_NB, .mode = mode, .lit = estimate.lit,
+             .fuel_kg = tally.fuel_kg});
+    }
+
+    // Success: pointing and every rate component within bounds, without a break.
+    const bool good = AngleBetween(sun_B, cp.e_target_B) <= scenario.success.angle_rad &&
+                      x.w_NB_B.cwiseAbs().maxCoeff() <= scenario.success.rate_rad_s;
+    if (!good) {
+      window_start.reset();
+    } else if (!window_start) {
+      window_start = t_ns;
+    }
+    if (window_start && t_ns - *window_start >= window_ns && !result.success) {
+      result.success = true;
+      result.acquisition_time_s = static_cast<double>(*window_start) / 1e9;
+      if (scenario.stop_at_success) break;
+    }
+    if (t_ns + period_ns > limit_ns) break;
+
+    x = dynamics::PropagateCycle(body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
+                                 cp.period_s, scenario.step_s, scenario.disturbance_B, &tally);
+  }
+  result.sim_time_s = static_cast<double>(t_ns) / 1e9;
+  result.fuel_kg = tally.fuel_kg;
+  result.pulses = tally.pulses;
+  result.impulse_n_s = tally.impulse_n_s;
+  result.final_pointing_err_rad = AngleBetween(x.q_NB.conjugate() * sun_N, cp.e_target_B);
+  result.final_rate_rad_s = x.w_NB_B.cwiseAbs().maxCoeff();
+  return result;
+}
+
+}  // namespace heliotrope::sim

@@ -1,0 +1,2 @@
+heliotrope_test(simulation_test simulation_test.cc)
+heliotrope_test(allocation_test allocation_test.cc)
