@@ -31,10 +31,16 @@ void BM_TestTurnTo3600s(benchmark::State& state) {
   s.stop_at_success = false;
   Run(state, s);
 }
-BENCHMARK(BM_TestTurnTo3600s)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TestTurnTo3600s)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 void BM_TestTurnToSuccess(benchmark::State& state) { Run(state, TestTurn()); }
-BENCHMARK(BM_TestTurnToSuccess)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TestTurnToSuccess)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace heliotrope

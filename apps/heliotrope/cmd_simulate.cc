@@ -1,11 +1,11 @@
 // `heliotrope simulate`: one run of the CSO mode (SPEC §4-5), by default the paper's test
 // turn (Figs. 9-11): the Sun first seen at α = 85°, φ = 30°.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
 #include <iterator>
-
-#include <fmt/format.h>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/io/format.h"
@@ -24,12 +24,15 @@ struct SimulateOptions {
 
 std::string SummaryJson(const sim::RunResult& r) {
   return fmt::format(
-      "{{\"success\":{},\"acquisition_time_s\":{},\"fuel_kg\":{},\"pulses\":{},\"max_alpha_err_deg\":{},"
-      "\"max_phi_err_deg\":{},\"final_pointing_err_deg\":{},\"final_rate_deg_s\":{},\"sim_time_s\":{}}}\n",
+      "{{\"success\":{},\"acquisition_time_s\":{},\"fuel_kg\":{},\"pulses\":{},\"max_alpha_err_"
+      "deg\":{},"
+      "\"max_phi_err_deg\":{},\"final_pointing_err_deg\":{},\"final_rate_deg_s\":{},\"sim_time_s\":"
+      "{}}}\n",
       r.success ? "true" : "false",
       r.acquisition_time_s ? io::JsonNumber(*r.acquisition_time_s) : std::string("null"),
       io::JsonNumber(r.fuel_kg), r.pulses, io::JsonNumber(RadToDeg(r.max_alpha_err_rad)),
-      io::JsonNumber(RadToDeg(r.max_phi_err_rad)), io::JsonNumber(RadToDeg(r.final_pointing_err_rad)),
+      io::JsonNumber(RadToDeg(r.max_phi_err_rad)),
+      io::JsonNumber(RadToDeg(r.final_pointing_err_rad)),
       io::JsonNumber(RadToDeg(r.final_rate_rad_s)), io::JsonNumber(r.sim_time_s));
 }
 
@@ -39,28 +42,39 @@ void Run(const SimulateOptions& options) {
   if (options.out) {
     std::error_code error;
     std::filesystem::create_directories(*options.out, error);
-    if (error) throw UsageError(fmt::format("--out {}: cannot create the folder: {}", *options.out, error.message()));
+    if (error)
+      throw UsageError(
+          fmt::format("--out {}: cannot create the folder: {}", *options.out, error.message()));
     trace_text = std::string(io::kTraceHeader) + "\n";
   }
   const auto start = std::chrono::steady_clock::now();
   const sim::RunResult result =
-      options.out ? sim::RunSimulation(config.scenario,
-                                       [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace_text); })
+      options.out ? sim::RunSimulation(
+                        config.scenario,
+                        [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace_text); })
                   : sim::RunSimulation(config.scenario);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.out) WriteFileAtomically(*options.out + "/trace.csv", trace_text);
   if (options.json) {
     fmt::print("{}", SummaryJson(result));
     return;
   }
   fmt::print("{} after {} s simulated ({:.3f} s wall, {:.3g} simulated s per wall s)\n",
-             result.success ? "SUCCESS" : "FAILURE", result.sim_time_s, wall_s, result.sim_time_s / wall_s);
-  if (result.acquisition_time_s) fmt::print("acquisition (start of the success window): {} s\n", *result.acquisition_time_s);
-  fmt::print("fuel {:.6f} kg in {} thruster pulses; final pointing error {:.4f} deg, largest rate {:.5f} deg/s\n",
-             result.fuel_kg, result.pulses, RadToDeg(result.final_pointing_err_rad), RadToDeg(result.final_rate_rad_s));
-  fmt::print("largest recovery errors: alpha {:.3f} deg, phi {:.3f} deg (phi counted where alpha >= {} deg)\n",
-             RadToDeg(result.max_alpha_err_rad), RadToDeg(result.max_phi_err_rad),
-             RadToDeg(config.scenario.phi_err_min_alpha_rad));
+             result.success ? "SUCCESS" : "FAILURE", result.sim_time_s, wall_s,
+             result.sim_time_s / wall_s);
+  if (result.acquisition_time_s)
+    fmt::print("acquisition (start of the success window): {} s\n", *result.acquisition_time_s);
+  fmt::print(
+      "fuel {:.6f} kg in {} thruster pulses; final pointing error {:.4f} deg, largest rate {:.5f} "
+      "deg/s\n",
+      result.fuel_kg, result.pulses, RadToDeg(result.final_pointing_err_rad),
+      RadToDeg(result.final_rate_rad_s));
+  fmt::print(
+      "largest recovery errors: alpha {:.3f} deg, phi {:.3f} deg (phi counted where alpha >= {} "
+      "deg)\n",
+      RadToDeg(result.max_alpha_err_rad), RadToDeg(result.max_phi_err_rad),
+      RadToDeg(config.scenario.phi_err_min_alpha_rad));
   constexpr std::size_t kShown = 12;
   fmt::print("{} mode change{}:", result.modes.size(), result.modes.size() == 1 ? "" : "s");
   for (std::size_t k = 0; k < std::min(kShown, result.modes.size()); ++k) {
@@ -75,7 +89,8 @@ void Run(const SimulateOptions& options) {
 
 void AddSimulateCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "simulate", "One simulated turn to the Sun and hold (SPEC sections 4-5; the paper's Figs. 9-11)");
+      "simulate",
+      "One simulated turn to the Sun and hold (SPEC sections 4-5; the paper's Figs. 9-11)");
   auto options = std::make_shared<SimulateOptions>();
   AddConfigOptions(*command, options->config);
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");

@@ -1,9 +1,9 @@
 #include "heliotrope/control/controller.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -28,7 +28,8 @@ std::string_view ModeName(Mode mode) {
 void ValidateControllerParams(const ControllerParams& p) {
   const auto positive = [](const char* field, double value, double scale, const char* unit) {
     if (!std::isfinite(value) || !(value > 0.0)) {
-      throw ParameterError(field, fmt::format("{}", value * scale), fmt::format("a finite value > 0 in {}", unit));
+      throw ParameterError(field, fmt::format("{}", value * scale),
+                           fmt::format("a finite value > 0 in {}", unit));
     }
   };
   const double deg = RadToDeg(1.0);
@@ -43,28 +44,34 @@ void ValidateControllerParams(const ControllerParams& p) {
   positive("hold_enter_deg", p.hold_enter_rad, deg, "deg");
   positive("hold_exit_deg", p.hold_exit_rad, deg, "deg");
   if (!std::isfinite(p.hysteresis) || p.hysteresis < 0.0 || p.hysteresis >= 1.0) {
-    throw ParameterError("hysteresis", fmt::format("{}", p.hysteresis), "a fraction with 0 <= hysteresis < 1");
+    throw ParameterError("hysteresis", fmt::format("{}", p.hysteresis),
+                         "a fraction with 0 <= hysteresis < 1");
   }
   if (p.rate_damping_exit_rad_s > p.rate_damping_enter_rad_s) {
-    throw ParameterError("rate_damping_exit_deg_s", fmt::format("{}", p.rate_damping_exit_rad_s * deg),
-                         fmt::format("at most rate_damping_enter_deg_s = {}", p.rate_damping_enter_rad_s * deg));
+    throw ParameterError(
+        "rate_damping_exit_deg_s", fmt::format("{}", p.rate_damping_exit_rad_s * deg),
+        fmt::format("at most rate_damping_enter_deg_s = {}", p.rate_damping_enter_rad_s * deg));
   }
   if (p.hold_exit_rad < p.hold_enter_rad) {
     throw ParameterError("hold_exit_deg", fmt::format("{}", p.hold_exit_rad * deg),
                          fmt::format("at least hold_enter_deg = {}", p.hold_enter_rad * deg));
   }
   if (!IsProperRotation(p.R_BS)) {
-    throw ParameterError("r_bs", "the given matrix", "an orthonormal matrix with determinant +1 (row by row)");
+    throw ParameterError("r_bs", "the given matrix",
+                         "an orthonormal matrix with determinant +1 (row by row)");
   }
   if (!TryNormalize(p.e_target_B)) {
-    throw ParameterError("e_target_b", "a zero or non-finite vector", "a non-zero finite vector in the body frame");
+    throw ParameterError("e_target_b", "a zero or non-finite vector",
+                         "a non-zero finite vector in the body frame");
   }
   const auto axis = TryNormalize(p.search_axis_B);
   const Eigen::Vector3d boresight_B = p.R_BS.col(0);
   if (!axis || std::abs(axis->dot(boresight_B)) > 1e-9) {
-    throw ParameterError("search_axis_b", fmt::format("[{}, {}, {}]", p.search_axis_B.x(), p.search_axis_B.y(), p.search_axis_B.z()),
-                         fmt::format("a non-zero body axis perpendicular to the sensor boresight [{}, {}, {}]",
-                                     boresight_B.x(), boresight_B.y(), boresight_B.z()));
+    throw ParameterError(
+        "search_axis_b",
+        fmt::format("[{}, {}, {}]", p.search_axis_B.x(), p.search_axis_B.y(), p.search_axis_B.z()),
+        fmt::format("a non-zero body axis perpendicular to the sensor boresight [{}, {}, {}]",
+                    boresight_B.x(), boresight_B.y(), boresight_B.z()));
   }
 }
 
@@ -82,7 +89,8 @@ CsoController::CsoController(const ControllerParams& params, const dynamics::Rig
 ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state) const {
   ControlOutput out;
   CsoError error;
-  if (in.sun_valid) error = ComputeCsoError(params_.R_BS * in.sun_S, params_.e_target_B);  // eq. (10)
+  if (in.sun_valid)
+    error = ComputeCsoError(params_.R_BS * in.sun_S, params_.e_target_B);  // eq. (10)
   const double w_max = in.w_B.cwiseAbs().maxCoeff();
 
   Mode& mode = state->mode;
@@ -131,13 +139,16 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
   return out;
 }
 
-int CsoController::Pulses(const ControlOutput& output, std::span<dynamics::Pulse, dynamics::kMaxPulses> pulses) const {
+int CsoController::Pulses(const ControlOutput& output,
+                          std::span<dynamics::Pulse, dynamics::kMaxPulses> pulses) const {
   int n = 0;
   for (int i = 0; i < 3; ++i) {
     const int sign = output.sign[static_cast<std::size_t>(i)];
     if (sign == 0) continue;
     for (int k : thrusters_->group(i, sign)) {
-      if (n < dynamics::kMaxPulses) pulses[static_cast<std::size_t>(n++)] = {k, 0.0, output.on_time_s[static_cast<std::size_t>(i)]};
+      if (n < dynamics::kMaxPulses)
+        pulses[static_cast<std::size_t>(n++)] = {k, 0.0,
+                                                 output.on_time_s[static_cast<std::size_t>(i)]};
     }
   }
   return n;

@@ -15,11 +15,10 @@
 /// `rate_damping_enter`, until all are below `rate_damping_exit`), turn, and hold (α_c below
 /// `hold_enter`, until it exceeds `hold_exit`).
 
+#include <Eigen/Core>
 #include <array>
 #include <span>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "heliotrope/control/cso_guidance.h"
 #include "heliotrope/dynamics/rigid_body.h"
@@ -33,20 +32,20 @@ enum class Mode { kRateDamping, kSearch, kTurn, kHold };
 std::string_view ModeName(Mode mode);
 
 struct ControllerParams {
-  double period_s = 0.1;                   ///< [s] control cycle
-  double bandwidth_rad_s = 0.1;            ///< [rad/s] ω_n of each axis' attitude loop
-  double damping = 1.0;                    ///< [-] ζ
+  double period_s = 0.1;                               ///< [s] control cycle
+  double bandwidth_rad_s = 0.1;                        ///< [rad/s] ω_n of each axis' attitude loop
+  double damping = 1.0;                                ///< [-] ζ
   double rate_limit_rad_s = 0.017453292519943295;      ///< [rad/s] turn-rate limit (1°/s)
   double rate_deadband_rad_s = 2.6179938779914941e-4;  ///< [rad/s] relay start (0.015°/s)
-  double hysteresis = 0.67;                ///< [-] relay stops below deadband·(1 − hysteresis)
-  double rate_damping_enter_rad_s = 0.020943951023931952;  ///< [rad/s] 1.2°/s, any axis
-  double rate_damping_exit_rad_s = 0.013962634015954637;   ///< [rad/s] 0.8°/s, all axes
-  double search_rate_rad_s = 0.008726646259971648;         ///< [rad/s] 0.5°/s
+  double hysteresis = 0.67;  ///< [-] relay stops below deadband·(1 − hysteresis)
+  double rate_damping_enter_rad_s = 0.020943951023931952;    ///< [rad/s] 1.2°/s, any axis
+  double rate_damping_exit_rad_s = 0.013962634015954637;     ///< [rad/s] 0.8°/s, all axes
+  double search_rate_rad_s = 0.008726646259971648;           ///< [rad/s] 0.5°/s
   Eigen::Vector3d search_axis_B = Eigen::Vector3d::UnitX();  ///< [-] ⟂ to the boresight in B
   double hold_enter_rad = 0.017453292519943295;  ///< [rad] α_c below which the mode is hold (1°)
-  double hold_exit_rad = 0.05235987755982988;    ///< [rad] α_c above which hold returns to turn (3°)
-  Eigen::Vector3d e_target_B{0.0, 0.0, -1.0};   ///< [-] eq. (8): the commanded Sun direction in B
-  Eigen::Matrix3d R_BS = DefaultMounting();     ///< eq. (7): sensor frame to body frame
+  double hold_exit_rad = 0.05235987755982988;  ///< [rad] α_c above which hold returns to turn (3°)
+  Eigen::Vector3d e_target_B{0.0, 0.0, -1.0};  ///< [-] eq. (8): the commanded Sun direction in B
+  Eigen::Matrix3d R_BS = DefaultMounting();    ///< eq. (7): sensor frame to body frame
 };
 
 /// Throws ParameterError naming the field (as its config key leaf) when a value is out of
@@ -56,9 +55,9 @@ void ValidateControllerParams(const ControllerParams& params);
 
 /// What the controller knows in a cycle.
 struct ControlInput {
-  bool sun_valid = false;      ///< an estimate exists (at least one face lit, good currents)
-  Eigen::Vector3d sun_S;       ///< [-] recovered unit sun vector in S (eq. 9)
-  Eigen::Vector3d w_B;         ///< [rad/s] measured body rate
+  bool sun_valid = false;  ///< an estimate exists (at least one face lit, good currents)
+  Eigen::Vector3d sun_S;   ///< [-] recovered unit sun vector in S (eq. 9)
+  Eigen::Vector3d w_B;     ///< [rad/s] measured body rate
 };
 
 /// The controller's memory between cycles (one per run).
@@ -69,9 +68,9 @@ struct ControllerState {
 
 struct ControlOutput {
   Mode mode;
-  double alpha_c_rad = 0.0;                 ///< [rad] eq. (12) from the estimate (0 if none)
-  std::array<double, 3> on_time_s{};        ///< [s] per axis, from the cycle's start
-  std::array<int, 3> sign{};                ///< +1, −1 or 0 per axis
+  double alpha_c_rad = 0.0;           ///< [rad] eq. (12) from the estimate (0 if none)
+  std::array<double, 3> on_time_s{};  ///< [s] per axis, from the cycle's start
+  std::array<int, 3> sign{};          ///< +1, −1 or 0 per axis
 };
 
 class CsoController {
@@ -86,14 +85,15 @@ class CsoController {
   ControlOutput Step(const ControlInput& input, ControllerState* state) const;
 
   /// The thruster pulses of `output`; returns how many were written to `pulses`.
-  int Pulses(const ControlOutput& output, std::span<dynamics::Pulse, dynamics::kMaxPulses> pulses) const;
+  int Pulses(const ControlOutput& output,
+             std::span<dynamics::Pulse, dynamics::kMaxPulses> pulses) const;
 
  private:
   ControllerParams params_;
   const dynamics::ThrusterSet* thrusters_;
-  Eigen::Vector3d kd_;         // [N·m·s] per axis
-  double rate_gain_;           // [1/s] K_p / K_d
-  Eigen::Vector3d search_B_;   // unit
+  Eigen::Vector3d kd_;        // [N·m·s] per axis
+  double rate_gain_;          // [1/s] K_p / K_d
+  Eigen::Vector3d search_B_;  // unit
 };
 
 }  // namespace heliotrope::control

@@ -16,9 +16,9 @@ Eigen::Matrix3d DefaultMounting() {
 
 CsoError ComputeCsoError(const Eigen::Vector3d& e_meas_B, const Eigen::Vector3d& e_target_B) {
   const double c = std::clamp(e_meas_B.dot(e_target_B), -1.0, 1.0);  // eq. (12)
-  const double half_cos = std::sqrt(0.5 * (1.0 + c));                   // cos(α_c/2) ≥ 0
-  const double half_sin = std::sqrt(0.5 * (1.0 - c));                   // sin(α_c/2) ≥ 0
-  const Eigen::Vector3d cross = e_meas_B.cross(e_target_B);              // eq. (11): e sin α_c
+  const double half_cos = std::sqrt(0.5 * (1.0 + c));                // cos(α_c/2) ≥ 0
+  const double half_sin = std::sqrt(0.5 * (1.0 - c));                // sin(α_c/2) ≥ 0
+  const Eigen::Vector3d cross = e_meas_B.cross(e_target_B);          // eq. (11): e sin α_c
   Eigen::Vector3d q_v;
   if (half_cos > 1e-8) {
     q_v = cross / (2.0 * half_cos);  // e sin α_c / (2 cos α_c/2) = e sin α_c/2
@@ -35,7 +35,8 @@ CsoError ComputeCsoError(const Eigen::Vector3d& e_meas_B, const Eigen::Vector3d&
   return out;
 }
 
-GuidanceVector SelectGuidanceVector(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+GuidanceVector SelectGuidanceVector(const sensor::PyramidSensor& sensor,
+                                    const sensor::Currents& currents,
                                     const estimation::SunEstimate& estimate, double tolerance) {
   const sensor::Currents predicted = sensor::MeasureCurrents(sensor, estimate.sun_S);
   const double limit = tolerance * sensor.params().i_max;

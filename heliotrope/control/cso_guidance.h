@@ -22,9 +22,9 @@ namespace heliotrope::control {
 Eigen::Matrix3d DefaultMounting();
 
 struct CsoError {
-  Eigen::Quaterniond q_c;     ///< eq. (13): unit, q_0 ≥ 0
-  double alpha_c = 0.0;       ///< [rad] eq. (12), in [0, π]
-  Eigen::Vector3d sigma;      ///< modified Rodrigues parameters of q_c
+  Eigen::Quaterniond q_c;  ///< eq. (13): unit, q_0 ≥ 0
+  double alpha_c = 0.0;    ///< [rad] eq. (12), in [0, π]
+  Eigen::Vector3d sigma;   ///< modified Rodrigues parameters of q_c
 };
 
 /// Eqs. (11)-(13) for unit vectors in B. The half-angle formula q_v = (e_meas × e_target) /
@@ -47,7 +47,8 @@ struct GuidanceVector {
 /// the lit faces' normals, which always points into the lit faces' quadrant; the turn is
 /// rate-limited, so only its direction matters until the estimate becomes consistent.
 /// `estimate` must be ok.
-GuidanceVector SelectGuidanceVector(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+GuidanceVector SelectGuidanceVector(const sensor::PyramidSensor& sensor,
+                                    const sensor::Currents& currents,
                                     const estimation::SunEstimate& estimate, double tolerance);
 
 }  // namespace heliotrope::control

@@ -1,8 +1,8 @@
 #include "heliotrope/dynamics/gyro.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -22,12 +22,15 @@ void ValidateGyroParams(const GyroParams& p) {
                          "a finite resolution >= 0 in deg/s (0: none)");
   }
   if (!std::isfinite(p.sample_period_s) || !(p.sample_period_s > 0.0)) {
-    throw ParameterError("sample_period_s", fmt::format("{}", p.sample_period_s), "a finite period > 0 in s");
+    throw ParameterError("sample_period_s", fmt::format("{}", p.sample_period_s),
+                         "a finite period > 0 in s");
   }
 }
 
-Eigen::Vector3d MeasureRate(const GyroParams& p, const Eigen::Vector3d& w_B, const Eigen::Vector3d& standard_normal) {
-  Eigen::Vector3d w = w_B + p.bias_rad_s + (p.arw_rad_sqrt_s / std::sqrt(p.sample_period_s)) * standard_normal;
+Eigen::Vector3d MeasureRate(const GyroParams& p, const Eigen::Vector3d& w_B,
+                            const Eigen::Vector3d& standard_normal) {
+  Eigen::Vector3d w =
+      w_B + p.bias_rad_s + (p.arw_rad_sqrt_s / std::sqrt(p.sample_period_s)) * standard_normal;
   if (p.quantum_rad_s > 0.0) w = (w / p.quantum_rad_s).array().round().matrix() * p.quantum_rad_s;
   return w;
 }

@@ -9,9 +9,9 @@ namespace heliotrope::dynamics {
 
 struct GyroParams {
   Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();  ///< [rad/s] constant bias per axis
-  double arw_rad_sqrt_s = 0.0;    ///< [rad/√s] angle random walk; σ per sample = ARW / √period
-  double quantum_rad_s = 0.0;     ///< [rad/s] output resolution; 0: none
-  double sample_period_s = 0.1;   ///< [s] > 0
+  double arw_rad_sqrt_s = 0.0;   ///< [rad/√s] angle random walk; σ per sample = ARW / √period
+  double quantum_rad_s = 0.0;    ///< [rad/s] output resolution; 0: none
+  double sample_period_s = 0.1;  ///< [s] > 0
 };
 
 /// Throws ParameterError (bias_deg_h, arw_deg_sqrt_h, quantisation_deg_s, sample_period_s)

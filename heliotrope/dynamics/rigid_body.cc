@@ -11,9 +11,9 @@ namespace heliotrope::dynamics {
 
 RigidBody::RigidBody(const Eigen::Matrix3d& inertia_kg_m2) : inertia_(inertia_kg_m2) {
   const auto fail = [&](const char* why) {
-    throw ParameterError("inertia_kg_m2",
-                         fmt::format("[{}]", fmt::join(inertia_kg_m2.reshaped<Eigen::RowMajor>(), ", ")),
-                         why);
+    throw ParameterError(
+        "inertia_kg_m2",
+        fmt::format("[{}]", fmt::join(inertia_kg_m2.reshaped<Eigen::RowMajor>(), ", ")), why);
   };
   if (!inertia_.allFinite()) fail("nine finite numbers, row by row, in kg·m²");
   const double scale = inertia_.cwiseAbs().maxCoeff();
@@ -39,7 +39,8 @@ Derivative Evaluate(const RigidBody& body, const Eigen::Vector4d& q, const Eigen
 
 }  // namespace
 
-BodyState Rk4Step(const RigidBody& body, const BodyState& state, const Eigen::Vector3d& torque_B, double h_s) {
+BodyState Rk4Step(const RigidBody& body, const BodyState& state, const Eigen::Vector3d& torque_B,
+                  double h_s) {
   const Eigen::Vector4d q0 = state.q_NB.coeffs();
   const Eigen::Vector3d& w0 = state.w_NB_B;
   const Derivative k1 = Evaluate(body, q0, w0, torque_B);

@@ -25,7 +25,8 @@ class RigidBody {
   const Eigen::Matrix3d& inverse_inertia() const { return inverse_inertia_; }
 
   /// ω̇ from Euler's equations for body torque `torque_B` [N·m].
-  Eigen::Vector3d AngularAcceleration(const Eigen::Vector3d& w_B, const Eigen::Vector3d& torque_B) const {
+  Eigen::Vector3d AngularAcceleration(const Eigen::Vector3d& w_B,
+                                      const Eigen::Vector3d& torque_B) const {
     return inverse_inertia_ * (torque_B - w_B.cross(inertia_ * w_B));
   }
 
@@ -44,6 +45,7 @@ class RigidBody {
 };
 
 /// One RK4 step of length h_s [s] with constant body torque; the quaternion is renormalised.
-BodyState Rk4Step(const RigidBody& body, const BodyState& state, const Eigen::Vector3d& torque_B, double h_s);
+BodyState Rk4Step(const RigidBody& body, const BodyState& state, const Eigen::Vector3d& torque_B,
+                  double h_s);
 
 }  // namespace heliotrope::dynamics

@@ -1,15 +1,16 @@
 #include "heliotrope/dynamics/thrusters.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "heliotrope/core/parameter_error.h"
 
 namespace heliotrope::dynamics {
 
-std::vector<Thruster> CouplesLayout(double thrust_n, double lever_arm_m, double min_on_time_s, double isp_s) {
+std::vector<Thruster> CouplesLayout(double thrust_n, double lever_arm_m, double min_on_time_s,
+                                    double isp_s) {
   std::vector<Thruster> out;
   // For torque +s about axis a: two thrusters on the axis b = a+1 at ±arm, pushing along
   // ±c (c = a+2) so that r × F = s·arm·thrust·e_a for each.
@@ -29,7 +30,8 @@ std::vector<Thruster> CouplesLayout(double thrust_n, double lever_arm_m, double 
 
 ThrusterSet::ThrusterSet(std::vector<Thruster> thrusters) : thrusters_(std::move(thrusters)) {
   const auto fail = [](int k, const std::string& what) {
-    throw ParameterError("thrusters", k < 0 ? std::string("the list") : fmt::format("thruster {}", k + 1), what);
+    throw ParameterError("thrusters",
+                         k < 0 ? std::string("the list") : fmt::format("thruster {}", k + 1), what);
   };
   if (thrusters_.empty() || static_cast<int>(thrusters_.size()) > kMaxThrusters) {
     fail(-1, fmt::format("1 to {} thrusters (got {})", kMaxThrusters, thrusters_.size()));
@@ -41,7 +43,8 @@ ThrusterSet::ThrusterSet(std::vector<Thruster> thrusters) : thrusters_(std::move
     if (!t.direction_B.allFinite() || !(n > 0.0)) fail(k, "a finite non-zero direction");
     t.direction_B /= n;
     if (!std::isfinite(t.thrust_n) || !(t.thrust_n > 0.0)) fail(k, "a finite thrust_n > 0");
-    if (!std::isfinite(t.min_on_time_s) || t.min_on_time_s < 0.0) fail(k, "a finite min_on_time_s >= 0");
+    if (!std::isfinite(t.min_on_time_s) || t.min_on_time_s < 0.0)
+      fail(k, "a finite min_on_time_s >= 0");
     if (!std::isfinite(t.isp_s) || !(t.isp_s > 0.0)) fail(k, "a finite isp_s > 0");
     torques_.push_back(t.position_B.cross(t.thrust_n * t.direction_B));
     mass_flows_.push_back(t.thrust_n / (t.isp_s * kStandardGravity));
@@ -59,12 +62,13 @@ ThrusterSet::ThrusterSet(std::vector<Thruster> thrusters) : thrusters_(std::move
           groups_[static_cast<std::size_t>(g)].push_back(k);
           total += tq;
           group_min_on_[static_cast<std::size_t>(g)] =
-              std::max(group_min_on_[static_cast<std::size_t>(g)], thrusters_[static_cast<std::size_t>(k)].min_on_time_s);
+              std::max(group_min_on_[static_cast<std::size_t>(g)],
+                       thrusters_[static_cast<std::size_t>(k)].min_on_time_s);
         }
       }
       if (groups_[static_cast<std::size_t>(g)].empty()) {
-        fail(-1, fmt::format("a thruster whose torque points within 25 deg of {}{}", sign > 0 ? "+" : "-",
-                             "XYZ"[axis]));
+        fail(-1, fmt::format("a thruster whose torque points within 25 deg of {}{}",
+                             sign > 0 ? "+" : "-", "XYZ"[axis]));
       }
       group_torque_[static_cast<std::size_t>(g)] = total.dot(e);
     }
@@ -75,9 +79,10 @@ std::span<const int> ThrusterSet::group(int axis, int sign) const {
   return groups_[static_cast<std::size_t>(GroupIndex(axis, sign))];
 }
 
-BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters, const BodyState& state,
-                         std::span<const Pulse> pulses, double span_s, double step_s,
-                         const Eigen::Vector3d& disturbance_B, ThrusterTally* tally) {
+BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters,
+                         const BodyState& state, std::span<const Pulse> pulses, double span_s,
+                         double step_s, const Eigen::Vector3d& disturbance_B,
+                         ThrusterTally* tally) {
   for (const Pulse& p : pulses) {
     const double on = p.end_s - p.start_s;
     if (on <= 0.0) continue;
@@ -98,7 +103,8 @@ BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters, co
     int n = 0;
     for (const Pulse& p : pulses) {
       for (double edge : {p.start_s, p.end_s}) {
-        if (edge > t && edge < t_end && n < static_cast<int>(edges.size()) - 1) edges[static_cast<std::size_t>(n++)] = edge;
+        if (edge > t && edge < t_end && n < static_cast<int>(edges.size()) - 1)
+          edges[static_cast<std::size_t>(n++)] = edge;
       }
     }
     std::sort(edges.begin(), edges.begin() + n);

@@ -2,11 +2,10 @@
 /// Reaction-control thrusters (SPEC §4; the paper's "small-thrust engines") and the
 /// propagation of the rigid body through a control cycle with exact pulse edges.
 
+#include <Eigen/Core>
 #include <array>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "heliotrope/dynamics/rigid_body.h"
 
@@ -25,7 +24,8 @@ struct Thruster {
 
 /// The default of issue 3: 12 thrusters in six pure couples giving ± torque about each body
 /// axis; each `thrust_n` on a `lever_arm_m` arm (a couple gives 2·thrust·arm).
-std::vector<Thruster> CouplesLayout(double thrust_n, double lever_arm_m, double min_on_time_s, double isp_s);
+std::vector<Thruster> CouplesLayout(double thrust_n, double lever_arm_m, double min_on_time_s,
+                                    double isp_s);
 
 /// The most thrusters a set may have (the per-cycle path uses fixed-size arrays).
 inline constexpr int kMaxThrusters = 24;
@@ -48,9 +48,13 @@ class ThrusterSet {
   /// Thrusters of the group for axis (0, 1, 2) and sign (+1 → index 0, −1 → index 1).
   std::span<const int> group(int axis, int sign) const;
   /// [N·m] torque of the whole group along its axis (positive).
-  double group_torque(int axis, int sign) const { return group_torque_[static_cast<std::size_t>(GroupIndex(axis, sign))]; }
+  double group_torque(int axis, int sign) const {
+    return group_torque_[static_cast<std::size_t>(GroupIndex(axis, sign))];
+  }
   /// [s] the group's minimum on-time (the largest of its thrusters').
-  double group_min_on_time(int axis, int sign) const { return group_min_on_[static_cast<std::size_t>(GroupIndex(axis, sign))]; }
+  double group_min_on_time(int axis, int sign) const {
+    return group_min_on_[static_cast<std::size_t>(GroupIndex(axis, sign))];
+  }
 
  private:
   static int GroupIndex(int axis, int sign) { return 2 * axis + (sign > 0 ? 0 : 1); }
@@ -74,17 +78,17 @@ inline constexpr int kMaxPulses = kMaxThrusters;
 
 /// Running totals of thruster use.
 struct ThrusterTally {
-  double fuel_kg = 0.0;          ///< [kg] propellant used
-  long pulses = 0;               ///< thruster firings (a couple firing counts two)
-  double impulse_n_s = 0.0;      ///< [N·s] Σ thrust · on-time
+  double fuel_kg = 0.0;      ///< [kg] propellant used
+  long pulses = 0;           ///< thruster firings (a couple firing counts two)
+  double impulse_n_s = 0.0;  ///< [N·s] Σ thrust · on-time
 };
 
 /// Propagates `state` over a cycle of span_s with integration steps of step_s (the span need
 /// not be a multiple; the last step is shorter), splitting every step at each pulse edge so
 /// that no torque is smeared. `disturbance_B` [N·m] is added throughout. Adds the pulses'
 /// fuel, count and impulse to `tally`. Pulses must lie in [0, span_s]. Allocation-free.
-BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters, const BodyState& state,
-                         std::span<const Pulse> pulses, double span_s, double step_s,
-                         const Eigen::Vector3d& disturbance_B, ThrusterTally* tally);
+BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters,
+                         const BodyState& state, std::span<const Pulse> pulses, double span_s,
+                         double step_s, const Eigen::Vector3d& disturbance_B, ThrusterTally* tally);
 
 }  // namespace heliotrope::dynamics

@@ -259,10 +259,11 @@ class Builder {
   // An array of numbers; `count` > 0 demands exactly that many (an error names the key).
   std::vector<double> Numbers(const std::string& path, std::size_t count = 0) const {
     std::vector<double> out;
-    for (const toml::node& item : *merged_.at_path(path).as_array()) out.push_back(item.value<double>().value());
+    for (const toml::node& item : *merged_.at_path(path).as_array())
+      out.push_back(item.value<double>().value());
     if (count > 0 && out.size() != count) {
-      throw ConfigError(fmt::format("{}: key '{}' must be an array of {} numbers, got {}", Origin(path),
-                                    path, count, out.size()));
+      throw ConfigError(fmt::format("{}: key '{}' must be an array of {} numbers, got {}",
+                                    Origin(path), path, count, out.size()));
     }
     return out;
   }
@@ -288,7 +289,8 @@ class Builder {
         }
       }
       if (items == nullptr || values.size() != count || items->size() != count) {
-        throw ConfigError(fmt::format("{}: key '{}' must list arrays of {} numbers each", Origin(path), path, count));
+        throw ConfigError(fmt::format("{}: key '{}' must list arrays of {} numbers each",
+                                      Origin(path), path, count));
       }
       rows.push_back(values);
     }
@@ -374,7 +376,8 @@ void ReadScenario(const Builder& b, Config* config) {
   s.control.hold_enter_rad = b.Number("control.hold_enter_deg") * deg;
   s.control.hold_exit_rad = b.Number("control.hold_exit_deg") * deg;
   s.control.e_target_B = b.Vector3("control.e_target_b");
-  WithOrigin(b, "control", [&] { control::ValidateControllerParams(s.control); }, {{"r_bs", "sensor.r_bs"}});
+  WithOrigin(b, "control", [&] { control::ValidateControllerParams(s.control); },
+             {{"r_bs", "sensor.r_bs"}});
   s.control_enabled = b.Bool("control.enabled");
   s.guard_estimate = b.Bool("control.guard_estimate");
   s.consistency_tolerance = b.Number("control.consistency_tolerance");
@@ -386,12 +389,14 @@ void ReadScenario(const Builder& b, Config* config) {
 
   const auto custom = b.Rows("thrusters.custom", 9);
   if (custom.empty()) {
-    s.thrusters = dynamics::CouplesLayout(b.Number("thrusters.thrust_n"), b.Number("thrusters.lever_arm_m"),
-                                          b.Number("thrusters.min_on_time_s"), b.Number("thrusters.isp_s"));
+    s.thrusters =
+        dynamics::CouplesLayout(b.Number("thrusters.thrust_n"), b.Number("thrusters.lever_arm_m"),
+                                b.Number("thrusters.min_on_time_s"), b.Number("thrusters.isp_s"));
     const double arm = b.Number("thrusters.lever_arm_m");
     if (!std::isfinite(arm) || !(arm > 0.0)) {
-      throw ConfigError(fmt::format("{}: thrusters.lever_arm_m = {} is not allowed: a finite arm > 0 in m",
-                                    b.Origin("thrusters.lever_arm_m"), arm));
+      throw ConfigError(
+          fmt::format("{}: thrusters.lever_arm_m = {} is not allowed: a finite arm > 0 in m",
+                      b.Origin("thrusters.lever_arm_m"), arm));
     }
   } else {
     s.thrusters.clear();
@@ -403,8 +408,9 @@ void ReadScenario(const Builder& b, Config* config) {
     dynamics::ThrusterSet check(s.thrusters);
   } catch (const ParameterError& error) {
     const std::string key = custom.empty() ? "thrusters" : "thrusters.custom";
-    throw ConfigError(fmt::format("{}: {}: {} is not allowed: {}", b.Origin(custom.empty() ? "thrusters.thrust_n" : key),
-                                  key, error.value(), error.allowed()));
+    throw ConfigError(fmt::format("{}: {}: {} is not allowed: {}",
+                                  b.Origin(custom.empty() ? "thrusters.thrust_n" : key), key,
+                                  error.value(), error.allowed()));
   }
 
   s.gyro.bias_rad_s = b.Vector3("gyro.bias_deg_h") * (deg / 3600.0);
@@ -429,27 +435,35 @@ void ReadScenario(const Builder& b, Config* config) {
     const double alpha_deg = b.Number("initial.sun_alpha_deg");
     const double phi_deg = b.Number("initial.sun_phi_deg");
     if (!std::isfinite(alpha_deg) || alpha_deg < 0.0 || alpha_deg > 180.0) {
-      throw ConfigError(fmt::format("{}: initial.sun_alpha_deg = {} is not allowed: an angle in deg, 0 <= alpha <= 180",
-                                    b.Origin("initial.sun_alpha_deg"), alpha_deg));
+      throw ConfigError(fmt::format(
+          "{}: initial.sun_alpha_deg = {} is not allowed: an angle in deg, 0 <= alpha <= 180",
+          b.Origin("initial.sun_alpha_deg"), alpha_deg));
     }
     if (!std::isfinite(phi_deg)) {
-      throw ConfigError(fmt::format("{}: initial.sun_phi_deg = {} is not allowed: a finite angle in deg",
-                                    b.Origin("initial.sun_phi_deg"), phi_deg));
+      throw ConfigError(
+          fmt::format("{}: initial.sun_phi_deg = {} is not allowed: a finite angle in deg",
+                      b.Origin("initial.sun_phi_deg"), phi_deg));
     }
-    s.q_NB = sim::AttitudeFromSunAngles(alpha_deg * deg, phi_deg * deg, s.control.R_BS, s.sun_N.normalized());
+    s.q_NB = sim::AttitudeFromSunAngles(alpha_deg * deg, phi_deg * deg, s.control.R_BS,
+                                        s.sun_N.normalized());
   } else {
-    const Eigen::Vector4d q(attitude.size() == 4 ? attitude[1] : 0.0, attitude.size() == 4 ? attitude[2] : 0.0,
-                            attitude.size() == 4 ? attitude[3] : 0.0, attitude.size() == 4 ? attitude[0] : 0.0);
+    const Eigen::Vector4d q(
+        attitude.size() == 4 ? attitude[1] : 0.0, attitude.size() == 4 ? attitude[2] : 0.0,
+        attitude.size() == 4 ? attitude[3] : 0.0, attitude.size() == 4 ? attitude[0] : 0.0);
     if (attitude.size() != 4 || !q.allFinite() || !(q.norm() > 0.0)) {
-      throw ConfigError(fmt::format("{}: initial.attitude is not allowed: [] or four finite numbers w, x, y, z, not all zero",
-                                    b.Origin("initial.attitude")));
+      throw ConfigError(fmt::format(
+          "{}: initial.attitude is not allowed: [] or four finite numbers w, x, y, z, not all zero",
+          b.Origin("initial.attitude")));
     }
     s.q_NB.coeffs() = q.normalized();  // Eigen's coefficient order is (x, y, z, w)
   }
   WithOrigin(b, "sim", [&] { sim::ValidateScenario(s); },
-             {{"angle_deg", "success.angle_deg"}, {"rate_deg_s", "success.rate_deg_s"},
-              {"window_s", "success.window_s"}, {"disturbance_n_m", "spacecraft.disturbance_n_m"},
-              {"sun_n", "spacecraft.sun_n"}, {"initial_rate_deg_s", "initial.rate_deg_s"},
+             {{"angle_deg", "success.angle_deg"},
+              {"rate_deg_s", "success.rate_deg_s"},
+              {"window_s", "success.window_s"},
+              {"disturbance_n_m", "spacecraft.disturbance_n_m"},
+              {"sun_n", "spacecraft.sun_n"},
+              {"initial_rate_deg_s", "initial.rate_deg_s"},
               {"consistency_tolerance", "control.consistency_tolerance"},
               {"min_on_time_s", "thrusters.min_on_time_s"}});
 }

@@ -4,10 +4,9 @@
 /// Quaternions are Eigen::Quaterniond, Hamilton convention, q_NB mapping B to N
 /// (v_N = q_NB * v_B). Serialised scalar first (w, x, y, z); Eigen's coeffs() is (x, y, z, w).
 
-#include <cmath>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace heliotrope {
 
@@ -27,7 +26,8 @@ inline Eigen::Vector3d Mrp(const Eigen::Quaterniond& q) {
 
 /// True when R is orthonormal with determinant +1, to `tolerance` per entry of RᵀR − I.
 inline bool IsProperRotation(const Eigen::Matrix3d& R, double tolerance = 1e-9) {
-  return R.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= tolerance &&
+  return R.allFinite() &&
+         (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= tolerance &&
          R.determinant() > 0.0;
 }
 

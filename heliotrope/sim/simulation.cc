@@ -1,9 +1,9 @@
 #include "heliotrope/sim/simulation.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
@@ -27,17 +27,24 @@ void ValidateScenario(const Scenario& s) {
   const auto fail = [](const char* field, double value, const std::string& allowed) {
     throw ParameterError(field, fmt::format("{}", value), allowed);
   };
-  if (!std::isfinite(s.step_s) || !(s.step_s > 0.0)) fail("step_s", s.step_s, "a finite step > 0 in s");
-  if (!std::isfinite(s.time_limit_s) || !(s.time_limit_s > 0.0)) fail("time_limit_s", s.time_limit_s, "a finite time > 0 in s");
+  if (!std::isfinite(s.step_s) || !(s.step_s > 0.0))
+    fail("step_s", s.step_s, "a finite step > 0 in s");
+  if (!std::isfinite(s.time_limit_s) || !(s.time_limit_s > 0.0))
+    fail("time_limit_s", s.time_limit_s, "a finite time > 0 in s");
   const std::int64_t period_ns = ToNanoseconds(s.control.period_s);
   const std::int64_t step_ns = ToNanoseconds(s.step_s);
   if (step_ns <= 0 || period_ns % step_ns != 0 ||
       std::abs(static_cast<double>(step_ns) - s.step_s * 1e9) > 1e-3) {
-    fail("step_s", s.step_s, fmt::format("a whole number of nanoseconds that divides the control period {} s", s.control.period_s));
+    fail("step_s", s.step_s,
+         fmt::format("a whole number of nanoseconds that divides the control period {} s",
+                     s.control.period_s));
   }
-  if (!std::isfinite(s.success.angle_rad) || !(s.success.angle_rad > 0.0)) fail("angle_deg", RadToDeg(s.success.angle_rad), "a finite angle > 0 in deg");
-  if (!std::isfinite(s.success.rate_rad_s) || !(s.success.rate_rad_s > 0.0)) fail("rate_deg_s", RadToDeg(s.success.rate_rad_s), "a finite rate > 0 in deg/s");
-  if (!std::isfinite(s.success.window_s) || s.success.window_s < 0.0) fail("window_s", s.success.window_s, "a finite time >= 0 in s");
+  if (!std::isfinite(s.success.angle_rad) || !(s.success.angle_rad > 0.0))
+    fail("angle_deg", RadToDeg(s.success.angle_rad), "a finite angle > 0 in deg");
+  if (!std::isfinite(s.success.rate_rad_s) || !(s.success.rate_rad_s > 0.0))
+    fail("rate_deg_s", RadToDeg(s.success.rate_rad_s), "a finite rate > 0 in deg/s");
+  if (!std::isfinite(s.success.window_s) || s.success.window_s < 0.0)
+    fail("window_s", s.success.window_s, "a finite time >= 0 in s");
   if (!s.w_NB_B.allFinite()) fail("initial_rate_deg_s", 0.0, "three finite rates in deg/s");
   if (!s.disturbance_B.allFinite()) fail("disturbance_n_m", 0.0, "three finite torques in N·m");
   if (!TryNormalize(s.sun_N)) fail("sun_n", 0.0, "a non-zero finite direction");
@@ -55,7 +62,8 @@ void ValidateScenario(const Scenario& s) {
   }
 }
 
-RunResult RunSimulation(const Scenario& scenario, const std::function<void(const TraceRow&)>& trace) {
+RunResult RunSimulation(const Scenario& scenario,
+                        const std::function<void(const TraceRow&)>& trace) {
   ValidateScenario(scenario);
   const sensor::PyramidSensor sensor(scenario.sensor);
   const auto estimator = estimation::MakeEstimator(scenario.estimator_name, sensor);
@@ -66,11 +74,14 @@ RunResult RunSimulation(const Scenario& scenario, const std::function<void(const
   const control::ControllerParams& cp = controller.params();
   const Eigen::Matrix3d R_SB = cp.R_BS.transpose();
   const Eigen::Vector3d sun_N = scenario.sun_N.normalized();
+  // angle(sun_B, e_target) ≤ θ ⇔ cos ≥ cos θ, for unit vectors and θ ∈ (0, π].
+  const double cos_success_angle = std::cos(scenario.success.angle_rad);
 
   const std::int64_t period_ns = ToNanoseconds(cp.period_s);
   const std::int64_t limit_ns = ToNanoseconds(scenario.time_limit_s);
   const std::int64_t window_ns = ToNanoseconds(scenario.success.window_s);
-  const std::int64_t gyro_period_ns = std::max<std::int64_t>(1, ToNanoseconds(scenario.gyro.sample_period_s));
+  const std::int64_t gyro_period_ns =
+      std::max<std::int64_t>(1, ToNanoseconds(scenario.gyro.sample_period_s));
 
   std::mt19937_64 rng(scenario.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -98,10 +109,13 @@ RunResult RunSimulation(const Scenario& scenario, const std::function<void(const
       next_gyro_ns += gyro_period_ns;
     }
     const double t_s = static_cast<double>(t_ns) / 1e9;
-    const double alpha_true = OffBoresightAngle(sun_S);
     if (t_ns == 0) result.sun_in_view_at_start = estimate.ok();
-    if (estimate.ok()) {
-      result.max_alpha_err_rad = std::max(result.max_alpha_err_rad, std::abs(estimate.alpha() - alpha_true));
+    // An estimate equal to the truth to 1e-15 (the exact cases, all of hold) adds no error:
+    // skip its angles, which are most of a cycle's cost.
+    if (estimate.ok() && (estimate.sun_S - sun_S).squaredNorm() > 1e-30) {
+      const double alpha_true = OffBoresightAngle(sun_S);
+      result.max_alpha_err_rad =
+          std::max(result.max_alpha_err_rad, std::abs(estimate.alpha() - alpha_true));
       if (alpha_true >= scenario.phi_err_min_alpha_rad) {
         result.max_phi_err_rad =
             std::max(result.max_phi_err_rad, std::abs(WrapPi(estimate.phi() - Azimuth(sun_S))));
@@ -113,23 +127,34 @@ RunResult RunSimulation(const Scenario& scenario, const std::function<void(const
     if (scenario.control_enabled) {
       Eigen::Vector3d guide_S = estimate.sun_S;
       if (estimate.ok() && scenario.guard_estimate) {
-        guide_S = control::SelectGuidanceVector(sensor, currents, estimate, scenario.consistency_tolerance).sun_S;
+        guide_S = control::SelectGuidanceVector(sensor, currents, estimate,
+                                                scenario.consistency_tolerance)
+                      .sun_S;
       }
       const control::ControlOutput out =
           controller.Step({.sun_valid = estimate.ok(), .sun_S = guide_S, .w_B = w_meas}, &cstate);
       mode = out.mode;
       n_pulses = controller.Pulses(out, pulses);
-      if (result.modes.empty() || result.modes.back().mode != mode) result.modes.push_back({t_s, mode});
+      if (result.modes.empty() || result.modes.back().mode != mode)
+        result.modes.push_back({t_s, mode});
     }
     if (trace) {
-      trace({.t_s = t_s, .alpha_true_rad = alpha_true, .phi_true_rad = Azimuth(sun_S),
-             .estimate_valid = estimate.ok(), .alpha_est_rad = estimate.alpha(), .phi_est_rad = estimate.phi(),
-             .sun_B = sun_B, .w_B = x.w_NB_B, .q_NB = x.q_NB, .mode = mode, .lit = estimate.lit,
+      trace({.t_s = t_s,
+             .alpha_true_rad = OffBoresightAngle(sun_S),
+             .phi_true_rad = Azimuth(sun_S),
+             .estimate_valid = estimate.ok(),
+             .alpha_est_rad = estimate.alpha(),
+             .phi_est_rad = estimate.phi(),
+             .sun_B = sun_B,
+             .w_B = x.w_NB_B,
+             .q_NB = x.q_NB,
+             .mode = mode,
+             .lit = estimate.lit,
              .fuel_kg = tally.fuel_kg});
     }
 
     // Success: pointing and every rate component within bounds, without a break.
-    const bool good = AngleBetween(sun_B, cp.e_target_B) <= scenario.success.angle_rad &&
+    const bool good = sun_B.dot(cp.e_target_B) >= cos_success_angle &&
                       x.w_NB_B.cwiseAbs().maxCoeff() <= scenario.success.rate_rad_s;
     if (!good) {
       window_start.reset();
@@ -143,7 +168,8 @@ RunResult RunSimulation(const Scenario& scenario, const std::function<void(const
     }
     if (t_ns + period_ns > limit_ns) break;
 
-    x = dynamics::PropagateCycle(body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
+    x = dynamics::PropagateCycle(body, thrusters, x,
+                                 std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
                                  cp.period_s, scenario.step_s, scenario.disturbance_B, &tally);
   }
   result.sim_time_s = static_cast<double>(t_ns) / 1e9;

@@ -5,14 +5,13 @@
 /// Time runs in integer nanoseconds: the control period is an integer multiple of the
 /// integration step; pulses are integrated with exact edges (dynamics::PropagateCycle).
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "heliotrope/control/controller.h"
 #include "heliotrope/dynamics/gyro.h"
@@ -24,9 +23,9 @@ namespace heliotrope::sim {
 /// SPEC §5's success: the true angle between e_target and the Sun ≤ angle and every body
 /// rate component ≤ rate, without a break for `window_s`.
 struct SuccessCriteria {
-  double angle_rad = 0.03490658503988659;       ///< [rad] 2°
-  double rate_rad_s = 8.726646259971648e-4;     ///< [rad/s] 0.05°/s per axis
-  double window_s = 100.0;                      ///< [s]
+  double angle_rad = 0.03490658503988659;    ///< [rad] 2°
+  double rate_rad_s = 8.726646259971648e-4;  ///< [rad/s] 0.05°/s per axis
+  double window_s = 100.0;                   ///< [s]
 };
 
 struct Scenario {
@@ -36,19 +35,19 @@ struct Scenario {
   std::vector<dynamics::Thruster> thrusters = dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0);
   dynamics::GyroParams gyro;
   control::ControllerParams control;
-  bool control_enabled = true;            ///< false: a torque-free body
-  bool guard_estimate = true;             ///< steer by control::SelectGuidanceVector
-  double consistency_tolerance = 1e-3;    ///< [-] relative to I_max, for the guard
+  bool control_enabled = true;                       ///< false: a torque-free body
+  bool guard_estimate = true;                        ///< steer by control::SelectGuidanceVector
+  double consistency_tolerance = 1e-3;               ///< [-] relative to I_max, for the guard
   Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();  ///< [-] Sun direction in N (fixed)
   Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();  ///< initial attitude
-  Eigen::Vector3d w_NB_B = Eigen::Vector3d::Zero();           ///< [rad/s] initial body rate
-  Eigen::Vector3d disturbance_B = Eigen::Vector3d::Zero();    ///< [N·m] constant disturbance
-  double step_s = 0.1;                    ///< [s] integration step; divides the control period
-  double time_limit_s = 3600.0;           ///< [s]
+  Eigen::Vector3d w_NB_B = Eigen::Vector3d::Zero();          ///< [rad/s] initial body rate
+  Eigen::Vector3d disturbance_B = Eigen::Vector3d::Zero();   ///< [N·m] constant disturbance
+  double step_s = 0.1;           ///< [s] integration step; divides the control period
+  double time_limit_s = 3600.0;  ///< [s]
   SuccessCriteria success;
-  bool stop_at_success = true;            ///< end the run when the success window completes
+  bool stop_at_success = true;  ///< end the run when the success window completes
   double phi_err_min_alpha_rad = 0.08726646259971647;  ///< [rad] φ errors count from α = 5°
-  std::uint64_t seed = 1;                 ///< the run's random generator (gyro noise)
+  std::uint64_t seed = 1;                              ///< the run's random generator (gyro noise)
 };
 
 /// The attitude at which the Sun (sun_N) is seen at off-boresight α and azimuth φ in S,
@@ -59,15 +58,15 @@ Eigen::Quaterniond AttitudeFromSunAngles(double alpha, double phi, const Eigen::
 /// One control cycle as the trace records it, at the cycle's start.
 struct TraceRow {
   double t_s;
-  double alpha_true_rad, phi_true_rad;   ///< the true Sun in S
+  double alpha_true_rad, phi_true_rad;  ///< the true Sun in S
   bool estimate_valid;
-  double alpha_est_rad, phi_est_rad;     ///< the estimate (when valid)
-  Eigen::Vector3d sun_B;                 ///< the true Sun in B
-  Eigen::Vector3d w_B;                   ///< [rad/s] true body rate
+  double alpha_est_rad, phi_est_rad;  ///< the estimate (when valid)
+  Eigen::Vector3d sun_B;              ///< the true Sun in B
+  Eigen::Vector3d w_B;                ///< [rad/s] true body rate
   Eigen::Quaterniond q_NB;
   control::Mode mode;
   int lit;
-  double fuel_kg;                        ///< [kg] used so far
+  double fuel_kg;  ///< [kg] used so far
 };
 
 struct ModeChange {
@@ -82,12 +81,12 @@ struct RunResult {
   long pulses = 0;
   double impulse_n_s = 0.0;
   bool sun_in_view_at_start = false;
-  double max_alpha_err_rad = 0.0;      ///< over cycles with an estimate
-  double max_phi_err_rad = 0.0;        ///< over cycles with an estimate and α ≥ phi_err_min_alpha
-  double final_pointing_err_rad = 0.0; ///< angle between e_target and the true Sun at the end
-  double final_rate_rad_s = 0.0;       ///< largest |ω_i| at the end
+  double max_alpha_err_rad = 0.0;  ///< over cycles with an estimate
+  double max_phi_err_rad = 0.0;    ///< over cycles with an estimate and α ≥ phi_err_min_alpha
+  double final_pointing_err_rad = 0.0;  ///< angle between e_target and the true Sun at the end
+  double final_rate_rad_s = 0.0;        ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
-  std::vector<ModeChange> modes;       ///< every mode change, the first at t = 0
+  std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
 };
 
 /// Throws ParameterError for parameters that cannot run (naming the field as its config key
@@ -96,6 +95,7 @@ void ValidateScenario(const Scenario& scenario);
 
 /// Runs the scenario; `trace` (optional) receives every cycle's row. Deterministic: the same
 /// scenario gives the same result and trace, bit for bit.
-RunResult RunSimulation(const Scenario& scenario, const std::function<void(const TraceRow&)>& trace = {});
+RunResult RunSimulation(const Scenario& scenario,
+                        const std::function<void(const TraceRow&)>& trace = {});
 
 }  // namespace heliotrope::sim

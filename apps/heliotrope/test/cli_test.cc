@@ -186,7 +186,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
 
   const Result behind = RunCli("simulate --json --set initial.sun_alpha_deg=150");
   EXPECT_NE(behind.out.find("\"success\":true"), std::string::npos) << behind.out;
-  const Result quaternion = RunCli("simulate --json --set initial.attitude=[1,0,0,0] --set sim.time_limit_s=50");
+  const Result quaternion =
+      RunCli("simulate --json --set initial.attitude=[1,0,0,0] --set sim.time_limit_s=50");
   EXPECT_EQ(quaternion.status, 0) << quaternion.err;
 }
 
@@ -194,7 +195,8 @@ TEST(CliTest, SimulateRejectsBadKeys) {
   ExpectUsageError("simulate --set control.period_s=0", "control.period_s = 0");
   ExpectUsageError("simulate --set sim.step_s=0.03", "sim.step_s");
   ExpectUsageError("simulate --set spacecraft.inertia_kg_m2=[1,2,3]", "9 numbers");
-  ExpectUsageError("simulate --set spacecraft.inertia_kg_m2=[700,1,0,0,650,0,0,0,550]", "symmetric");
+  ExpectUsageError("simulate --set spacecraft.inertia_kg_m2=[700,1,0,0,650,0,0,0,550]",
+                   "symmetric");
   ExpectUsageError("simulate --set initial.attitude=[0,0,0,0]", "initial.attitude");
   ExpectUsageError("simulate --set control.search_axis_b=[0,0,1]", "control.search_axis_b");
   ExpectUsageError("simulate --set sensor.r_bs=[1,0,0,0,1,0,0,0,2]", "sensor.r_bs");

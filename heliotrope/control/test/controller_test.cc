@@ -14,15 +14,19 @@ struct Fixture {
   ControllerParams params;
 };
 
-ControlInput SunAt(double alpha_deg, double phi_deg, const Eigen::Vector3d& w_B = Eigen::Vector3d::Zero()) {
-  return {.sun_valid = true, .sun_S = SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg)), .w_B = w_B};
+ControlInput SunAt(double alpha_deg, double phi_deg,
+                   const Eigen::Vector3d& w_B = Eigen::Vector3d::Zero()) {
+  return {.sun_valid = true,
+          .sun_S = SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg)),
+          .w_B = w_B};
 }
 
 TEST(ControllerTest, ModesFollowTheSunAndTheRates) {
   Fixture f;
   const CsoController c(f.params, f.body, f.thrusters);
   ControllerState s;
-  EXPECT_EQ(c.Step({.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d::Zero()}, &s).mode, Mode::kSearch);
+  EXPECT_EQ(c.Step({.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d::Zero()}, &s).mode,
+            Mode::kSearch);
   EXPECT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kTurn);
   EXPECT_EQ(c.Step(SunAt(0.5, 10), &s).mode, Mode::kHold);
   EXPECT_EQ(c.Step(SunAt(2.0, 10), &s).mode, Mode::kHold);  // hysteresis: hold until 3°
@@ -40,16 +44,18 @@ TEST(ControllerTest, RelayHasADeadBandHysteresisAndMinimumImpulse) {
   s.mode = Mode::kRateDamping;
   const double db = f.params.rate_deadband_rad_s;
   const auto rate_x = [&](double w) {
-    return c.Step({.sun_valid = true, .sun_S = Eigen::Vector3d::UnitX(), .w_B = Eigen::Vector3d(w, 0, 0)}, &s);
+    return c.Step(
+        {.sun_valid = true, .sun_S = Eigen::Vector3d::UnitX(), .w_B = Eigen::Vector3d(w, 0, 0)},
+        &s);
   };
-  s.mode = Mode::kHold;  // on target: the rate command is zero
-  EXPECT_EQ(rate_x(0.9 * db).sign[0], 0);          // inside the dead band
-  ControlOutput out = rate_x(1.1 * db);            // outside: fire −X, at least the minimum on-time
+  s.mode = Mode::kHold;                    // on target: the rate command is zero
+  EXPECT_EQ(rate_x(0.9 * db).sign[0], 0);  // inside the dead band
+  ControlOutput out = rate_x(1.1 * db);    // outside: fire −X, at least the minimum on-time
   EXPECT_EQ(out.sign[0], -1);
   EXPECT_DOUBLE_EQ(out.on_time_s[0], 0.02);
-  EXPECT_EQ(rate_x(0.5 * db).sign[0], -1);         // hysteresis keeps firing above deadband·(1 − h)
-  EXPECT_EQ(rate_x(0.3 * db).sign[0], 0);          // and stops below it
-  out = rate_x(DegToRad(50.0));                    // saturated: the whole period
+  EXPECT_EQ(rate_x(0.5 * db).sign[0], -1);  // hysteresis keeps firing above deadband·(1 − h)
+  EXPECT_EQ(rate_x(0.3 * db).sign[0], 0);   // and stops below it
+  out = rate_x(DegToRad(50.0));             // saturated: the whole period
   EXPECT_DOUBLE_EQ(out.on_time_s[0], f.params.period_s);
   std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
   EXPECT_EQ(c.Pulses(out, pulses), 2);

@@ -1,9 +1,9 @@
 #include "heliotrope/control/cso_guidance.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
+
+#include <cmath>
 
 #include "heliotrope/estimation/paper_estimator.h"
 #include "heliotrope/math/angles.h"
@@ -48,11 +48,13 @@ RC_GTEST_PROP(CsoGuidanceProperty, TurningAgainstSigmaReducesTheAngle, ()) {
   // to the target: the sign convention of eq. (13) as our law uses it.
   const Eigen::Vector3d meas = *testing::SunInBand(DegToRad(1.0), DegToRad(90.0));
   // meas is drawn about +X; map it to be about the target instead.
-  const Eigen::Quaterniond to_target = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), kTarget);
+  const Eigen::Quaterniond to_target =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), kTarget);
   const Eigen::Vector3d sun_B = to_target * meas;
   const CsoError err = ComputeCsoError(sun_B, kTarget);
   const Eigen::Quaterniond turn(Eigen::AngleAxisd(1e-3, -err.sigma.normalized()));
-  const Eigen::Vector3d after = turn.conjugate() * sun_B;  // the fixed Sun seen from the turned body
+  const Eigen::Vector3d after =
+      turn.conjugate() * sun_B;  // the fixed Sun seen from the turned body
   RC_ASSERT(AngleBetween(after, kTarget) < AngleBetween(sun_B, kTarget));
 }
 

@@ -26,7 +26,8 @@ TEST(GyroTest, BiasNoiseAndQuantisation) {
   EXPECT_NEAR(m.z(), -2e-3, 1e-18);
   p = GyroParams{};
   p.quantum_rad_s = 1e-3;
-  const Eigen::Vector3d q = MeasureRate(p, Eigen::Vector3d(0.0024, -0.0026, 0.0), Eigen::Vector3d::Zero());
+  const Eigen::Vector3d q =
+      MeasureRate(p, Eigen::Vector3d(0.0024, -0.0026, 0.0), Eigen::Vector3d::Zero());
   EXPECT_NEAR(q.x(), 0.002, 1e-15);
   EXPECT_NEAR(q.y(), -0.003, 1e-15);
 }

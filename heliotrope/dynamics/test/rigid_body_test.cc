@@ -1,8 +1,8 @@
 #include "heliotrope/dynamics/rigid_body.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -61,7 +61,8 @@ TEST(RigidBodyTest, InertiaIsValidated) {
   Eigen::Matrix3d asymmetric = Eigen::Vector3d(700, 650, 550).asDiagonal();
   asymmetric(0, 1) = 5.0;
   EXPECT_THROW(RigidBody{asymmetric}, ParameterError);
-  EXPECT_THROW(RigidBody{Eigen::Matrix3d(Eigen::Vector3d(700, -1, 550).asDiagonal())}, ParameterError);
+  EXPECT_THROW(RigidBody{Eigen::Matrix3d(Eigen::Vector3d(700, -1, 550).asDiagonal())},
+               ParameterError);
   Eigen::Matrix3d nan = Eigen::Matrix3d::Identity();
   nan(2, 2) = std::nan("");
   EXPECT_THROW(RigidBody{nan}, ParameterError);

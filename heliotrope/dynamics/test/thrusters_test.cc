@@ -1,8 +1,8 @@
 #include "heliotrope/dynamics/thrusters.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "heliotrope/core/parameter_error.h"
 
@@ -20,7 +20,8 @@ TEST(ThrustersTest, DefaultLayoutIsSixPureCouples) {
       EXPECT_DOUBLE_EQ(set.group_torque(axis, sign), 10.0);
       Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
       for (int k : set.group(axis, sign)) {
-        force += set.thrusters()[static_cast<std::size_t>(k)].thrust_n * set.thrusters()[static_cast<std::size_t>(k)].direction_B;
+        force += set.thrusters()[static_cast<std::size_t>(k)].thrust_n *
+                 set.thrusters()[static_cast<std::size_t>(k)].direction_B;
         torque += set.torque(k);
       }
       EXPECT_LT(force.norm(), 1e-15) << "a pure couple";
@@ -36,7 +37,8 @@ void CheckPulse(double start, double end, double step) {
   std::vector<Pulse> pulses;
   for (int k : set.group(1, +1)) pulses.push_back({k, start, end});
   ThrusterTally tally;
-  const BodyState x = PropagateCycle(kBody, set, BodyState{}, pulses, 0.1, step, Eigen::Vector3d::Zero(), &tally);
+  const BodyState x =
+      PropagateCycle(kBody, set, BodyState{}, pulses, 0.1, step, Eigen::Vector3d::Zero(), &tally);
   const double on = end - start;
   EXPECT_NEAR(x.w_NB_B.y(), 10.0 * on / 650.0, 1e-12 * 10.0 * on / 650.0) << start << " " << end;
   EXPECT_NEAR(tally.impulse_n_s, 2 * 5.0 * on, 1e-12 * 10.0 * on);
@@ -46,10 +48,10 @@ void CheckPulse(double start, double end, double step) {
 }
 
 TEST(ThrustersTest, ImpulseAndFuelAreExactForShortPulsesAndEdgesOffTheGrid) {
-  CheckPulse(0.0, 0.0337, 0.1);     // shorter than a step
-  CheckPulse(0.0123, 0.0789, 0.05); // both edges off the 0.05 s grid
-  CheckPulse(0.0, 0.1, 0.025);      // the whole cycle
-  CheckPulse(0.049, 0.051, 0.05);   // straddling a step boundary
+  CheckPulse(0.0, 0.0337, 0.1);      // shorter than a step
+  CheckPulse(0.0123, 0.0789, 0.05);  // both edges off the 0.05 s grid
+  CheckPulse(0.0, 0.1, 0.025);       // the whole cycle
+  CheckPulse(0.049, 0.051, 0.05);    // straddling a step boundary
 }
 
 TEST(ThrustersTest, TorqueIsNotSmearedAcrossAStep) {

@@ -1,12 +1,12 @@
-// The per-step path (sensor model, estimator, guidance, control law, propagation) must not allocate: a counting global
-// operator new, armed only around the calls under test.
+// The per-step path (sensor model, estimator, guidance, control law, propagation) must not
+// allocate: a counting global operator new, armed only around the calls under test.
+
+#include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <limits>
 #include <new>
-
-#include <gtest/gtest.h>
 
 #include "heliotrope/control/controller.h"
 #include "heliotrope/estimation/registry.h"
@@ -72,10 +72,13 @@ TEST(AllocationTest, ControlCycleDoesNotAllocate) {
     const Eigen::Vector3d sun_S = SunFromAngles(DegToRad(0.17 * k), DegToRad(7.0 * k));
     const sensor::Currents i = sensor::MeasureCurrents(sensor, sun_S);
     const estimation::SunEstimate e = estimator->Estimate(i);
-    const Eigen::Vector3d guide = e.ok() ? control::SelectGuidanceVector(sensor, i, e, 1e-3).sun_S : e.sun_S;
-    const control::ControlOutput out = controller.Step({.sun_valid = e.ok(), .sun_S = guide, .w_B = x.w_NB_B}, &state);
+    const Eigen::Vector3d guide =
+        e.ok() ? control::SelectGuidanceVector(sensor, i, e, 1e-3).sun_S : e.sun_S;
+    const control::ControlOutput out =
+        controller.Step({.sun_valid = e.ok(), .sun_S = guide, .w_B = x.w_NB_B}, &state);
     const int n = controller.Pulses(out, pulses);
-    x = dynamics::PropagateCycle(body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n)), 0.1, 0.05,
+    x = dynamics::PropagateCycle(body, thrusters, x,
+                                 std::span(pulses.data(), static_cast<std::size_t>(n)), 0.1, 0.05,
                                  Eigen::Vector3d::Zero(), &tally);
   }
   g_armed = false;

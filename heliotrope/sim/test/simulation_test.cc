@@ -1,9 +1,9 @@
 #include "heliotrope/sim/simulation.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
