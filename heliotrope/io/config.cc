@@ -389,28 +389,31 @@ void ReadScenario(const Builder& b, Config* config) {
 
   const auto custom = b.Rows("thrusters.custom", 9);
   if (custom.empty()) {
-    s.thrusters =
-        dynamics::CouplesLayout(b.Number("thrusters.thrust_n"), b.Number("thrusters.lever_arm_m"),
-                                b.Number("thrusters.min_on_time_s"), b.Number("thrusters.isp_s"));
-    const double arm = b.Number("thrusters.lever_arm_m");
-    if (!std::isfinite(arm) || !(arm > 0.0)) {
-      throw ConfigError(
-          fmt::format("{}: thrusters.lever_arm_m = {} is not allowed: a finite arm > 0 in m",
-                      b.Origin("thrusters.lever_arm_m"), arm));
-    }
+    // The couples' four numbers, each checked against its own key and origin.
+    const auto positive = [&](const char* key, bool allow_zero, const char* allowed) {
+      const double v = b.Number(key);
+      if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
+        throw ConfigError(
+            fmt::format("{}: {} = {} is not allowed: {}", b.Origin(key), key, v, allowed));
+      }
+      return v;
+    };
+    s.thrusters = dynamics::CouplesLayout(
+        positive("thrusters.thrust_n", false, "a finite thrust > 0 in N"),
+        positive("thrusters.lever_arm_m", false, "a finite arm > 0 in m"),
+        positive("thrusters.min_on_time_s", true, "a finite time >= 0 in s"),
+        positive("thrusters.isp_s", false, "a finite specific impulse > 0 in s"));
   } else {
     s.thrusters.clear();
     for (const auto& r : custom) {
       s.thrusters.push_back({{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, r[6], r[7], r[8]});
     }
-  }
-  try {
-    dynamics::ThrusterSet check(s.thrusters);
-  } catch (const ParameterError& error) {
-    const std::string key = custom.empty() ? "thrusters" : "thrusters.custom";
-    throw ConfigError(fmt::format("{}: {}: {} is not allowed: {}",
-                                  b.Origin(custom.empty() ? "thrusters.thrust_n" : key), key,
-                                  error.value(), error.allowed()));
+    try {
+      dynamics::ThrusterSet check(s.thrusters);
+    } catch (const ParameterError& error) {
+      throw ConfigError(fmt::format("{}: thrusters.custom: {} is not allowed: {}",
+                                    b.Origin("thrusters.custom"), error.value(), error.allowed()));
+    }
   }
 
   s.gyro.bias_rad_s = b.Vector3("gyro.bias_deg_h") * (deg / 3600.0);

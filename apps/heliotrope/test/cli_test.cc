@@ -202,6 +202,10 @@ TEST(CliTest, SimulateRejectsBadKeys) {
   ExpectUsageError("simulate --set sensor.r_bs=[1,0,0,0,1,0,0,0,2]", "sensor.r_bs");
   ExpectUsageError("simulate --set thrusters.min_on_time_s=0.5", "thrusters.min_on_time_s");
   ExpectUsageError("simulate --set control.enabled=3", "must be true or false");
+  ExpectUsageError("simulate --set thrusters.isp_s=0", "--set 'thrusters.isp_s=0'");
+  ExpectUsageError("simulate --set thrusters.custom=[[0,1,0,0,0,1,5,0.02,220]]",
+                   "thrusters.custom");
+  ExpectUsageError("simulate --set thrusters.custom=[[1,2,3]]", "arrays of 9 numbers");
 }
 
 TEST(CliTest, HelpAndVersionExitZero) {

@@ -109,6 +109,32 @@ TEST(ConfigTest, MalformedInputIsReported) {
   ExpectContains(ErrorOf(std::nullopt, {"sensor.beta_deg"}), "expected key=value");
 }
 
+TEST(ConfigTest, ScenarioKeysReachTheScenario) {
+  const Config def = LoadConfig(std::nullopt, {});
+  EXPECT_EQ(def.scenario.thrusters.size(), 12u);
+  EXPECT_EQ(def.scenario.inertia_kg_m2(1, 1), 650.0);
+  EXPECT_NEAR(def.scenario.w_NB_B.y(), DegToRad(-0.03), 1e-18);
+  // The default couples written out as a custom list give the same thrusters.
+  std::string rows = "thrusters.custom=[";
+  for (const auto& t : def.scenario.thrusters) {
+    rows += "[" + std::to_string(t.position_B.x()) + "," + std::to_string(t.position_B.y()) + "," +
+            std::to_string(t.position_B.z()) + "," + std::to_string(t.direction_B.x()) + "," +
+            std::to_string(t.direction_B.y()) + "," + std::to_string(t.direction_B.z()) +
+            ",5,0.02,220],";
+  }
+  rows.back() = ']';
+  const Config custom = LoadConfig(std::nullopt, {rows});
+  ASSERT_EQ(custom.scenario.thrusters.size(), 12u);
+  for (std::size_t k = 0; k < 12; ++k) {
+    EXPECT_EQ(custom.scenario.thrusters[k].position_B, def.scenario.thrusters[k].position_B);
+    EXPECT_EQ(custom.scenario.thrusters[k].direction_B, def.scenario.thrusters[k].direction_B);
+  }
+  const Config q =
+      LoadConfig(std::nullopt, {"initial.attitude=[0, 0, 0, 2]", "gyro.bias_deg_h=[3600, 0, 0]"});
+  EXPECT_NEAR(q.scenario.q_NB.z(), 1.0, 1e-15);  // (w, x, y, z), normalised
+  EXPECT_NEAR(q.scenario.gyro.bias_rad_s.x(), DegToRad(1.0), 1e-18);
+}
+
 TEST(ConfigTest, SmallEpsPrWarns) {
   const Config config = LoadConfig(std::nullopt, {"sensor.eps_pr_deg=75"});
   ASSERT_EQ(config.warnings.size(), 1u);
