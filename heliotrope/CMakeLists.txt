@@ -2,12 +2,17 @@
 # Eigen and fmt only; no file I/O, no command line, no globals.
 add_library(heliotrope
   sensor/pyramid_sensor.cc
+  sensor/sensor_errors.cc
   dynamics/rigid_body.cc
   dynamics/thrusters.cc
   dynamics/gyro.cc
   control/cso_guidance.cc
   control/controller.cc
   sim/simulation.cc
+  campaign/dispersion.cc
+  campaign/statistics.cc
+  campaign/runner.cc
+  campaign/summary.cc
   estimation/sun_estimate.cc
   estimation/paper_estimator.cc
   estimation/registry.cc
@@ -24,6 +29,7 @@ add_library(heliotrope_io
   io/format.cc
   io/study_csv.cc
   io/trace_csv.cc
+  io/cases_csv.cc
 )
 target_include_directories(heliotrope_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heliotrope_io PUBLIC heliotrope PRIVATE tomlplusplus::tomlplusplus

@@ -7,6 +7,8 @@ add_executable(heliotrope_cli
   cmd_recover.cc
   cmd_studies.cc
   cmd_simulate.cc
+  cmd_campaign.cc
+  campaign_report.cc
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,5 +1,5 @@
 // `heliotrope simulate`: one run of the CSO mode (SPEC §4-5), by default the paper's test
-// turn (Figs. 9-11): the Sun first seen at α = 85°, φ = 30°.
+// turn (Figs. 9-11): the Sun first seen at α = 85°, φ = 30°; with --case K, a campaign's case.
 
 #include <fmt/format.h>
 
@@ -8,6 +8,8 @@
 #include <iterator>
 
 #include "apps/heliotrope/common.h"
+#include "heliotrope/campaign/runner.h"
+#include "heliotrope/io/cases_csv.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/trace_csv.h"
 #include "heliotrope/math/angles.h"
@@ -18,6 +20,8 @@ namespace {
 
 struct SimulateOptions {
   ConfigOptions config;
+  std::optional<long> case_index;
+  std::optional<std::uint64_t> seed;
   std::optional<std::string> out;
   bool json = false;
 };
@@ -38,6 +42,17 @@ std::string SummaryJson(const sim::RunResult& r) {
 
 void Run(const SimulateOptions& options) {
   const io::Config config = Load(options.config);
+  const std::uint64_t campaign_seed = options.seed.value_or(config.campaign_seed);
+  if (options.seed && !options.case_index)
+    throw UsageError("--seed goes with --case K (a campaign's case)");
+  if (options.case_index && *options.case_index < 0) {
+    throw UsageError(
+        fmt::format("--case {} is not allowed: a case number >= 0", *options.case_index));
+  }
+  const sim::Scenario scenario = options.case_index
+                                     ? campaign::MakeCase(config.scenario, config.dispersion,
+                                                          campaign_seed, *options.case_index)
+                                     : config.scenario;
   std::string trace_text;
   if (options.out) {
     std::error_code error;
@@ -49,10 +64,10 @@ void Run(const SimulateOptions& options) {
   }
   const auto start = std::chrono::steady_clock::now();
   const sim::RunResult result =
-      options.out ? sim::RunSimulation(
-                        config.scenario,
-                        [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace_text); })
-                  : sim::RunSimulation(config.scenario);
+      options.out
+          ? sim::RunSimulation(
+                scenario, [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace_text); })
+          : sim::RunSimulation(scenario);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.out) WriteFileAtomically(*options.out + "/trace.csv", trace_text);
@@ -83,6 +98,11 @@ void Run(const SimulateOptions& options) {
   if (result.modes.size() > kShown) fmt::print(" ... (all in trace.csv, column mode)");
   fmt::print("\n");
   if (options.out) fmt::print("wrote {}/trace.csv\n", *options.out);
+  if (options.case_index) {
+    fmt::print("cases.csv row:\n{}\n{}", io::kCasesHeader,
+               io::FormatCaseRow(
+                   campaign::MakeRecord(scenario, result, campaign_seed, *options.case_index)));
+  }
 }
 
 }  // namespace
@@ -95,6 +115,11 @@ void AddSimulateCommand(CLI::App& app) {
   AddConfigOptions(*command, options->config);
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");
   command->add_flag("--json", options->json, "Print the summary as one JSON object");
+  command->add_option(
+      "--case", options->case_index,
+      "Run case K of a campaign (its attitude, rate and dispersions) instead of the test turn");
+  command->add_option("--seed", options->seed,
+                      "The campaign's seed, with --case (default: campaign.seed)");
   command->callback([options] { Run(*options); });
 }
 

@@ -18,6 +18,11 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Ends the program with `code` after what was printed (e.g. 130 after an interruption).
+struct ExitRequest {
+  int code;
+};
+
 struct ConfigOptions {
   std::optional<std::string> config_path;
   std::vector<std::string> sets;
@@ -44,5 +49,6 @@ void AddCharacteristicCommand(CLI::App& app);
 void AddErrmapCommand(CLI::App& app);
 void AddStudiesCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
+void AddCampaignCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

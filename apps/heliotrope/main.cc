@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   AddErrmapCommand(app);
   AddStudiesCommand(app);
   AddSimulateCommand(app);
+  AddCampaignCommand(app);
   // CLI11 would call an unknown command a missing one; say what was typed instead.
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "heliotrope: error: {} (see --help)\n", e.what());
     return 2;
+  } catch (const ExitRequest& e) {
+    return e.code;
   } catch (const UsageError& e) {
     fmt::print(stderr, "heliotrope: error: {}\n", e.what());
     return 2;

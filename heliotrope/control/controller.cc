@@ -81,6 +81,10 @@ CsoController::CsoController(const ControllerParams& params, const dynamics::Rig
   ValidateControllerParams(params_);
   params_.e_target_B.normalize();
   search_B_ = params_.search_axis_B.normalized();
+  search_alt_B_ = params_.R_BS.col(0).cross(search_B_).normalized();
+  // The Sun enters the field of view within half a turn unless it lies near the axis: switch
+  // after a little more than half a turn.
+  search_turn_s_ = 0.55 * kTwoPi / params_.search_rate_rad_s;
   const Eigen::Vector3d j = body.inertia().diagonal();
   kd_ = 2.0 * params_.damping * params_.bandwidth_rad_s * j;
   rate_gain_ = 2.0 * params_.bandwidth_rad_s / params_.damping;  // (4 J ω_n²) / (2 ζ J ω_n)
@@ -104,12 +108,15 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
   } else {
     mode = error.alpha_c < params_.hold_enter_rad ? Mode::kHold : Mode::kTurn;
   }
+  if (mode != Mode::kSearch) state->search_s = 0.0;
   out.mode = mode;
   out.alpha_c_rad = in.sun_valid ? error.alpha_c : 0.0;
 
   Eigen::Vector3d w_cmd = Eigen::Vector3d::Zero();
   if (mode == Mode::kSearch) {
-    w_cmd = params_.search_rate_rad_s * search_B_;
+    const bool alternate = static_cast<long>(state->search_s / search_turn_s_) % 2 == 1;
+    w_cmd = params_.search_rate_rad_s * (alternate ? search_alt_B_ : search_B_);
+    state->search_s += params_.period_s;
   } else if (mode == Mode::kTurn || mode == Mode::kHold) {
     w_cmd = -rate_gain_ * error.sigma;
     const double norm = w_cmd.norm();

@@ -11,7 +11,9 @@
 ///   hysteresis (start above `rate_deadband`, stop below `rate_deadband·(1 − hysteresis)`),
 ///   for on-time |u_i|·T / τ_couple, at least the minimum on-time and at most the period T.
 /// Modes: search (no face lit: a constant rate about a body axis perpendicular to the
-/// sensor boresight, the other rates damped), rate damping (a rate component above
+/// sensor boresight, the other rates damped; after 0.55 turn without the Sun the axis
+/// changes to the other perpendicular, boresight × axis, since a Sun near the first axis
+/// stays at the edge of the field of view), rate damping (a rate component above
 /// `rate_damping_enter`, until all are below `rate_damping_exit`), turn, and hold (α_c below
 /// `hold_enter`, until it exceeds `hold_exit`).
 
@@ -63,6 +65,7 @@ struct ControlInput {
 /// The controller's memory between cycles (one per run).
 struct ControllerState {
   Mode mode = Mode::kRateDamping;
+  double search_s = 0.0;               ///< [s] time in the current search (for the axis switch)
   std::array<int, 3> firing{0, 0, 0};  ///< sign of the couple firing on each axis, 0 if none
 };
 
@@ -91,9 +94,11 @@ class CsoController {
  private:
   ControllerParams params_;
   const dynamics::ThrusterSet* thrusters_;
-  Eigen::Vector3d kd_;        // [N·m·s] per axis
-  double rate_gain_;          // [1/s] K_p / K_d
-  Eigen::Vector3d search_B_;  // unit
+  Eigen::Vector3d kd_;            // [N·m·s] per axis
+  double rate_gain_;              // [1/s] K_p / K_d
+  Eigen::Vector3d search_B_;      // unit
+  Eigen::Vector3d search_alt_B_;  // unit: boresight × search axis
+  double search_turn_s_;          // [s] time on one axis before switching
 };
 
 }  // namespace heliotrope::control

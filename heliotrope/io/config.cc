@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "heliotrope/campaign/dispersion.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
@@ -126,6 +127,42 @@ stop_at_success = true
 # [deg] azimuth errors count only where the true off-boresight angle is at least this
 phi_err_min_alpha_deg = 5.0
 # the run's random seed (gyro noise)
+seed = 1
+
+[dispersion]
+# The campaign's random cases (SPEC section 6). Every case draws an attitude uniform over all
+# rotations and a rate uniform in +/- rate_max_deg_s per axis; with enabled = true also the
+# parameters below (1 sigma, normal, unless "max": uniform in [0, max]).
+enabled = true
+# [deg/s] initial rate bound per axis
+rate_max_deg_s = 1.0
+# [-] per-face scale-factor error of the sun sensor
+sensor_scale_sigma = 0.01
+# [x I_max] per-face bias
+sensor_bias_sigma = 0.002
+# [x I_max] white-noise sigma per reading, uniform in [0, max]
+sensor_noise_max = 0.002
+# ADC bits, uniform integer in [min, max]; 0 and 0: no ADC
+adc_bits_min = 10
+adc_bits_max = 14
+# [x I_max] readings below this read 0 (not dispersed)
+dark_threshold = 0.01
+# [deg] sensor mounting misalignment, per axis
+sensor_misalignment_sigma_deg = 0.2
+# [deg/h] gyro bias per axis
+gyro_bias_sigma_deg_h = 1.0
+# [deg/sqrt(h)] gyro angle random walk, uniform in [0, max]
+gyro_arw_max_deg_sqrt_h = 0.05
+# [-] relative error of each principal moment of inertia (the controller keeps the nominal)
+inertia_sigma = 0.05
+# [-] relative thrust error of each thruster
+thrust_sigma = 0.03
+# [deg] misalignment of each thruster's direction
+thruster_misalignment_sigma_deg = 0.5
+
+[campaign]
+# number of cases and the campaign seed; case k draws from (seed, k) alone
+cases = 10000
 seed = 1
 
 [success]
@@ -460,6 +497,29 @@ void ReadScenario(const Builder& b, Config* config) {
     }
     s.q_NB.coeffs() = q.normalized();  // Eigen's coefficient order is (x, y, z, w)
   }
+  campaign::DispersionParams& d = config->dispersion;
+  d.enabled = b.Bool("dispersion.enabled");
+  d.rate_max_rad_s = b.Number("dispersion.rate_max_deg_s") * deg;
+  d.sensor_scale_sigma = b.Number("dispersion.sensor_scale_sigma");
+  d.sensor_bias_sigma = b.Number("dispersion.sensor_bias_sigma");
+  d.sensor_noise_max = b.Number("dispersion.sensor_noise_max");
+  d.adc_bits_min = static_cast<int>(b.Integer("dispersion.adc_bits_min"));
+  d.adc_bits_max = static_cast<int>(b.Integer("dispersion.adc_bits_max"));
+  d.dark_threshold = b.Number("dispersion.dark_threshold");
+  d.sensor_misalignment_sigma_rad = b.Number("dispersion.sensor_misalignment_sigma_deg") * deg;
+  d.gyro_bias_sigma_rad_s = b.Number("dispersion.gyro_bias_sigma_deg_h") * (deg / 3600.0);
+  d.gyro_arw_max_rad_sqrt_s = b.Number("dispersion.gyro_arw_max_deg_sqrt_h") * (deg / 60.0);
+  d.inertia_sigma = b.Number("dispersion.inertia_sigma");
+  d.thrust_sigma = b.Number("dispersion.thrust_sigma");
+  d.thruster_misalignment_sigma_rad = b.Number("dispersion.thruster_misalignment_sigma_deg") * deg;
+  WithOrigin(b, "dispersion", [&] { campaign::ValidateDispersion(d); });
+  config->cases = b.Integer("campaign.cases");
+  if (config->cases < 1 || config->cases > 100000000) {
+    throw ConfigError(fmt::format("{}: campaign.cases = {} is not allowed: an integer 1..100000000",
+                                  b.Origin("campaign.cases"), config->cases));
+  }
+  config->campaign_seed = static_cast<std::uint64_t>(b.Integer("campaign.seed"));
+
   WithOrigin(b, "sim", [&] { sim::ValidateScenario(s); },
              {{"angle_deg", "success.angle_deg"},
               {"rate_deg_s", "success.rate_deg_s"},

@@ -7,12 +7,14 @@
 /// error names where the value came from (file and line, or the --set argument), the key,
 /// the value and what is allowed.
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "heliotrope/campaign/dispersion.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sim/simulation.h"
 
@@ -32,11 +34,14 @@ struct ResolvedKey {
 };
 
 struct Config {
-  sensor::PyramidSensorParams sensor;  ///< [sensor] table, converted to radians
-  std::string estimator_name;          ///< estimator.name
-  sim::Scenario scenario;              ///< everything `simulate` needs, validated
-  std::vector<std::string> warnings;   ///< advice that is not an error (e.g. small ε_PR)
-  std::vector<ResolvedKey> resolved;   ///< every key, in document order
+  sensor::PyramidSensorParams sensor;     ///< [sensor] table, converted to radians
+  std::string estimator_name;             ///< estimator.name
+  sim::Scenario scenario;                 ///< everything `simulate` needs, validated
+  campaign::DispersionParams dispersion;  ///< [dispersion]
+  long cases = 10000;                     ///< campaign.cases
+  std::uint64_t campaign_seed = 1;        ///< campaign.seed
+  std::vector<std::string> warnings;      ///< advice that is not an error (e.g. small ε_PR)
+  std::vector<ResolvedKey> resolved;      ///< every key, in document order
 };
 
 /// The embedded default configuration, commented with units.

@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <random>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/math/random.h"
 #include "heliotrope/math/rotation.h"
 
 namespace heliotrope::sim {
@@ -52,6 +52,13 @@ void ValidateScenario(const Scenario& s) {
     fail("consistency_tolerance", s.consistency_tolerance, "a finite fraction of I_max > 0");
   }
   const dynamics::ThrusterSet thrusters(s.thrusters);
+  if (s.model_thrusters && s.model_thrusters->size() != s.thrusters.size()) {
+    fail("model_thrusters", static_cast<double>(s.model_thrusters->size()),
+         fmt::format("as many thrusters as the true set ({})", s.thrusters.size()));
+  }
+  if (!s.sensor_misalignment_rad.allFinite())
+    fail("sensor_misalignment_deg", 0.0, "three finite angles");
+  sensor::ValidateSensorErrors(s.sensor_errors);
   for (int axis = 0; axis < 3; ++axis) {
     for (int sign : {+1, -1}) {
       if (thrusters.group_min_on_time(axis, sign) > s.control.period_s) {
@@ -70,7 +77,11 @@ RunResult RunSimulation(const Scenario& scenario,
   const dynamics::RigidBody body(scenario.inertia_kg_m2);
   const dynamics::ThrusterSet thrusters(scenario.thrusters);
   dynamics::ValidateGyroParams(scenario.gyro);
-  const control::CsoController controller(scenario.control, body, thrusters);
+  const dynamics::RigidBody model_body(
+      scenario.model_inertia_kg_m2.value_or(scenario.inertia_kg_m2));
+  const dynamics::ThrusterSet model_thrusters(
+      scenario.model_thrusters.value_or(scenario.thrusters));
+  const control::CsoController controller(scenario.control, model_body, model_thrusters);
   const control::ControllerParams& cp = controller.params();
   const Eigen::Matrix3d R_SB = cp.R_BS.transpose();
   const Eigen::Vector3d sun_N = scenario.sun_N.normalized();
@@ -83,8 +94,17 @@ RunResult RunSimulation(const Scenario& scenario,
   const std::int64_t gyro_period_ns =
       std::max<std::int64_t>(1, ToNanoseconds(scenario.gyro.sample_period_s));
 
-  std::mt19937_64 rng(scenario.seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  Rng rng(scenario.seed);
+  const bool ideal_sensor = sensor::IsIdeal(scenario.sensor_errors);
+  // The sensor's true frame: the nominal mounting, turned by the misalignment.
+  const double misalignment = scenario.sensor_misalignment_rad.norm();
+  const Eigen::Matrix3d R_SB_true =
+      (misalignment > 0.0
+           ? Eigen::AngleAxisd(misalignment, scenario.sensor_misalignment_rad / misalignment)
+                 .toRotationMatrix()
+           : Eigen::Matrix3d::Identity())
+          .transpose() *
+      cp.R_BS.transpose();
 
   dynamics::BodyState x{scenario.q_NB.normalized(), scenario.w_NB_B};
   control::ControllerState cstate;
@@ -98,13 +118,17 @@ RunResult RunSimulation(const Scenario& scenario,
   std::int64_t t_ns = 0;
   for (;; t_ns += period_ns) {
     const Eigen::Vector3d sun_B = x.q_NB.conjugate() * sun_N;
-    const Eigen::Vector3d sun_S = R_SB * sun_B;
-    const sensor::Currents currents = sensor::MeasureCurrents(sensor, sun_S);
+    const Eigen::Vector3d sun_S = R_SB * sun_B;  // where the controller believes the sensor is
+    sensor::Currents currents =
+        sensor::MeasureCurrents(sensor, misalignment > 0.0 ? R_SB_true * sun_B : sun_S);
+    if (!ideal_sensor) {
+      const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+      currents = sensor::ApplySensorErrors(sensor, scenario.sensor_errors, currents, z);
+    }
     const estimation::SunEstimate estimate = estimator->Estimate(currents);
     if (t_ns >= next_gyro_ns) {
-      const Eigen::Vector3d draw = dynamics::IsIdeal(scenario.gyro)
-                                       ? Eigen::Vector3d::Zero()
-                                       : Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      const Eigen::Vector3d draw =
+          dynamics::IsIdeal(scenario.gyro) ? Eigen::Vector3d::Zero() : rng.Normal3();
       w_meas = dynamics::MeasureRate(scenario.gyro, x.w_NB_B, draw);
       next_gyro_ns += gyro_period_ns;
     }

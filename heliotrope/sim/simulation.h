@@ -17,6 +17,7 @@
 #include "heliotrope/dynamics/gyro.h"
 #include "heliotrope/dynamics/thrusters.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/sensor/sensor_errors.h"
 
 namespace heliotrope::sim {
 
@@ -30,9 +31,16 @@ struct SuccessCriteria {
 
 struct Scenario {
   sensor::PyramidSensorParams sensor = sensor::DefaultPyramidSensorParams();
+  sensor::SensorErrors sensor_errors;  ///< beyond the paper; default ideal
+  Eigen::Vector3d sensor_misalignment_rad =
+      Eigen::Vector3d::Zero();  ///< [rad] rotation vector
+                                ///< of the true sensor frame from the nominal one
   std::string estimator_name = "paper";
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Vector3d(700.0, 650.0, 550.0).asDiagonal();
   std::vector<dynamics::Thruster> thrusters = dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0);
+  /// What the controller believes (gains, couple torques); when unset, the truth above.
+  std::optional<Eigen::Matrix3d> model_inertia_kg_m2;
+  std::optional<std::vector<dynamics::Thruster>> model_thrusters;
   dynamics::GyroParams gyro;
   control::ControllerParams control;
   bool control_enabled = true;                       ///< false: a torque-free body

@@ -1,0 +1,274 @@
+// `heliotrope campaign`: the 10,000-case Monte Carlo proof (SPEC §6), threaded, streamed to
+// cases.csv as cases finish, resumable after any interruption.
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "apps/heliotrope/campaign_report.h"
+#include "apps/heliotrope/common.h"
+#include "heliotrope/campaign/runner.h"
+#include "heliotrope/campaign/summary.h"
+#include "heliotrope/io/cases_csv.h"
+
+namespace heliotrope::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CampaignOptions {
+  ConfigOptions config;
+  std::optional<long> cases;
+  std::optional<std::uint64_t> seed;
+  int threads = DefaultThreads();
+  std::string out = "campaign";
+  bool resume = false;
+};
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSignal(int) { g_interrupted = true; }
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What the campaign's results depend on; a resumed run must match it line for line.
+std::string Fingerprint(const io::Config& config, long cases, std::uint64_t seed) {
+  std::string text = fmt::format("cases = {}\nseed = {}\n", cases, seed);
+  for (const io::ResolvedKey& key : config.resolved) {
+    if (key.key == "campaign.cases" || key.key == "campaign.seed") continue;
+    text += fmt::format("{} = {}\n", key.key, key.value);
+  }
+  return text;
+}
+
+// Reads the finished cases of an interrupted run; cuts off a last line that a kill left
+// without its newline, so that appending continues on a clean line.
+std::vector<campaign::CaseRecord> ReadFinished(const fs::path& path, std::uint64_t seed,
+                                               long cases) {
+  std::string text = ReadFile(path);
+  const std::size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+  if (complete < text.size()) {
+    fs::resize_file(path, complete);
+    text.resize(complete);
+  }
+  std::vector<campaign::CaseRecord> records;
+  if (text.empty()) return records;
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  if (line != io::kCasesHeader) {
+    throw UsageError(
+        fmt::format("--resume: {} does not start with the cases.csv header", path.string()));
+  }
+  std::set<long> seen;
+  for (long number = 2; std::getline(lines, line); ++number) {
+    const auto record = io::ParseCaseRow(line);
+    if (!record)
+      throw UsageError(
+          fmt::format("--resume: {}:{} is not a cases.csv row", path.string(), number));
+    if (record->campaign_seed != seed) {
+      throw UsageError(fmt::format("--resume: {}:{} has seed {}, this campaign has seed {}",
+                                   path.string(), number, record->campaign_seed, seed));
+    }
+    if (record->case_index >= cases || !seen.insert(record->case_index).second) continue;
+    records.push_back(*record);
+  }
+  return records;
+}
+
+void WriteAll(int fd, const std::string& text, const fs::path& path) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0)
+      throw UsageError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+// Progress on stderr: a bar redrawn in place on a terminal, a plain line every 5 s elsewhere.
+class Progress {
+ public:
+  Progress(long total, long already)
+      : total_(total), already_(already), tty_(::isatty(STDERR_FILENO) == 1) {
+    thread_ = std::jthread([this](std::stop_token stop) { Loop(stop); });
+  }
+  ~Progress() {
+    thread_.request_stop();
+    thread_.join();
+    Print(true);
+  }
+  void Count(bool success) {
+    done_.fetch_add(1);
+    if (success) successes_.fetch_add(1);
+  }
+
+ private:
+  void Loop(std::stop_token stop) {
+    auto last = std::chrono::steady_clock::now();
+    while (!stop.stop_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(tty_ ? 250 : 100));
+      const auto now = std::chrono::steady_clock::now();
+      if (tty_ || now - last >= std::chrono::seconds(5)) {
+        Print(false);
+        last = now;
+      }
+    }
+  }
+  void Print(bool final) {
+    const long done = done_.load() + already_;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = elapsed > 0.0 ? static_cast<double>(done_.load()) / elapsed : 0.0;
+    const double eta = rate > 0.0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    const int width = 30;
+    const int filled = static_cast<int>(width * static_cast<double>(done) /
+                                        static_cast<double>(std::max(1L, total_)));
+    const std::string line =
+        fmt::format("[{}{}] {}/{} ({:.0f}%) {:.0f} cases/s, ETA {:.1f} s, {} successes",
+                    std::string(static_cast<std::size_t>(filled), '#'),
+                    std::string(static_cast<std::size_t>(width - filled), '-'), done, total_,
+                    100.0 * static_cast<double>(done) / static_cast<double>(std::max(1L, total_)),
+                    rate, eta, successes_.load() + already_successes_);
+    if (tty_) {
+      fmt::print(stderr, "\r{}{}", line, final ? "\n" : "");
+    } else {
+      fmt::print(stderr, "{}\n", line);
+    }
+  }
+
+ public:
+  long already_successes_ = 0;
+
+ private:
+  long total_, already_;
+  bool tty_;
+  std::atomic<long> done_{0}, successes_{0};
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::jthread thread_;
+};
+
+void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
+  const io::Config config = Load(o.config);
+  const long cases = o.cases.value_or(config.cases);
+  const std::uint64_t seed = o.seed.value_or(config.campaign_seed);
+  if (cases < 1) throw UsageError(fmt::format("--cases {} is not allowed: an integer >= 1", cases));
+  const fs::path dir(o.out);
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error)
+    throw UsageError(fmt::format("--out {}: cannot create the folder: {}", o.out, error.message()));
+  const fs::path csv = dir / "cases.csv", stamp = dir / "campaign.txt";
+  const std::string fingerprint = Fingerprint(config, cases, seed);
+
+  std::vector<campaign::CaseRecord> records;
+  if (fs::exists(csv)) {
+    if (!o.resume) {
+      throw UsageError(
+          fmt::format("{} exists: add --resume to finish that campaign, or choose another --out",
+                      csv.string()));
+    }
+    if (fs::exists(stamp) && ReadFile(stamp) != fingerprint) {
+      throw UsageError(
+          fmt::format("--resume: the configuration, cases or seed differ from those in {}; "
+                      "resume with the same options",
+                      stamp.string()));
+    }
+    records = ReadFinished(csv, seed, cases);
+  }
+  WriteFileAtomically(stamp.string(), fingerprint);
+  const int fd = ::open(csv.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+  if (fd < 0)
+    throw UsageError(fmt::format("cannot write {}: {}", csv.string(), std::strerror(errno)));
+  if (::lseek(fd, 0, SEEK_END) == 0) WriteAll(fd, std::string(io::kCasesHeader) + "\n", csv);
+
+  std::set<long> done;
+  long already_successes = 0;
+  for (const auto& r : records) {
+    done.insert(r.case_index);
+    already_successes += r.success;
+  }
+  std::vector<long> todo;
+  for (long k = 0; k < cases; ++k) {
+    if (!done.count(k)) todo.push_back(k);
+  }
+  if (!records.empty())
+    fmt::print(stderr, "resuming: {} cases done, {} to run\n", records.size(), todo.size());
+
+  g_interrupted = false;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  double simulated_s = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    Progress progress(cases, static_cast<long>(records.size()));
+    progress.already_successes_ = already_successes;
+    campaign::RunCases(
+        config.scenario, config.dispersion, seed, todo, o.threads,
+        [&](const campaign::CaseRecord& r) {
+          WriteAll(fd, io::FormatCaseRow(r),
+                   csv);  // one write per row: a kill loses at most this row
+          records.push_back(r);
+          simulated_s += r.sim_time_s;
+          progress.Count(r.success);
+        },
+        [] { return g_interrupted.load(); });
+  }
+  ::close(fd);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (g_interrupted) {
+    fmt::print(stderr, "interrupted: {} of {} cases are in {}; rerun with --resume to finish\n",
+               records.size(), cases, csv.string());
+    throw ExitRequest{130};
+  }
+  const campaign::CampaignSummary summary = campaign::Summarize(records);
+  const CampaignRun run{cases,  seed,        o.threads,   static_cast<long>(todo.size()),
+                        wall_s, simulated_s, rerun_suffix};
+  WriteFileAtomically((dir / "summary.json").string(), SummaryJson(summary, run));
+  fmt::print("{}", SummaryTable(summary, run));
+  fmt::print("wrote {} and {}\n", csv.string(), (dir / "summary.json").string());
+}
+
+}  // namespace
+
+void AddCampaignCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "campaign",
+      "The Monte Carlo campaign (SPEC section 6): random attitudes, rates and dispersions");
+  auto options = std::make_shared<CampaignOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--cases", options->cases,
+                      "Number of cases (default: campaign.cases, 10000)");
+  command->add_option("--seed", options->seed, "Campaign seed (default: campaign.seed, 1)");
+  command->add_option("--threads", options->threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  command->add_option("--out", options->out,
+                      "Folder for cases.csv, summary.json, campaign.txt (default campaign)");
+  command->add_flag("--resume", options->resume,
+                    "Finish an interrupted campaign in --out: run only the missing cases");
+  command->callback([options] {
+    std::string suffix;
+    if (options->config.config_path)
+      suffix += fmt::format(" --config {}", *options->config.config_path);
+    for (const std::string& set : options->config.sets) suffix += fmt::format(" --set '{}'", set);
+    Run(*options, suffix);
+  });
+}
+
+}  // namespace heliotrope::cli

@@ -1,0 +1,95 @@
+#include "heliotrope/campaign/dispersion.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/math/random.h"
+
+namespace heliotrope::campaign {
+
+void ValidateDispersion(const DispersionParams& p) {
+  const auto spread = [](const char* field, double v) {
+    if (!std::isfinite(v) || v < 0.0)
+      throw ParameterError(field, fmt::format("{}", v), "a finite spread >= 0");
+  };
+  spread("rate_max_deg_s", p.rate_max_rad_s);
+  spread("sensor_scale_sigma", p.sensor_scale_sigma);
+  spread("sensor_bias_sigma", p.sensor_bias_sigma);
+  spread("sensor_noise_max", p.sensor_noise_max);
+  spread("dark_threshold", p.dark_threshold);
+  spread("sensor_misalignment_sigma_deg", p.sensor_misalignment_sigma_rad);
+  spread("gyro_bias_sigma_deg_h", p.gyro_bias_sigma_rad_s);
+  spread("gyro_arw_max_deg_sqrt_h", p.gyro_arw_max_rad_sqrt_s);
+  spread("inertia_sigma", p.inertia_sigma);
+  spread("thrust_sigma", p.thrust_sigma);
+  spread("thruster_misalignment_sigma_deg", p.thruster_misalignment_sigma_rad);
+  if (p.adc_bits_min < 0 || p.adc_bits_max > 24 || p.adc_bits_min > p.adc_bits_max) {
+    throw ParameterError("adc_bits_min", fmt::format("{}..{}", p.adc_bits_min, p.adc_bits_max),
+                         "0 <= adc_bits_min <= adc_bits_max <= 24");
+  }
+  if (p.inertia_sigma >= 0.3) {
+    throw ParameterError("inertia_sigma", fmt::format("{}", p.inertia_sigma),
+                         "a relative spread below 0.3");
+  }
+}
+
+std::uint64_t CaseSeed(std::uint64_t campaign_seed, long case_index) {
+  return MixSeed(campaign_seed, static_cast<std::uint64_t>(case_index));
+}
+
+namespace {
+
+// A small rotation with a normal rotation vector of σ per axis.
+Eigen::Matrix3d SmallRotation(Rng& rng, double sigma) {
+  const Eigen::Vector3d v = sigma * rng.Normal3();
+  const double angle = v.norm();
+  return angle > 0.0 ? Eigen::AngleAxisd(angle, v / angle).toRotationMatrix()
+                     : Eigen::Matrix3d::Identity();
+}
+
+}  // namespace
+
+sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
+                       std::uint64_t campaign_seed, long case_index) {
+  sim::Scenario s = base;
+  const std::uint64_t seed = CaseSeed(campaign_seed, case_index);
+  Rng rng(seed);
+  // The draws always come in this order, so adding a dispersion never changes the attitude
+  // and rate of a case.
+  s.q_NB = rng.UniformRotation();
+  for (int i = 0; i < 3; ++i) s.w_NB_B[i] = rng.Uniform(-d.rate_max_rad_s, d.rate_max_rad_s);
+  s.seed = MixSeed(seed, 1);  // the run's own stream (noise during the run)
+  if (!d.enabled) return s;
+  // The controller keeps the nominal model: it does not know the dispersed truth.
+  s.model_inertia_kg_m2 = base.inertia_kg_m2;
+  s.model_thrusters = base.thrusters;
+
+  const double i_max = s.sensor.i_max;
+  for (int n = 0; n < 4; ++n) {
+    s.sensor_errors.scale[static_cast<std::size_t>(n)] = d.sensor_scale_sigma * rng.Normal();
+    s.sensor_errors.bias[static_cast<std::size_t>(n)] = d.sensor_bias_sigma * i_max * rng.Normal();
+  }
+  s.sensor_errors.noise_sigma = rng.Uniform(0.0, d.sensor_noise_max) * i_max;
+  s.sensor_errors.adc_bits = rng.UniformInt(d.adc_bits_min, d.adc_bits_max);
+  s.sensor_errors.dark_threshold = d.dark_threshold * i_max;
+  s.sensor_misalignment_rad = d.sensor_misalignment_sigma_rad * rng.Normal3();
+
+  s.gyro.bias_rad_s = d.gyro_bias_sigma_rad_s * rng.Normal3();
+  s.gyro.arw_rad_sqrt_s = rng.Uniform(0.0, d.gyro_arw_max_rad_sqrt_s);
+
+  // Principal moments scaled in the body axes (the products of inertia stay as they are).
+  for (int i = 0; i < 3; ++i) {
+    const double scale = std::max(0.1, 1.0 + d.inertia_sigma * rng.Normal());
+    s.inertia_kg_m2.row(i) *= std::sqrt(scale);
+    s.inertia_kg_m2.col(i) *= std::sqrt(scale);
+  }
+  for (auto& t : s.thrusters) {
+    t.thrust_n *= std::max(0.1, 1.0 + d.thrust_sigma * rng.Normal());
+    t.direction_B = SmallRotation(rng, d.thruster_misalignment_sigma_rad) * t.direction_B;
+  }
+  return s;
+}
+
+}  // namespace heliotrope::campaign

@@ -1,0 +1,45 @@
+#pragma once
+/// The campaign's cases (SPEC §6): case k of a campaign with seed S is the base scenario with
+/// a random attitude, rate and dispersed parameters drawn from a generator seeded by
+/// (S, k) alone, so a case reruns by itself and results do not depend on threads or ranks.
+
+#include <cstdint>
+
+#include "heliotrope/sim/simulation.h"
+
+namespace heliotrope::campaign {
+
+/// Spreads, 1σ unless said otherwise. Angles in radians inside; the config keys are in deg.
+struct DispersionParams {
+  bool enabled = true;  ///< false: only attitude and rate are drawn
+  double rate_max_rad_s =
+      0.017453292519943295;          ///< [rad/s] initial rate uniform in ± this per axis (1°/s)
+  double sensor_scale_sigma = 0.01;  ///< [-] per-face scale-factor error
+  double sensor_bias_sigma = 0.002;  ///< [× I_max] per-face bias
+  double sensor_noise_max = 0.002;   ///< [× I_max] noise σ uniform in [0, this]
+  int adc_bits_min = 10;             ///< ADC bits uniform in [min, max]; 0 0: no ADC
+  int adc_bits_max = 14;
+  double dark_threshold = 0.01;  ///< [× I_max] readings below read 0 (not drawn)
+  double sensor_misalignment_sigma_rad = 0.003490658503988659;  ///< [rad] per axis (0.2°)
+  double gyro_bias_sigma_rad_s = 4.84813681109536e-6;           ///< [rad/s] per axis (1°/h)
+  double gyro_arw_max_rad_sqrt_s =
+      1.454441043328608e-5;     ///< [rad/√s] uniform in [0, this] (0.05°/√h)
+  double inertia_sigma = 0.05;  ///< [-] relative, each principal moment
+  double thrust_sigma = 0.03;   ///< [-] relative, each thruster
+  double thruster_misalignment_sigma_rad =
+      0.008726646259971648;  ///< [rad] per thruster direction (0.5°)
+};
+
+/// Throws ParameterError naming the field (its config key leaf) for a negative or
+/// non-finite spread, or bits outside 0..24 with min ≤ max.
+void ValidateDispersion(const DispersionParams& params);
+
+/// The seed of case k: MixSeed(campaign seed, k).
+std::uint64_t CaseSeed(std::uint64_t campaign_seed, long case_index);
+
+/// Case k: `base` with q_NB uniform over rotations, ω uniform in ±rate_max per axis, and
+/// (when enabled) the dispersed sensor, gyro, inertia and thrusters; its own run seed.
+sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& dispersion,
+                       std::uint64_t campaign_seed, long case_index);
+
+}  // namespace heliotrope::campaign

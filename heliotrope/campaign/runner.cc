@@ -1,0 +1,71 @@
+#include "heliotrope/campaign/runner.h"
+
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "heliotrope/math/angles.h"
+
+namespace heliotrope::campaign {
+
+CaseRecord RunCase(const sim::Scenario& base, const DispersionParams& dispersion,
+                   std::uint64_t campaign_seed, long case_index) {
+  const sim::Scenario s = MakeCase(base, dispersion, campaign_seed, case_index);
+  return MakeRecord(s, sim::RunSimulation(s), campaign_seed, case_index);
+}
+
+CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint64_t campaign_seed,
+                      long case_index) {
+  const Eigen::Vector3d sun_S0 =
+      s.control.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N.normalized());
+  CaseRecord c;
+  c.case_index = case_index;
+  c.campaign_seed = campaign_seed;
+  c.success = r.success;
+  c.acquisition_time_s = r.acquisition_time_s;
+  c.fuel_kg = r.fuel_kg;
+  c.pulses = r.pulses;
+  c.sun_in_view_at_start = r.sun_in_view_at_start;
+  c.initial_alpha_deg = RadToDeg(OffBoresightAngle(sun_S0));
+  c.initial_rate_deg_s = RadToDeg(s.w_NB_B.norm());
+  c.max_alpha_err_deg = RadToDeg(r.max_alpha_err_rad);
+  c.max_phi_err_deg = RadToDeg(r.max_phi_err_rad);
+  c.final_pointing_err_deg = RadToDeg(r.final_pointing_err_rad);
+  c.final_rate_deg_s = RadToDeg(r.final_rate_rad_s);
+  c.sim_time_s = r.sim_time_s;
+  return c;
+}
+
+void RunCases(const sim::Scenario& base, const DispersionParams& dispersion,
+              std::uint64_t campaign_seed, const std::vector<long>& cases, int threads,
+              const std::function<void(const CaseRecord&)>& done,
+              const std::function<bool()>& stop) {
+  std::atomic<std::size_t> next{0};
+  std::mutex lock;
+  std::exception_ptr failure;
+  const auto work = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < cases.size();) {
+      if (stop && stop()) return;
+      try {
+        const CaseRecord record = RunCase(base, dispersion, campaign_seed, cases[k]);
+        const std::lock_guard<std::mutex> guard(lock);
+        done(record);
+      } catch (...) {
+        const std::lock_guard<std::mutex> guard(lock);
+        if (!failure) failure = std::current_exception();
+        next = cases.size();
+        return;
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(threads, static_cast<int>(cases.size())));
+  {
+    std::vector<std::jthread> workers;
+    for (int w = 1; w < n; ++w) workers.emplace_back(work);
+    work();
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace heliotrope::campaign

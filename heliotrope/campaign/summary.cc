@@ -1,0 +1,43 @@
+#include "heliotrope/campaign/summary.h"
+
+#include <algorithm>
+
+namespace heliotrope::campaign {
+namespace {
+
+Group Collect(const std::vector<CaseRecord>& records, int in_view) {  // in_view: −1 = all
+  long successes = 0, trials = 0;
+  std::vector<double> times, fuel;
+  for (const CaseRecord& c : records) {
+    if (in_view >= 0 && c.sun_in_view_at_start != (in_view == 1)) continue;
+    ++trials;
+    fuel.push_back(c.fuel_kg);
+    if (c.success) {
+      ++successes;
+      times.push_back(*c.acquisition_time_s);
+    }
+  }
+  return {WilsonInterval(successes, trials), Describe(times), Describe(fuel)};
+}
+
+}  // namespace
+
+CampaignSummary Summarize(std::vector<CaseRecord> records, std::size_t worst_count) {
+  std::sort(records.begin(), records.end(),
+            [](const CaseRecord& a, const CaseRecord& b) { return a.case_index < b.case_index; });
+  CampaignSummary s;
+  s.all = Collect(records, -1);
+  s.sun_in_view = Collect(records, 1);
+  s.sun_not_in_view = Collect(records, 0);
+  std::vector<CaseRecord> order = records;
+  std::stable_sort(order.begin(), order.end(), [](const CaseRecord& a, const CaseRecord& b) {
+    if (a.success != b.success) return !a.success;
+    if (!a.success) return a.final_pointing_err_deg > b.final_pointing_err_deg;
+    return *a.acquisition_time_s > *b.acquisition_time_s;
+  });
+  order.resize(std::min(worst_count, order.size()));
+  s.worst = order;
+  return s;
+}
+
+}  // namespace heliotrope::campaign
