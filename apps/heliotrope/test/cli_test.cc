@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "heliotrope/estimation/paper_estimator.h"
 #include "heliotrope/math/angles.h"
@@ -206,6 +208,81 @@ TEST(CliTest, SimulateRejectsBadKeys) {
   ExpectUsageError("simulate --set thrusters.custom=[[0,1,0,0,0,1,5,0.02,220]]",
                    "thrusters.custom");
   ExpectUsageError("simulate --set thrusters.custom=[[1,2,3]]", "arrays of 9 numbers");
+}
+
+// cases.csv without its header, rows sorted by case.
+std::vector<std::string> SortedRows(const fs::path& csv) {
+  std::istringstream in(Slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  std::sort(rows.begin(), rows.end(), [](const std::string& a, const std::string& b) {
+    return std::stol(a.substr(0, a.find(','))) < std::stol(b.substr(0, b.find(',')));
+  });
+  return rows;
+}
+
+// summary.json without its "timing" part, which is the only part that depends on the run.
+std::string Untimed(const fs::path& json) {
+  const std::string text = Slurp(json);
+  return text.substr(0, text.find("\"timing\""));
+}
+
+TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
+  const fs::path one = TempDir() / "camp1", two = TempDir() / "camp2";
+  const Result a = RunCli("campaign --cases 300 --seed 5 --threads 1 --out " + one.string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  const Result b = RunCli("campaign --cases 300 --seed 5 --threads 2 --out " + two.string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  const std::string header =
+      Slurp(one / "cases.csv").substr(0, Slurp(one / "cases.csv").find('\n'));
+  EXPECT_EQ(
+      header,
+      "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
+      "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
+      "s,sim_time_s");
+  const auto rows = SortedRows(one / "cases.csv");
+  ASSERT_EQ(rows.size(), 300u);
+  EXPECT_EQ(rows, SortedRows(two / "cases.csv"));
+  EXPECT_EQ(Untimed(one / "summary.json"), Untimed(two / "summary.json"));
+  EXPECT_NE(a.out.find("Wilson 95% interval"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("heliotrope simulate --case"), std::string::npos) << a.out;
+  for (int k : {0, 123, 299}) {
+    const Result r = RunCli("simulate --case " + std::to_string(k) + " --seed 5");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find(rows[static_cast<std::size_t>(k)] + "\n"), std::string::npos) << r.out;
+  }
+  // The folder holds a campaign: a new one there needs --resume, and --resume needs the same
+  // options.
+  ExpectUsageError("campaign --cases 300 --seed 5 --out " + one.string(), "--resume");
+  ExpectUsageError(
+      "campaign --cases 300 --seed 5 --resume --set dispersion.thrust_sigma=0.1 --out " +
+          one.string(),
+      "differ");
+  const Result again = RunCli("campaign --cases 300 --seed 5 --resume --out " + one.string());
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(SortedRows(one / "cases.csv"), rows);
+}
+
+TEST(CliTest, CampaignKilledAndResumedEndsAsAnUninterruptedRun) {
+  const fs::path whole = TempDir() / "whole", killed = TempDir() / "killed",
+                 stopped = TempDir() / "stopped";
+  ASSERT_EQ(RunCli("campaign --cases 1500 --threads 2 --out " + whole.string()).status, 0);
+  for (const auto& [dir, signal] : {std::pair{killed, "KILL"}, std::pair{stopped, "TERM"}}) {
+    const std::string command =
+        std::string(HELIOTROPE_CLI) + " campaign --cases 1500 --threads 2 --out " + dir.string() +
+        " >/dev/null 2>&1 & pid=$!; sleep 0.4; kill -" + signal + " $pid; wait $pid; true";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    const auto partial = SortedRows(dir / "cases.csv");
+    EXPECT_LT(partial.size(), 1500u)
+        << signal << ": the run finished before the signal; the test proves less";
+    const Result resumed =
+        RunCli("campaign --cases 1500 --threads 2 --resume --out " + dir.string());
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_EQ(SortedRows(dir / "cases.csv"), SortedRows(whole / "cases.csv")) << signal;
+    EXPECT_EQ(Untimed(dir / "summary.json"), Untimed(whole / "summary.json")) << signal;
+  }
 }
 
 TEST(CliTest, HelpAndVersionExitZero) {

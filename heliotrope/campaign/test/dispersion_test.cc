@@ -1,0 +1,143 @@
+#include "heliotrope/campaign/dispersion.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "heliotrope/math/angles.h"
+#include "heliotrope/math/random.h"
+
+namespace heliotrope::campaign {
+namespace {
+
+// Pearson's χ² over equiprobable bins of values that should be uniform in [0, 1).
+double ChiSquare(const std::vector<double>& u, int bins) {
+  std::vector<double> count(static_cast<std::size_t>(bins), 0.0);
+  for (double x : u)
+    count[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>(x * bins)))] += 1.0;
+  const double expected = static_cast<double>(u.size()) / bins;
+  double chi2 = 0.0;
+  for (double c : count) chi2 += (c - expected) * (c - expected) / expected;
+  return chi2;
+}
+
+// χ² with 19 degrees of freedom exceeds 43.82 with probability 0.001.
+constexpr double kChi2Limit19 = 43.82;
+
+TEST(DispersionTest, AttitudeIsUniformOverRotations) {
+  // For a uniform rotation the rotated +X is uniform on the sphere (its z uniform in [−1, 1],
+  // its azimuth uniform), and the rotation angle θ has CDF (θ − sin θ) / π.
+  const sim::Scenario base;
+  DispersionParams d;
+  d.enabled = false;
+  std::vector<double> z, azimuth, angle;
+  for (long k = 0; k < 20000; ++k) {
+    const Eigen::Quaterniond q = MakeCase(base, d, 7, k).q_NB;
+    const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+    z.push_back(0.5 * (x.z() + 1.0));
+    azimuth.push_back(WrapTwoPi(std::atan2(x.y(), x.x())) / kTwoPi);
+    const double theta = 2.0 * std::acos(std::min(1.0, std::abs(q.w())));
+    angle.push_back((theta - std::sin(theta)) / kPi);
+  }
+  EXPECT_LT(ChiSquare(z, 20), kChi2Limit19);
+  EXPECT_LT(ChiSquare(azimuth, 20), kChi2Limit19);
+  EXPECT_LT(ChiSquare(angle, 20), kChi2Limit19);
+}
+
+TEST(DispersionTest, TheChiSquareTestCanFail) {
+  // A sampler that is not uniform (uniform Euler-like angles) must be rejected.
+  Rng rng(3);
+  std::vector<double> z;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(rng.Uniform(0, kTwoPi), Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(rng.Uniform(0, kPi), Eigen::Vector3d::UnitY()));
+    z.push_back(0.5 * ((q * Eigen::Vector3d::UnitX()).z() + 1.0));
+  }
+  EXPECT_GT(ChiSquare(z, 20), kChi2Limit19);
+}
+
+double Sd(const std::vector<double>& v) {
+  double mean = 0.0, var = 0.0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  for (double x : v) var += (x - mean) * (x - mean);
+  return std::sqrt(var / static_cast<double>(v.size() - 1));
+}
+
+TEST(DispersionTest, EveryDispersionIsApplied) {
+  const sim::Scenario base;
+  const DispersionParams d;
+  std::vector<double> rate, scale, bias, noise, misalign, gyro_bias, arw, inertia, thrust,
+      thruster_angle;
+  std::array<int, 25> bits{};
+  const int n = 4000;
+  for (long k = 0; k < n; ++k) {
+    const sim::Scenario s = MakeCase(base, d, 11, k);
+    rate.push_back(s.w_NB_B.x());
+    scale.push_back(s.sensor_errors.scale[2]);
+    bias.push_back(s.sensor_errors.bias[1]);
+    noise.push_back(s.sensor_errors.noise_sigma);
+    ++bits[static_cast<std::size_t>(s.sensor_errors.adc_bits)];
+    misalign.push_back(s.sensor_misalignment_rad.y());
+    gyro_bias.push_back(s.gyro.bias_rad_s.z());
+    arw.push_back(s.gyro.arw_rad_sqrt_s);
+    inertia.push_back(s.inertia_kg_m2(1, 1) / base.inertia_kg_m2(1, 1) - 1.0);
+    thrust.push_back(s.thrusters[5].thrust_n / base.thrusters[5].thrust_n - 1.0);
+    thruster_angle.push_back(
+        AngleBetween(s.thrusters[5].direction_B, base.thrusters[5].direction_B));
+    ASSERT_TRUE(s.model_inertia_kg_m2.has_value());  // the controller keeps the nominal model
+    EXPECT_EQ(*s.model_inertia_kg_m2, base.inertia_kg_m2);
+  }
+  const auto near = [](double measured, double expected) {
+    EXPECT_NEAR(measured, expected, 0.06 * expected);
+  };
+  near(Sd(rate), d.rate_max_rad_s / std::sqrt(3.0));  // uniform in ±max
+  near(Sd(scale), d.sensor_scale_sigma);
+  near(Sd(bias), d.sensor_bias_sigma);
+  near(Sd(noise), d.sensor_noise_max / std::sqrt(12.0));
+  near(Sd(misalign), d.sensor_misalignment_sigma_rad);
+  near(Sd(gyro_bias), d.gyro_bias_sigma_rad_s);
+  near(Sd(arw), d.gyro_arw_max_rad_sqrt_s / std::sqrt(12.0));
+  near(Sd(inertia), d.inertia_sigma);
+  near(Sd(thrust), d.thrust_sigma);
+  // The angle of a 2-D normal offset (the component along the direction does not move it):
+  // Rayleigh with mean σ √(π/2).
+  double mean_angle = 0.0;
+  for (double a : thruster_angle) mean_angle += a / n;
+  near(mean_angle, d.thruster_misalignment_sigma_rad * std::sqrt(kPi / 2.0));
+  for (int b = 0; b <= 24; ++b) {
+    if (b < d.adc_bits_min || b > d.adc_bits_max) {
+      EXPECT_EQ(bits[static_cast<std::size_t>(b)], 0) << b;
+    } else {
+      EXPECT_GT(bits[static_cast<std::size_t>(b)], n / 10) << b;
+    }
+  }
+}
+
+TEST(DispersionTest, DisabledGivesThePapersIdealCase) {
+  const sim::Scenario base;
+  DispersionParams d;
+  d.enabled = false;
+  const sim::Scenario s = MakeCase(base, d, 11, 3);
+  EXPECT_TRUE(sensor::IsIdeal(s.sensor_errors));
+  EXPECT_TRUE(dynamics::IsIdeal(s.gyro));
+  EXPECT_EQ(s.inertia_kg_m2, base.inertia_kg_m2);
+  EXPECT_EQ(s.sensor_misalignment_rad, Eigen::Vector3d::Zero());
+  // The attitude and rate of a case do not depend on the dispersions being on.
+  const sim::Scenario on = MakeCase(base, DispersionParams{}, 11, 3);
+  EXPECT_EQ(on.q_NB.coeffs(), s.q_NB.coeffs());
+  EXPECT_EQ(on.w_NB_B, s.w_NB_B);
+}
+
+TEST(DispersionTest, CasesDependOnSeedAndIndexOnly) {
+  const sim::Scenario base;
+  const DispersionParams d;
+  EXPECT_EQ(MakeCase(base, d, 5, 42).q_NB.coeffs(), MakeCase(base, d, 5, 42).q_NB.coeffs());
+  EXPECT_NE(MakeCase(base, d, 5, 42).q_NB.coeffs(), MakeCase(base, d, 5, 43).q_NB.coeffs());
+  EXPECT_NE(MakeCase(base, d, 6, 42).q_NB.coeffs(), MakeCase(base, d, 5, 42).q_NB.coeffs());
+}
+
+}  // namespace
+}  // namespace heliotrope::campaign
