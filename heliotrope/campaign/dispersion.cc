@@ -75,6 +75,12 @@ sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
   s.sensor_errors.adc_bits = rng.UniformInt(d.adc_bits_min, d.adc_bits_max);
   s.sensor_errors.dark_threshold = d.dark_threshold * i_max;
   s.sensor_misalignment_rad = d.sensor_misalignment_sigma_rad * rng.Normal3();
+  // The guard's consistency test must allow for the sensor's specified errors (3σ bias and
+  // scale, the largest noise, one ADC step), or noise alone would trip it; it still rejects
+  // the gross two-face errors, whose currents differ by tenths of I_max.
+  s.consistency_tolerance =
+      base.consistency_tolerance + 3.0 * (d.sensor_bias_sigma + d.sensor_scale_sigma + d.sensor_noise_max) +
+      (d.adc_bits_min > 0 ? 1.0 / (std::ldexp(1.0, d.adc_bits_min) - 1.0) : 0.0);
 
   s.gyro.bias_rad_s = d.gyro_bias_sigma_rad_s * rng.Normal3();
   s.gyro.arw_rad_sqrt_s = rng.Uniform(0.0, d.gyro_arw_max_rad_sqrt_s);
