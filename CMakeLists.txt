@@ -16,6 +16,8 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Optional: Debian's libopenmpi-dev, for `mpirun -np K heliotrope campaign`.
+find_package(MPI COMPONENTS CXX)
 
 add_library(heliotrope_warnings INTERFACE)
 target_compile_options(heliotrope_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

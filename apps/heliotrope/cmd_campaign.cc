@@ -3,15 +3,22 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+
+#ifdef HELIOTROPE_HAVE_MPI
+#include <mpi.h>
+#endif
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
+#include <cstring>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <mutex>
 #include <thread>
 
 #include "apps/heliotrope/campaign_report.h"
@@ -161,88 +168,211 @@ class Progress {
   std::jthread thread_;
 };
 
+// The processes of an `mpirun` launch: rank 0 reads and writes every file and receives the
+// rows the other ranks compute; without MPI (or outside mpirun) a world of one.
+class World {
+ public:
+  World() {
+#ifdef HELIOTROPE_HAVE_MPI
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr) {
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
+      if (provided < MPI_THREAD_SERIALIZED) {
+        throw UsageError("the MPI library does not allow calls from several threads (MPI_THREAD_SERIALIZED)");
+      }
+      active_ = true;
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+      MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    }
+#endif
+  }
+  ~World() {
+#ifdef HELIOTROPE_HAVE_MPI
+    if (active_) MPI_Finalize();
+#endif
+  }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+  // Rank 0's verdict (0: go on) and the cases still to run, from rank 0 to all.
+  bool Share(int* status, [[maybe_unused]] std::vector<long>* todo) const {
+#ifdef HELIOTROPE_HAVE_MPI
+    if (!active_) return true;
+    MPI_Bcast(status, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (*status != 0) return false;
+    long n = static_cast<long>(todo->size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    todo->resize(static_cast<std::size_t>(n));
+    MPI_Bcast(todo->data(), static_cast<int>(n), MPI_LONG, 0, MPI_COMM_WORLD);
+#endif
+    return *status == 0;
+  }
+  // A row (or, empty, "this rank is done") to rank 0.
+  void Send([[maybe_unused]] const std::string& row) const {
+#ifdef HELIOTROPE_HAVE_MPI
+    MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, row.empty() ? kDone : kRow, MPI_COMM_WORLD);
+#endif
+  }
+  // On rank 0: calls `row` for every row the other ranks send, until all are done.
+  template <typename Fn>
+  void Receive([[maybe_unused]] Fn&& row) const {
+#ifdef HELIOTROPE_HAVE_MPI
+    for (int done = 0; done < size_ - 1;) {
+      MPI_Status status;
+      MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+      int count = 0;
+      MPI_Get_count(&status, MPI_CHAR, &count);
+      std::string text(static_cast<std::size_t>(count), '\0');
+      MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (status.MPI_TAG == kDone) {
+        ++done;
+      } else {
+        row(text);
+      }
+    }
+#endif
+  }
+
+ private:
+  static constexpr int kRow = 1, kDone = 2;
+  bool active_ = false;
+  int rank_ = 0, size_ = 1;
+};
+
+// Rank 0's preparation: folder, fingerprint, finished cases (on --resume), the open
+// cases.csv and the cases still to run.
+struct Prepared {
+  fs::path dir, csv;
+  int fd = -1;
+  std::vector<campaign::CaseRecord> records;
+  std::vector<long> todo;
+  long already_successes = 0;
+};
+
+Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases, std::uint64_t seed) {
+  Prepared p;
+  p.dir = fs::path(o.out);
+  std::error_code error;
+  fs::create_directories(p.dir, error);
+  if (error) throw UsageError(fmt::format("--out {}: cannot create the folder: {}", o.out, error.message()));
+  p.csv = p.dir / "cases.csv";
+  const fs::path stamp = p.dir / "campaign.txt";
+  const std::string fingerprint = Fingerprint(config, cases, seed);
+  if (fs::exists(p.csv)) {
+    if (!o.resume) {
+      throw UsageError(fmt::format("{} exists: add --resume to finish that campaign, or choose another --out",
+                                   p.csv.string()));
+    }
+    if (fs::exists(stamp) && ReadFile(stamp) != fingerprint) {
+      throw UsageError(fmt::format(
+          "--resume: the configuration, cases or seed differ from those in {}; resume with the same options",
+          stamp.string()));
+    }
+    p.records = ReadFinished(p.csv, seed, cases);
+  }
+  WriteFileAtomically(stamp.string(), fingerprint);
+  p.fd = ::open(p.csv.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+  if (p.fd < 0) throw UsageError(fmt::format("cannot write {}: {}", p.csv.string(), std::strerror(errno)));
+  if (::lseek(p.fd, 0, SEEK_END) == 0) WriteAll(p.fd, std::string(io::kCasesHeader) + "\n", p.csv);
+  std::set<long> done;
+  for (const auto& r : p.records) {
+    done.insert(r.case_index);
+    p.already_successes += r.success;
+  }
+  for (long k = 0; k < cases; ++k) {
+    if (!done.count(k)) p.todo.push_back(k);
+  }
+  if (!p.records.empty()) {
+    fmt::print(stderr, "resuming: {} cases done, {} to run\n", p.records.size(), p.todo.size());
+  }
+  return p;
+}
+
 void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
+  const World world;
   const io::Config config = Load(o.config);
   const long cases = o.cases.value_or(config.cases);
   const std::uint64_t seed = o.seed.value_or(config.campaign_seed);
   if (cases < 1) throw UsageError(fmt::format("--cases {} is not allowed: an integer >= 1", cases));
-  const fs::path dir(o.out);
-  std::error_code error;
-  fs::create_directories(dir, error);
-  if (error)
-    throw UsageError(fmt::format("--out {}: cannot create the folder: {}", o.out, error.message()));
-  const fs::path csv = dir / "cases.csv", stamp = dir / "campaign.txt";
-  const std::string fingerprint = Fingerprint(config, cases, seed);
 
-  std::vector<campaign::CaseRecord> records;
-  if (fs::exists(csv)) {
-    if (!o.resume) {
-      throw UsageError(
-          fmt::format("{} exists: add --resume to finish that campaign, or choose another --out",
-                      csv.string()));
+  // Rank 0 prepares and tells the others what to run (or that it failed, and why not).
+  Prepared p;
+  int status = 0;
+  std::optional<UsageError> failure;
+  if (world.rank() == 0) {
+    try {
+      p = Prepare(o, config, cases, seed);
+    } catch (const UsageError& error) {
+      status = 1;
+      failure = error;
     }
-    if (fs::exists(stamp) && ReadFile(stamp) != fingerprint) {
-      throw UsageError(
-          fmt::format("--resume: the configuration, cases or seed differ from those in {}; "
-                      "resume with the same options",
-                      stamp.string()));
-    }
-    records = ReadFinished(csv, seed, cases);
   }
-  WriteFileAtomically(stamp.string(), fingerprint);
-  const int fd = ::open(csv.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
-  if (fd < 0)
-    throw UsageError(fmt::format("cannot write {}: {}", csv.string(), std::strerror(errno)));
-  if (::lseek(fd, 0, SEEK_END) == 0) WriteAll(fd, std::string(io::kCasesHeader) + "\n", csv);
-
-  std::set<long> done;
-  long already_successes = 0;
-  for (const auto& r : records) {
-    done.insert(r.case_index);
-    already_successes += r.success;
+  if (!world.Share(&status, &p.todo)) {
+    if (failure) throw *failure;
+    throw ExitRequest{2};
   }
-  std::vector<long> todo;
-  for (long k = 0; k < cases; ++k) {
-    if (!done.count(k)) todo.push_back(k);
+  // Each rank takes every size-th case still to run.
+  std::vector<long> mine;
+  for (std::size_t i = 0; i < p.todo.size(); ++i) {
+    if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank()) mine.push_back(p.todo[i]);
   }
-  if (!records.empty())
-    fmt::print(stderr, "resuming: {} cases done, {} to run\n", records.size(), todo.size());
 
   g_interrupted = false;
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  const auto stop = [] { return g_interrupted.load(); };
+  if (world.rank() != 0) {
+    campaign::RunCases(config.scenario, config.dispersion, seed, mine, o.threads,
+                       [&](const campaign::CaseRecord& r) { world.Send(io::FormatCaseRow(r)); }, stop);
+    world.Send("");
+    return;
+  }
+
   double simulated_s = 0.0;
   const auto start = std::chrono::steady_clock::now();
   {
-    Progress progress(cases, static_cast<long>(records.size()));
-    progress.already_successes_ = already_successes;
-    campaign::RunCases(
-        config.scenario, config.dispersion, seed, todo, o.threads,
-        [&](const campaign::CaseRecord& r) {
-          WriteAll(fd, io::FormatCaseRow(r),
-                   csv);  // one write per row: a kill loses at most this row
-          records.push_back(r);
-          simulated_s += r.sim_time_s;
-          progress.Count(r.success);
-        },
-        [] { return g_interrupted.load(); });
+    Progress progress(cases, static_cast<long>(p.records.size()));
+    progress.already_successes_ = p.already_successes;
+    std::mutex lock;  // rows from this rank's workers and from the other ranks
+    const auto keep = [&](const campaign::CaseRecord& r) {
+      const std::lock_guard<std::mutex> guard(lock);
+      WriteAll(p.fd, io::FormatCaseRow(r), p.csv);  // one write per row: a kill loses at most this row
+      p.records.push_back(r);
+      simulated_s += r.sim_time_s;
+      progress.Count(r.success);
+    };
+    std::exception_ptr local_failure;
+    std::thread local([&] {
+      try {
+        campaign::RunCases(config.scenario, config.dispersion, seed, mine, o.threads, keep, stop);
+      } catch (...) {
+        local_failure = std::current_exception();
+      }
+    });
+    world.Receive([&](const std::string& text) {
+      std::string line = text;
+      if (!line.empty() && line.back() == '\n') line.pop_back();
+      if (const auto r = io::ParseCaseRow(line)) keep(*r);
+    });
+    local.join();
+    if (local_failure) std::rethrow_exception(local_failure);
   }
-  ::close(fd);
+  ::close(p.fd);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (g_interrupted) {
-    fmt::print(stderr, "interrupted: {} of {} cases are in {}; rerun with --resume to finish\n",
-               records.size(), cases, csv.string());
+    fmt::print(stderr, "interrupted: {} of {} cases are in {}; rerun with --resume to finish\n", p.records.size(),
+               cases, p.csv.string());
     throw ExitRequest{130};
   }
-  const campaign::CampaignSummary summary = campaign::Summarize(records);
-  const CampaignRun run{cases,  seed,        o.threads,   static_cast<long>(todo.size()),
+  const campaign::CampaignSummary summary = campaign::Summarize(p.records);
+  const CampaignRun run{cases,  seed,        o.threads * world.size(), static_cast<long>(p.todo.size()),
                         wall_s, simulated_s, rerun_suffix};
-  WriteFileAtomically((dir / "summary.json").string(), SummaryJson(summary, run));
+  WriteFileAtomically((p.dir / "summary.json").string(), SummaryJson(summary, run));
   fmt::print("{}", SummaryTable(summary, run));
-  fmt::print("wrote {} and {}\n", csv.string(), (dir / "summary.json").string());
+  if (world.size() > 1) fmt::print("({} MPI ranks of {} threads each)\n", world.size(), o.threads);
+  fmt::print("wrote {} and {}\n", p.csv.string(), (p.dir / "summary.json").string());
 }
 
 }  // namespace
