@@ -197,7 +197,7 @@ class World {
   // Rank 0's verdict (0: go on) and the cases still to run, from rank 0 to all.
   bool Share(int* status, [[maybe_unused]] std::vector<long>* todo) const {
 #ifdef HELIOTROPE_HAVE_MPI
-    if (!active_) return true;
+    if (!active_) return *status == 0;
     MPI_Bcast(status, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (*status != 0) return false;
     long n = static_cast<long>(todo->size());
