@@ -1,9 +1,9 @@
 // The default 10,000-case campaign (dispersions on) on 1 and 2 threads: wall time, cases per
 // second and simulated seconds per wall second; the ratio of the two is the thread scaling.
 
-#include <vector>
-
 #include <benchmark/benchmark.h>
+
+#include <vector>
 
 #include "heliotrope/campaign/runner.h"
 
@@ -24,7 +24,13 @@ void BM_DefaultCampaign(benchmark::State& state) {
   state.counters["cases_per_s"] = benchmark::Counter(10000.0 * runs, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_DefaultCampaign)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(3)
+BENCHMARK(BM_DefaultCampaign)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
 }  // namespace

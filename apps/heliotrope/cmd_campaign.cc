@@ -10,15 +10,15 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <cstdlib>
-#include <cstring>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <sstream>
-#include <mutex>
 #include <thread>
 
 #include "apps/heliotrope/campaign_report.h"
@@ -178,7 +178,8 @@ class World {
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
       if (provided < MPI_THREAD_SERIALIZED) {
-        throw UsageError("the MPI library does not allow calls from several threads (MPI_THREAD_SERIALIZED)");
+        throw UsageError(
+            "the MPI library does not allow calls from several threads (MPI_THREAD_SERIALIZED)");
       }
       active_ = true;
       MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
@@ -210,7 +211,8 @@ class World {
   // A row (or, empty, "this rank is done") to rank 0.
   void Send([[maybe_unused]] const std::string& row) const {
 #ifdef HELIOTROPE_HAVE_MPI
-    MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, row.empty() ? kDone : kRow, MPI_COMM_WORLD);
+    MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, row.empty() ? kDone : kRow,
+             MPI_COMM_WORLD);
 #endif
   }
   // On rank 0: calls `row` for every row the other ranks send, until all are done.
@@ -223,7 +225,8 @@ class World {
       int count = 0;
       MPI_Get_count(&status, MPI_CHAR, &count);
       std::string text(static_cast<std::size_t>(count), '\0');
-      MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
       if (status.MPI_TAG == kDone) {
         ++done;
       } else {
@@ -249,30 +252,32 @@ struct Prepared {
   long already_successes = 0;
 };
 
-Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases, std::uint64_t seed) {
+Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
+                 std::uint64_t seed) {
   Prepared p;
   p.dir = fs::path(o.out);
-  std::error_code error;
-  fs::create_directories(p.dir, error);
-  if (error) throw UsageError(fmt::format("--out {}: cannot create the folder: {}", o.out, error.message()));
+  EnsureFolder(o.out);
   p.csv = p.dir / "cases.csv";
   const fs::path stamp = p.dir / "campaign.txt";
   const std::string fingerprint = Fingerprint(config, cases, seed);
   if (fs::exists(p.csv)) {
     if (!o.resume) {
-      throw UsageError(fmt::format("{} exists: add --resume to finish that campaign, or choose another --out",
-                                   p.csv.string()));
+      throw UsageError(
+          fmt::format("{} exists: add --resume to finish that campaign, or choose another --out",
+                      p.csv.string()));
     }
     if (fs::exists(stamp) && ReadFile(stamp) != fingerprint) {
-      throw UsageError(fmt::format(
-          "--resume: the configuration, cases or seed differ from those in {}; resume with the same options",
-          stamp.string()));
+      throw UsageError(
+          fmt::format("--resume: the configuration, cases or seed differ from those in {}; resume "
+                      "with the same options",
+                      stamp.string()));
     }
     p.records = ReadFinished(p.csv, seed, cases);
   }
   WriteFileAtomically(stamp.string(), fingerprint);
   p.fd = ::open(p.csv.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
-  if (p.fd < 0) throw UsageError(fmt::format("cannot write {}: {}", p.csv.string(), std::strerror(errno)));
+  if (p.fd < 0)
+    throw UsageError(fmt::format("cannot write {}: {}", p.csv.string(), std::strerror(errno)));
   if (::lseek(p.fd, 0, SEEK_END) == 0) WriteAll(p.fd, std::string(io::kCasesHeader) + "\n", p.csv);
   std::set<long> done;
   for (const auto& r : p.records) {
@@ -314,7 +319,8 @@ void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
   // Each rank takes every size-th case still to run.
   std::vector<long> mine;
   for (std::size_t i = 0; i < p.todo.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank()) mine.push_back(p.todo[i]);
+    if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank())
+      mine.push_back(p.todo[i]);
   }
 
   g_interrupted = false;
@@ -322,8 +328,9 @@ void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
   std::signal(SIGTERM, OnSignal);
   const auto stop = [] { return g_interrupted.load(); };
   if (world.rank() != 0) {
-    campaign::RunCases(config.scenario, config.dispersion, seed, mine, o.threads,
-                       [&](const campaign::CaseRecord& r) { world.Send(io::FormatCaseRow(r)); }, stop);
+    campaign::RunCases(
+        config.scenario, config.dispersion, seed, mine, o.threads,
+        [&](const campaign::CaseRecord& r) { world.Send(io::FormatCaseRow(r)); }, stop);
     world.Send("");
     return;
   }
@@ -336,7 +343,8 @@ void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
     std::mutex lock;  // rows from this rank's workers and from the other ranks
     const auto keep = [&](const campaign::CaseRecord& r) {
       const std::lock_guard<std::mutex> guard(lock);
-      WriteAll(p.fd, io::FormatCaseRow(r), p.csv);  // one write per row: a kill loses at most this row
+      WriteAll(p.fd, io::FormatCaseRow(r),
+               p.csv);  // one write per row: a kill loses at most this row
       p.records.push_back(r);
       simulated_s += r.sim_time_s;
       progress.Count(r.success);
@@ -360,15 +368,17 @@ void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
   ::close(p.fd);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (g_interrupted) {
-    fmt::print(stderr, "interrupted: {} of {} cases are in {}; rerun with --resume to finish\n", p.records.size(),
-               cases, p.csv.string());
+    fmt::print(stderr, "interrupted: {} of {} cases are in {}; rerun with --resume to finish\n",
+               p.records.size(), cases, p.csv.string());
     throw ExitRequest{130};
   }
   const campaign::CampaignSummary summary = campaign::Summarize(p.records);
-  const CampaignRun run{cases,  seed,        o.threads * world.size(), static_cast<long>(p.todo.size()),
-                        wall_s, simulated_s, rerun_suffix};
+  const CampaignRun run{
+      cases,       seed,        o.threads * world.size(), static_cast<long>(p.todo.size()), wall_s,
+      simulated_s, rerun_suffix};
   WriteFileAtomically((p.dir / "summary.json").string(), SummaryJson(summary, run));
   fmt::print("{}", SummaryTable(summary, run));
   if (world.size() > 1) fmt::print("({} MPI ranks of {} threads each)\n", world.size(), o.threads);
@@ -386,8 +396,7 @@ void AddCampaignCommand(CLI::App& app) {
   command->add_option("--cases", options->cases,
                       "Number of cases (default: campaign.cases, 10000)");
   command->add_option("--seed", options->seed, "Campaign seed (default: campaign.seed, 1)");
-  command->add_option("--threads", options->threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
+  AddThreadsOption(*command, options->threads);
   command->add_option("--out", options->out,
                       "Folder for cases.csv, summary.json, campaign.txt (default campaign)");
   command->add_flag("--resume", options->resume,

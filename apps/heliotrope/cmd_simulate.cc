@@ -55,11 +55,7 @@ void Run(const SimulateOptions& options) {
                                      : config.scenario;
   std::string trace_text;
   if (options.out) {
-    std::error_code error;
-    std::filesystem::create_directories(*options.out, error);
-    if (error)
-      throw UsageError(
-          fmt::format("--out {}: cannot create the folder: {}", *options.out, error.message()));
+    EnsureFolder(*options.out);
     trace_text = std::string(io::kTraceHeader) + "\n";
   }
   const auto start = std::chrono::steady_clock::now();

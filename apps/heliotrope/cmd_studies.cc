@@ -75,11 +75,6 @@ ErrmapRun RunErrmap(const sensor::PyramidSensor& sensor, std::string_view estima
   return run;
 }
 
-void AddThreadsOption(CLI::App& command, int& threads) {
-  command.add_option("--threads", threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-}
-
 }  // namespace
 
 void AddCharacteristicCommand(CLI::App& app) {
@@ -137,12 +132,7 @@ void AddStudiesCommand(CLI::App& app) {
   command->callback([options] {
     const io::Config config = Load(options->config);
     const sensor::PyramidSensor sensor(config.sensor);
-    std::error_code error;
-    std::filesystem::create_directories(options->out, error);
-    if (error) {
-      throw UsageError(
-          fmt::format("--out {}: cannot create the folder: {}", options->out, error.message()));
-    }
+    EnsureFolder(options->out);
     const auto& p = config.sensor;
     fmt::print("sensor: beta = {} deg, alpha_M = {} deg, eps_PR = {} deg, I_max = {}\n\n",
                RadToDeg(p.beta), RadToDeg(p.alpha_m), RadToDeg(p.eps_pr), p.i_max);

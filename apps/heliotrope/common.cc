@@ -59,6 +59,18 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   }
 }
 
+void AddThreadsOption(CLI::App& command, int& threads) {
+  command.add_option("--threads", threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+}
+
+void EnsureFolder(const std::string& path) {
+  std::error_code error;
+  std::filesystem::create_directories(path, error);
+  if (error)
+    throw UsageError(fmt::format("--out {}: cannot create the folder: {}", path, error.message()));
+}
+
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);

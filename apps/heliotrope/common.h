@@ -41,6 +41,12 @@ void WriteFileAtomically(const std::string& path, const std::string& text);
 /// The hardware's thread count, at least 1.
 int DefaultThreads();
 
+/// Adds --threads N (1..1024, default all cores) to `command`.
+void AddThreadsOption(CLI::App& command, int& threads);
+
+/// Creates the folder `path` (given as option --out) if needed; throws UsageError if it cannot.
+void EnsureFolder(const std::string& path);
+
 // Each subcommand registers itself on the application.
 void AddConfigCommand(CLI::App& app);
 void AddCurrentsCommand(CLI::App& app);

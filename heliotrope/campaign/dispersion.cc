@@ -79,7 +79,8 @@ sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
   // scale, the largest noise, one ADC step), or noise alone would trip it; it still rejects
   // the gross two-face errors, whose currents differ by tenths of I_max.
   s.consistency_tolerance =
-      base.consistency_tolerance + 3.0 * (d.sensor_bias_sigma + d.sensor_scale_sigma + d.sensor_noise_max) +
+      base.consistency_tolerance +
+      3.0 * (d.sensor_bias_sigma + d.sensor_scale_sigma + d.sensor_noise_max) +
       (d.adc_bits_min > 0 ? 1.0 / (std::ldexp(1.0, d.adc_bits_min) - 1.0) : 0.0);
 
   s.gyro.bias_rad_s = d.gyro_bias_sigma_rad_s * rng.Normal3();

@@ -189,7 +189,8 @@ std::string Describe(const toml::node& node) {
 }
 
 std::string Show(const toml::node& node) {
-  if (const auto* f = node.as_floating_point()) return fmt::format("{}", f->get());  // shortest form
+  if (const auto* f = node.as_floating_point())
+    return fmt::format("{}", f->get());  // shortest form
   if (const auto* array = node.as_array()) {
     std::string out = "[";
     for (const toml::node& item : *array) out += (out.size() > 1 ? ", " : "") + Show(item);

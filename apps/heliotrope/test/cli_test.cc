@@ -268,12 +268,15 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
 #ifdef HELIOTROPE_MPIRUN
 TEST(CliTest, CampaignOnTwoMpiRanksEqualsTheThreadedOne) {
   const fs::path threaded = TempDir() / "mpi_threaded", ranks = TempDir() / "mpi_ranks";
-  ASSERT_EQ(RunCli("campaign --cases 400 --seed 3 --threads 2 --out " + threaded.string()).status, 0);
-  const std::string command = std::string(HELIOTROPE_MPIRUN) + " --allow-run-as-root --oversubscribe -np 2 " +
-                              HELIOTROPE_CLI + " campaign --cases 400 --seed 3 --threads 1 --out " + ranks.string() +
+  ASSERT_EQ(RunCli("campaign --cases 400 --seed 3 --threads 2 --out " + threaded.string()).status,
+            0);
+  const std::string command = std::string(HELIOTROPE_MPIRUN) +
+                              " --allow-run-as-root --oversubscribe -np 2 " + HELIOTROPE_CLI +
+                              " campaign --cases 400 --seed 3 --threads 1 --out " + ranks.string() +
                               " >" + (TempDir() / "mpi_out").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << Slurp(TempDir() / "mpi_out");
-  EXPECT_NE(Slurp(TempDir() / "mpi_out").find("2 MPI ranks"), std::string::npos) << Slurp(TempDir() / "mpi_out");
+  EXPECT_NE(Slurp(TempDir() / "mpi_out").find("2 MPI ranks"), std::string::npos)
+      << Slurp(TempDir() / "mpi_out");
   EXPECT_EQ(SortedRows(ranks / "cases.csv"), SortedRows(threaded / "cases.csv"));
   EXPECT_EQ(Untimed(ranks / "summary.json"), Untimed(threaded / "summary.json"));
 }
