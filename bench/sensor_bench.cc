@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "heliotrope/estimation/paper_estimator.h"
+#include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/study/error_map.h"
@@ -49,6 +50,20 @@ void BM_PaperEstimate(benchmark::State& state) {
 }
 // The whole field of view, then the bands 0-α_gr (2-4 faces, exact) and α_gr-90° (1-3).
 BENCHMARK(BM_PaperEstimate)->Args({0, 90})->Args({0, 60})->Args({60, 90});
+
+// Every estimator by name, over the field of view and its bands.
+void BM_Estimator(benchmark::State& state, const char* name) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const auto estimator = estimation::MakeEstimator(name, sensor);
+  const auto dirs =
+      Directions(static_cast<double>(state.range(0)), static_cast<double>(state.range(1)));
+  std::vector<sensor::Currents> currents;
+  for (const auto& s : dirs) currents.push_back(sensor::MeasureCurrents(sensor, s));
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(estimator->Estimate(currents[k++ & 4095]));
+}
+BENCHMARK_CAPTURE(BM_Estimator, model, "model")->Args({0, 90})->Args({0, 60})->Args({60, 90});
+BENCHMARK_CAPTURE(BM_Estimator, wls, "wls")->Args({0, 90});
 
 void BM_ErrorMapFineGrid(benchmark::State& state) {
   const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());

@@ -15,6 +15,8 @@ add_library(heliotrope
   campaign/summary.cc
   estimation/sun_estimate.cc
   estimation/paper_estimator.cc
+  estimation/model_estimator.cc
+  estimation/wls_estimator.cc
   estimation/registry.cc
   study/characteristic.cc
   study/error_map.cc

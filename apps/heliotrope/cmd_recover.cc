@@ -35,11 +35,28 @@ void Run(const RecoverOptions& options) {
   if (options.json) {
     if (estimate.ok()) {
       const Eigen::Vector3d& s = estimate.sun_S;
+      // Estimators that know the other fits add them (the paper's does not).
+      std::string extra;
+      if (estimate.n_candidates > 0) {
+        std::string list;
+        for (int k = 0; k < estimate.n_candidates; ++k) {
+          const Eigen::Vector3d& c = estimate.candidates[static_cast<std::size_t>(k)];
+          list += fmt::format("{}[{},{},{}]", k == 0 ? "" : ",", io::JsonNumber(c.x()),
+                              io::JsonNumber(c.y()), io::JsonNumber(c.z()));
+        }
+        extra = fmt::format(",\"unique\":{},\"spread_deg\":{},\"candidates\":[{}]",
+                            estimate.unique ? "true" : "false",
+                            io::JsonNumber(RadToDeg(estimate.spread_rad)), list);
+        if (estimate.arc)
+          extra += fmt::format(",\"arc_length_deg\":{}",
+                               io::JsonNumber(RadToDeg(estimate.arc_length_rad)));
+      }
       fmt::print(
-          "{{\"sun_s\":[{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"lit\":{},\"status\":\"ok\"}}\n",
+          "{{\"sun_s\":[{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"lit\":{},\"status\":\"ok\"{}}}"
+          "\n",
           io::JsonNumber(s.x()), io::JsonNumber(s.y()), io::JsonNumber(s.z()),
           io::JsonNumber(RadToDeg(estimate.alpha())), io::JsonNumber(RadToDeg(estimate.phi())),
-          estimate.lit);
+          estimate.lit, extra);
     } else {
       fmt::print(
           "{{\"sun_s\":null,\"alpha_deg\":null,\"phi_deg\":null,\"lit\":{},\"status\":{},"
@@ -75,7 +92,7 @@ void AddRecoverCommand(CLI::App& app) {
           "i1,i2,i3,i4 in the unit of sensor.i_max (nan and inf are judged, not parsed away)")
       ->required();
   command->add_option("--estimator", options->estimator,
-                      "Estimator name (default: config key estimator.name): paper");
+                      "Estimator name (default: config key estimator.name): paper, model, wls");
   command->add_flag("--json", options->json, "Print one JSON object");
   command->callback([options] { Run(*options); });
 }

@@ -107,7 +107,7 @@ void AddErrmapCommand(CLI::App& app) {
   command->add_option("--phi-step", options->grid.phi_step_deg,
                       "[deg] azimuth step over [0, 360) (default 0.1)");
   command->add_option("--estimator", options->estimator,
-                      "Estimator name (default: config key estimator.name): paper");
+                      "Estimator name (default: config key estimator.name): paper, model, wls");
   AddThreadsOption(*command, options->threads);
   command->add_option("--out", options->out, "CSV file to write (default: stdout)");
   command->callback([options] {

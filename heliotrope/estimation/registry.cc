@@ -7,11 +7,13 @@
 #include <string>
 
 #include "heliotrope/core/parameter_error.h"
+#include "heliotrope/estimation/model_estimator.h"
 #include "heliotrope/estimation/paper_estimator.h"
+#include "heliotrope/estimation/wls_estimator.h"
 
 namespace heliotrope::estimation {
 namespace {
-constexpr std::array<std::string_view, 1> kNames = {"paper"};
+constexpr std::array<std::string_view, 3> kNames = {"paper", "model", "wls"};
 }  // namespace
 
 std::span<const std::string_view> EstimatorNames() { return kNames; }
@@ -26,6 +28,8 @@ void ValidateEstimatorName(std::string_view name) {
 std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
                                             const sensor::PyramidSensor& sensor) {
   ValidateEstimatorName(name);
+  if (name == "model") return std::make_unique<ModelEstimator>(sensor);
+  if (name == "wls") return std::make_unique<WlsEstimator>(sensor);
   return std::make_unique<PaperEstimator>(sensor);
 }
 

@@ -3,6 +3,7 @@
 /// estimators share, and the interface they implement (SPEC §3).
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <string_view>
 
@@ -32,6 +33,15 @@ struct SunEstimate {
   int lit = 0;                           ///< number of faces with a non-zero current, 0…4
   EstimateStatus status = EstimateStatus::kNoSun;
   int bad_face = -1;  ///< for a bad-input status, the face (0…3) whose current is bad
+
+  // What estimators that invert the model know besides their pick (others leave these).
+  bool unique = true;       ///< only one direction fits all four readings
+  double spread_rad = 0.0;  ///< [rad] largest angle between the directions that fit
+  int n_candidates = 0;     ///< how many of `candidates` are filled (0: not known)
+  std::array<Eigen::Vector3d, 4> candidates;  ///< unit vectors in S that fit; for one lit face
+                                              ///< the two ends of the arc that fits
+  bool arc = false;             ///< the directions that fit form an arc (one lit face)
+  double arc_length_rad = 0.0;  ///< [rad] its length
 
   bool ok() const { return status == EstimateStatus::kOk; }
   /// [rad] off-boresight angle of sun_S, in [0, π].

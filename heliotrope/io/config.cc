@@ -40,7 +40,8 @@ i_max = 1.0
 r_bs = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0]
 
 [estimator]
-# Sun-direction recovery: "paper" (SPEC section 3, the paper's method).
+# Sun-direction recovery: "paper" (SPEC section 3, the paper's method), "model" (inverts the
+# full sensor model: shading, cut-off, dark faces) or "wls" (weighted least squares baseline).
 name = "paper"
 
 [initial]

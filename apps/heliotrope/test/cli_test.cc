@@ -114,6 +114,26 @@ TEST(CliTest, RecoverReportsNoSunAndBadCurrents) {
   }
 }
 
+TEST(CliTest, RecoverWithTheModelReportsItsCandidates) {
+  const Result
+      amb =
+          RunCli(
+              "recover --estimator model --json --currents "
+              "0.7530524081576655,0,0.7530524081576656,0");  // α = 65°, φ = 45°
+  ASSERT_EQ(amb.status, 0) << amb.err;
+  EXPECT_NE(amb.out.find("\"unique\":false"), std::string::npos) << amb.out;
+  EXPECT_NE(amb.out.find("\"candidates\":[["), std::string::npos) << amb.out;
+  const Result arc = RunCli("recover --estimator model --json --currents 0,0,0.2,0");
+  EXPECT_NE(arc.out.find("\"arc_length_deg\":"), std::string::npos) << arc.out;
+  const Result paper =
+      RunCli("recover --json --currents 0.7530524081576655,0,0.7530524081576656,0");
+  EXPECT_EQ(paper.out.find("candidates"), std::string::npos) << paper.out;
+  EXPECT_EQ(RunCli("errmap --estimator wls --alpha-step 2 --phi-step 2 --out " +
+                   (TempDir() / "w.csv").string())
+                .status,
+            0);
+}
+
 TEST(CliTest, StudiesWriteTheirExactHeaders) {
   const fs::path characteristic = TempDir() / "characteristic.csv";
   const Result c = RunCli("characteristic --step 1 --out " + characteristic.string());
@@ -150,7 +170,7 @@ TEST(CliTest, UsageErrorsExitTwoWithOneLine) {
   ExpectUsageError("fly", "fly");
   ExpectUsageError("recover", "--currents");
   ExpectUsageError("recover --currents 1,2", "four numbers");
-  ExpectUsageError("recover --currents 0.1,0,0,0 --estimator kalman", "one of: paper");
+  ExpectUsageError("recover --currents 0.1,0,0,0 --estimator kalman", "one of: paper, model, wls");
   ExpectUsageError("currents", "--alpha");
   ExpectUsageError("currents --alpha abc", "--alpha");
   ExpectUsageError("currents --alpha 200", "0 <= alpha <= 180");

@@ -1,2 +1,3 @@
 heliotrope_test(paper_estimator_test paper_estimator_test.cc)
 heliotrope_test(sun_estimate_test sun_estimate_test.cc)
+heliotrope_test(model_estimator_test model_estimator_test.cc)

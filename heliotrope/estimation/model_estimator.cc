@@ -1,0 +1,264 @@
+#include "heliotrope/estimation/model_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "heliotrope/math/angles.h"
+
+namespace heliotrope::estimation {
+namespace {
+
+constexpr int kGrid = 16;        // samples of X = cos α over the shaded band
+constexpr int kIterations = 40;  // of the Illinois method; it stops at a bracket of 1e-15
+
+// A root of a continuous f on [lo, hi], where f(lo) and f(hi) have opposite signs: the
+// Illinois variant of regula falsi, superlinear where bisection is linear.
+template <typename F>
+double Bisect(F&& f, double lo, double hi) {
+  double f_lo = f(lo), f_hi = f(hi);
+  int side = 0;
+  for (int k = 0; k < kIterations && hi - lo > 1e-15; ++k) {
+    double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    const double fx = f(x);
+    if (fx == 0.0) return x;
+    if ((fx > 0.0) == (f_lo > 0.0)) {
+      lo = x, f_lo = fx;
+      if (side == -1) f_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = x, f_hi = fx;
+      if (side == 1) f_lo *= 0.5;
+      side = 1;
+    }
+  }
+  return std::abs(f_lo) < std::abs(f_hi) ? lo : hi;
+}
+
+double MaxPairAngle(const SunEstimate& e) {
+  double spread = 0.0;
+  for (int i = 0; i < e.n_candidates; ++i) {
+    for (int j = i + 1; j < e.n_candidates; ++j) {
+      spread = std::max(spread, AngleBetween(e.candidates[static_cast<std::size_t>(i)],
+                                             e.candidates[static_cast<std::size_t>(j)]));
+    }
+  }
+  return spread;
+}
+
+}  // namespace
+
+ModelEstimator::ModelEstimator(const sensor::PyramidSensor& sensor, double tolerance)
+    : sensor_(sensor), tolerance_(tolerance) {
+  u_ = {Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1), Eigen::Vector2d(1, 0),
+        Eigen::Vector2d(-1, 0)};
+}
+
+Eigen::Vector3d ModelEstimator::FromAzimuthPlane(int face, double x, double along,
+                                                 double across) const {
+  const Eigen::Vector2d& u = u_[static_cast<std::size_t>(face)];
+  const Eigen::Vector2d perp(-u.y(), u.x());
+  const Eigen::Vector2d w = along * u + across * perp;
+  return UnitOrBoresight(Eigen::Vector3d(x, w.x(), w.y()));
+}
+
+SunEstimate ModelEstimator::Estimate(const sensor::Currents& currents) const {
+  SunEstimate e;
+  e.status = CheckCurrents(currents, sensor_.params().i_max, &e.bad_face);
+  if (!e.ok()) return e;
+  std::array<double, 4> g{};
+  std::array<int, 4> lit{};
+  for (int n = 0; n < 4; ++n) {
+    g[static_cast<std::size_t>(n)] = std::min(currents[n] / sensor_.params().i_max, 1.0);
+    if (g[static_cast<std::size_t>(n)] > 0.0) lit[static_cast<std::size_t>(e.lit++)] = n;
+  }
+  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta();
+  if (e.lit >= 3) {
+    // n_n · v = g_n on the lit faces; K only scales v.
+    Eigen::Vector3d v;
+    if (e.lit == 4) {
+      v = {(g[0] + g[1] + g[2] + g[3]) / (4.0 * cb), (g[2] - g[3]) / (2.0 * sb),
+           (g[0] - g[1]) / (2.0 * sb)};
+    } else {
+      Eigen::Matrix3d rows;
+      Eigen::Vector3d rhs;
+      for (int r = 0; r < 3; ++r) {
+        rows.row(r) = sensor_.normals()[static_cast<std::size_t>(lit[static_cast<std::size_t>(r)])]
+                          .transpose();
+        rhs[r] = g[static_cast<std::size_t>(lit[static_cast<std::size_t>(r)])];
+      }
+      v = rows.partialPivLu().solve(rhs);
+    }
+    e.sun_S = UnitOrBoresight(v);
+    e.candidates[0] = e.sun_S;
+    e.n_candidates = 1;
+    return e;
+  }
+  if (e.lit == 2) {
+    TwoFaces(g, lit[0], lit[1], &e);
+  } else {
+    OneFace(g, lit[0], &e);
+  }
+  return e;
+}
+
+void ModelEstimator::TwoFaces(const std::array<double, 4>& g, int a, int b, SunEstimate* e) const {
+  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta(), c_pr = sensor_.cos_eps_pr();
+  const Eigen::Vector2d& ua = u_[static_cast<std::size_t>(a)];
+  const Eigen::Vector2d& ub = u_[static_cast<std::size_t>(b)];
+  const double ga = g[static_cast<std::size_t>(a)], gb = g[static_cast<std::size_t>(b)];
+  if (std::abs(ua.dot(ub)) > 0.5) {
+    // Opposite faces lit, the others dark: no direction gives that (SPEC §3: two lit faces
+    // are always adjacent). The nearest fit: the plane of the two normals.
+    e->sun_S = UnitOrBoresight(ga * sensor_.normals()[static_cast<std::size_t>(a)] +
+                               gb * sensor_.normals()[static_cast<std::size_t>(b)]);
+    e->candidates[0] = e->sun_S;
+    e->n_candidates = 1;
+    return;
+  }
+  // c_n(X) and f(X) = c_a² + c_b² − (1 − X²), with the shading K(X).
+  const auto coefficients = [&](double x, double* ca, double* cbv) {
+    const double k = std::max(sensor_.IlluminationFromCosAlpha(x), 1e-300);
+    *ca = (ga / k - x * cb) / sb;
+    *cbv = (gb / k - x * cb) / sb;
+  };
+  const auto f = [&](double x) {
+    double ca, cbv;
+    coefficients(x, &ca, &cbv);
+    return ca * ca + cbv * cbv - (1.0 - x * x);
+  };
+  std::array<double, 6> roots{};
+  int n_roots = 0;
+  const auto add = [&](double x) {
+    if (n_roots < static_cast<int>(roots.size())) roots[static_cast<std::size_t>(n_roots++)] = x;
+  };
+  // Unshaded, X ≥ cos α_M: (1 + cos²β) X² − 2 cos β (g_a + g_b) X + g_a² + g_b² − sin²β = 0.
+  const double x_m = std::cos(sensor_.params().alpha_m);
+  {
+    const double qa = 1.0 + cb * cb, qb = -2.0 * cb * (ga + gb), qc = ga * ga + gb * gb - sb * sb;
+    double disc = qb * qb - 4.0 * qa * qc;
+    // A tangent line (the Sun in the plane of the two normals, at α_gr on the diagonal) has a
+    // discriminant that rounding can push just below zero: a double root.
+    if (disc < 0.0 && disc > -1e-12) disc = 0.0;
+    if (disc >= 0.0) {
+      const double r = std::sqrt(disc);
+      for (double x : {(-qb + r) / (2.0 * qa), (-qb - r) / (2.0 * qa)}) {
+        if (x >= x_m && x <= 1.0) add(x);
+      }
+    }
+  }
+  // Shaded, 0 < X < cos α_M: sign changes of f on a grid, refined by bisection.
+  double best_x = x_m, best_f = std::abs(f(x_m));
+  double x_prev = x_m * 1e-6, f_prev = f(x_prev);
+  for (int k = 1; k <= kGrid; ++k) {
+    const double x = x_m * static_cast<double>(k) / kGrid;
+    const double fx = f(x);
+    if ((fx > 0.0) != (f_prev > 0.0)) add(Bisect(f, x_prev, x));
+    if (std::abs(fx) < best_f) best_f = std::abs(fx), best_x = x;
+    x_prev = x, f_prev = fx;
+  }
+  // Keep the roots with both other faces dark (within the tolerance, in cosine units).
+  const double tol = tolerance_;
+  const auto make = [&](double x) {
+    double ca, cbv;
+    coefficients(x, &ca, &cbv);
+    const double s = std::sqrt(std::max(0.0, 1.0 - x * x));
+    Eigen::Vector2d w = ca * ua + cbv * ub;
+    // With noise |w| ≠ sin α: keep the direction of w and the boresight angle.
+    if (w.norm() > 0.0) w *= s / w.norm();
+    return Eigen::Vector3d(x, w.x(), w.y());
+  };
+  for (int r = 0; r < n_roots; ++r) {
+    const double x = roots[static_cast<std::size_t>(r)];
+    double ca, cbv;
+    coefficients(x, &ca, &cbv);
+    const double k = sensor_.IlluminationFromCosAlpha(x);
+    const bool dark = x * cb - sb * ca <= c_pr + tol / std::max(k, 1e-6) &&
+                      x * cb - sb * cbv <= c_pr + tol / std::max(k, 1e-6);
+    if (dark && e->n_candidates < 4)
+      e->candidates[static_cast<std::size_t>(e->n_candidates++)] = make(x).normalized();
+  }
+  if (e->n_candidates == 0) {
+    // Nothing fits exactly (noise): the grid point nearest a fit.
+    e->candidates[0] = make(best_x).normalized();
+    e->n_candidates = 1;
+  }
+  // The pick: the candidate nearest the boresight.
+  int pick = 0;
+  for (int i = 1; i < e->n_candidates; ++i) {
+    if (e->candidates[static_cast<std::size_t>(i)].x() >
+        e->candidates[static_cast<std::size_t>(pick)].x())
+      pick = i;
+  }
+  e->sun_S = e->candidates[static_cast<std::size_t>(pick)];
+  e->spread_rad = MaxPairAngle(*e);
+  e->unique = e->n_candidates == 1 || e->spread_rad < 1e-9;
+}
+
+void ModelEstimator::OneFace(const std::array<double, 4>& g, int a, SunEstimate* e) const {
+  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta(), c_pr = sensor_.cos_eps_pr();
+  const double ga = g[static_cast<std::size_t>(a)];
+  const double beta = sensor_.params().beta;
+  // The middle of the arc: on the face's azimuth, K(α) cos(α − β) = g with α ≥ β; this is
+  // decreasing in α there, from K(β) down to 0 at 90°.
+  const auto h = [&](double x) {
+    const double s = std::sqrt(std::max(0.0, 1.0 - x * x));
+    return sensor_.IlluminationFromCosAlpha(x) * (x * cb + s * sb) - ga;
+  };
+  const double x_beta = std::cos(beta);
+  const double x0 = h(x_beta) <= 0.0 ? x_beta : Bisect(h, 1e-12, x_beta);
+  const double s0 = std::sqrt(std::max(0.0, 1.0 - x0 * x0));
+  e->sun_S = FromAzimuthPlane(a, x0, s0, 0.0);
+  e->unique = false;
+  e->arc = true;
+  // Along the arc, for each X: n_a·s = g/K gives the component c along the face's azimuth and
+  // t = √(1 − X² − c²) across it; the neighbours stay dark while |t| ≤ (cos ε_PR − X cos β)/sin β.
+  const auto across = [&](double x, double* c) {
+    const double k = std::max(sensor_.IlluminationFromCosAlpha(x), 1e-300);
+    *c = (ga / k - x * cb) / sb;
+    return 1.0 - x * x - *c * *c;  // t², negative where no point fits
+  };
+  const auto slack = [&](double x) {  // > 0 while the point is on the arc
+    double c;
+    const double t2 = across(x, &c);
+    if (t2 < 0.0) return -1.0;
+    return (c_pr - x * cb) / sb - std::sqrt(t2);
+  };
+  // The arc runs from X0 to the X where the slack reaches zero, on whichever side has t² ≥ 0.
+  const double step = 1e-3;
+  const double side_probe = std::max(1e-9, x0 - step);
+  double c_tmp;
+  const bool towards_horizon = across(side_probe, &c_tmp) >= 0.0;
+  double inside = x0, outside = x0;
+  bool found = false;
+  for (int k = 1; k <= 64; ++k) {  // walk in X in steps of 1/64 of the range
+    const double x = towards_horizon ? x0 - x0 * k / 64.0 : x0 + (1.0 - x0) * k / 64.0;
+    if (slack(x) <= 0.0) {
+      outside = x;
+      found = true;
+      break;
+    }
+    inside = x;
+  }
+  const double x_end = found ? Bisect(slack, inside, outside) : inside;
+  double c_end;
+  const double t_end = std::sqrt(std::max(0.0, across(x_end, &c_end)));
+  e->candidates[0] = FromAzimuthPlane(a, x_end, c_end, t_end);
+  e->candidates[1] = FromAzimuthPlane(a, x_end, c_end, -t_end);
+  e->n_candidates = 2;
+  e->spread_rad = AngleBetween(e->candidates[0], e->candidates[1]);
+  // Length: twice the polyline from the middle to one end.
+  double length = 0.0;
+  Eigen::Vector3d prev = e->sun_S;
+  for (int k = 1; k <= 16; ++k) {
+    const double x = x0 + (x_end - x0) * k / 16.0;
+    double c;
+    const double t = std::sqrt(std::max(0.0, across(x, &c)));
+    const Eigen::Vector3d p = FromAzimuthPlane(a, x, c, t);
+    length += AngleBetween(prev, p);
+    prev = p;
+  }
+  e->arc_length_rad = 2.0 * length;
+}
+
+}  // namespace heliotrope::estimation

@@ -1,0 +1,46 @@
+#include "heliotrope/estimation/wls_estimator.h"
+
+#include <Eigen/Cholesky>
+#include <array>
+
+namespace heliotrope::estimation {
+
+SunEstimate WlsEstimator::Estimate(const sensor::Currents& currents) const {
+  SunEstimate e;
+  e.status = CheckCurrents(currents, sensor_.params().i_max, &e.bad_face);
+  if (!e.ok()) return e;
+  std::array<int, 4> lit{};
+  std::array<double, 4> g{};
+  for (int n = 0; n < 4; ++n) {
+    g[static_cast<std::size_t>(n)] = currents[n] / sensor_.params().i_max;
+    if (g[static_cast<std::size_t>(n)] > 0.0) lit[static_cast<std::size_t>(e.lit++)] = n;
+  }
+  const auto& normals = sensor_.normals();
+  Eigen::Vector3d v;
+  if (e.lit >= 3) {
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (int k = 0; k < e.lit; ++k) {
+      const double w = g[static_cast<std::size_t>(lit[static_cast<std::size_t>(k)])];
+      const Eigen::Vector3d& nn =
+          normals[static_cast<std::size_t>(lit[static_cast<std::size_t>(k)])];
+      normal += w * nn * nn.transpose();
+      rhs += w * w * nn;
+    }
+    v = normal.ldlt().solve(rhs);
+  } else if (e.lit == 2) {
+    // Rank two: the minimum-norm solution v = Nᵀ (N Nᵀ)⁻¹ g, in the plane of the two normals
+    // (the weights drop out of an exactly determined system).
+    const Eigen::Vector3d& na = normals[static_cast<std::size_t>(lit[0])];
+    const Eigen::Vector3d& nb = normals[static_cast<std::size_t>(lit[1])];
+    const double c = na.dot(nb);
+    const double ga = g[static_cast<std::size_t>(lit[0])], gb = g[static_cast<std::size_t>(lit[1])];
+    v = ((ga - c * gb) * na + (gb - c * ga) * nb) / (1.0 - c * c);
+  } else {
+    v = normals[static_cast<std::size_t>(lit[0])];
+  }
+  e.sun_S = UnitOrBoresight(v);
+  return e;
+}
+
+}  // namespace heliotrope::estimation

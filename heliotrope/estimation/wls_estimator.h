@@ -1,0 +1,25 @@
+#pragma once
+/// The classical coarse-sun-sensor estimate, as a baseline (SPEC §3, "beyond the paper"):
+/// weighted least squares of n_n · v = i_n / I_max over the lit faces, weights w_n = i_n / I_max
+/// (a bright face's reading is the more reliable), normalised. With two lit faces the normal
+/// matrix is singular and the minimum-norm solution lies in the plane of the two normals;
+/// with one it is the face normal: the usual "sum of lit normals" behaviour of such sensors.
+
+#include <string_view>
+
+#include "heliotrope/estimation/sun_estimate.h"
+#include "heliotrope/sensor/pyramid_sensor.h"
+
+namespace heliotrope::estimation {
+
+class WlsEstimator final : public SunEstimator {
+ public:
+  explicit WlsEstimator(const sensor::PyramidSensor& sensor) : sensor_(sensor) {}
+  SunEstimate Estimate(const sensor::Currents& currents) const override;
+  std::string_view name() const override { return "wls"; }
+
+ private:
+  sensor::PyramidSensor sensor_;
+};
+
+}  // namespace heliotrope::estimation
