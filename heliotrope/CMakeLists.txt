@@ -17,6 +17,7 @@ add_library(heliotrope
   estimation/paper_estimator.cc
   estimation/model_estimator.cc
   estimation/wls_estimator.cc
+  estimation/tracking_estimator.cc
   estimation/registry.cc
   study/characteristic.cc
   study/error_map.cc

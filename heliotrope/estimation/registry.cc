@@ -13,7 +13,7 @@
 
 namespace heliotrope::estimation {
 namespace {
-constexpr std::array<std::string_view, 3> kNames = {"paper", "model", "wls"};
+constexpr std::array<std::string_view, 4> kNames = {"paper", "model", "wls", "tracking"};
 }  // namespace
 
 std::span<const std::string_view> EstimatorNames() { return kNames; }
@@ -28,7 +28,8 @@ void ValidateEstimatorName(std::string_view name) {
 std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
                                             const sensor::PyramidSensor& sensor) {
   ValidateEstimatorName(name);
-  if (name == "model") return std::make_unique<ModelEstimator>(sensor);
+  // "tracking" needs a history; taken one reading at a time it is the model's snapshot.
+  if (name == "model" || name == "tracking") return std::make_unique<ModelEstimator>(sensor);
   if (name == "wls") return std::make_unique<WlsEstimator>(sensor);
   return std::make_unique<PaperEstimator>(sensor);
 }

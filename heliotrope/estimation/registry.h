@@ -13,7 +13,8 @@ namespace heliotrope::estimation {
 /// The names MakeEstimator accepts, in the order the docs list them.
 std::span<const std::string_view> EstimatorNames();
 
-/// The estimator called `name` for `sensor`. Throws ParameterError ("estimator") naming
+/// The estimator called `name` for `sensor`. "tracking" is stateful (TrackingEstimator, used
+/// by the simulation); for a single reading it is the model-inverting snapshot. Throws ParameterError ("estimator") naming
 /// the allowed names when there is none of that name.
 std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
                                             const sensor::PyramidSensor& sensor);

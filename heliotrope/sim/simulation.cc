@@ -6,6 +6,7 @@
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
+#include "heliotrope/estimation/tracking_estimator.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
 #include "heliotrope/math/rotation.h"
@@ -74,6 +75,10 @@ RunResult RunSimulation(const Scenario& scenario,
   ValidateScenario(scenario);
   const sensor::PyramidSensor sensor(scenario.sensor);
   const auto estimator = estimation::MakeEstimator(scenario.estimator_name, sensor);
+  std::optional<estimation::TrackingEstimator> tracker;
+  if (scenario.estimator_name == "tracking") tracker.emplace(sensor, scenario.control.R_BS);
+  estimation::TrackingState track;
+  std::optional<double> first_in_view_s;
   const dynamics::RigidBody body(scenario.inertia_kg_m2);
   const dynamics::ThrusterSet thrusters(scenario.thrusters);
   dynamics::ValidateGyroParams(scenario.gyro);
@@ -125,19 +130,26 @@ RunResult RunSimulation(const Scenario& scenario,
       const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
       currents = sensor::ApplySensorErrors(sensor, scenario.sensor_errors, currents, z);
     }
-    const estimation::SunEstimate estimate = estimator->Estimate(currents);
     if (t_ns >= next_gyro_ns) {
       const Eigen::Vector3d draw =
           dynamics::IsIdeal(scenario.gyro) ? Eigen::Vector3d::Zero() : rng.Normal3();
       w_meas = dynamics::MeasureRate(scenario.gyro, x.w_NB_B, draw);
       next_gyro_ns += gyro_period_ns;
     }
+    const estimation::SunEstimate estimate =
+        tracker ? tracker->Update(currents, w_meas, cp.period_s, &track) : estimator->Estimate(currents);
     const double t_s = static_cast<double>(t_ns) / 1e9;
     if (t_ns == 0) result.sun_in_view_at_start = estimate.ok();
+    if (estimate.ok() && !first_in_view_s) first_in_view_s = t_s;
     // An estimate equal to the truth to 1e-15 (the exact cases, all of hold) adds no error:
     // skip its angles, which are most of a cycle's cost.
     if (estimate.ok() && (estimate.sun_S - sun_S).squaredNorm() > 1e-30) {
       const double alpha_true = OffBoresightAngle(sun_S);
+      const double angle_err = AngleBetween(estimate.sun_S, sun_S);
+      result.max_angle_err_rad = std::max(result.max_angle_err_rad, angle_err);
+      if (t_s >= *first_in_view_s + 10.0) {
+        result.max_angle_err_after_10s_rad = std::max(result.max_angle_err_after_10s_rad, angle_err);
+      }
       result.max_alpha_err_rad =
           std::max(result.max_alpha_err_rad, std::abs(estimate.alpha() - alpha_true));
       if (alpha_true >= scenario.phi_err_min_alpha_rad) {

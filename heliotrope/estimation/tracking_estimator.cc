@@ -1,0 +1,88 @@
+#include "heliotrope/estimation/tracking_estimator.h"
+
+#include <cmath>
+
+#include "heliotrope/math/angles.h"
+
+namespace heliotrope::estimation {
+
+TrackingEstimator::TrackingEstimator(const sensor::PyramidSensor& sensor, const Eigen::Matrix3d& R_BS,
+                                     double reset_angle_rad, double tolerance)
+    : sensor_(sensor), model_(sensor, tolerance), R_SB_(R_BS.transpose()), reset_angle_(reset_angle_rad) {}
+
+Eigen::Vector3d TrackingEstimator::OntoArc(const Eigen::Vector3d& p, int face, double g) const {
+  const Eigen::Vector3d& n = sensor_.normals()[static_cast<std::size_t>(face)];
+  Eigen::Vector3d s = p;
+  for (int k = 0; k < 4; ++k) {
+    const double x = s.x();
+    const double k0 = sensor_.IlluminationFromCosAlpha(x);
+    const double dx = 1e-7;
+    const double dk = (sensor_.IlluminationFromCosAlpha(std::min(1.0, x + dx)) -
+                       sensor_.IlluminationFromCosAlpha(std::max(0.0, x - dx))) /
+                      (std::min(1.0, x + dx) - std::max(0.0, x - dx));
+    const double h = k0 * n.dot(s) - g;
+    const Eigen::Vector3d grad = k0 * n + n.dot(s) * dk * Eigen::Vector3d::UnitX();
+    // Project the gradient onto the sphere's tangent plane, step, renormalise.
+    const Eigen::Vector3d tangent = grad - grad.dot(s) * s;
+    const double t2 = tangent.squaredNorm();
+    if (!(t2 > 0.0)) break;
+    s = UnitOrBoresight(s - (h / t2) * tangent);
+  }
+  return s;
+}
+
+SunEstimate TrackingEstimator::Update(const sensor::Currents& currents, const Eigen::Vector3d& w_B, double dt_s,
+                                      TrackingState* state) const {
+  SunEstimate snap = model_.Estimate(currents);
+  if (!snap.ok()) {
+    state->valid = false;  // the Sun is lost: the next estimate restarts the track
+    return snap;
+  }
+  if (!state->valid) {
+    state->valid = true;
+    ++state->resets;
+    state->sun_S = snap.sun_S;
+    return snap;
+  }
+  // Predict: the Sun turns at −ω_S in S.
+  const Eigen::Vector3d w_S = R_SB_ * w_B;
+  const double angle = w_S.norm() * dt_s;
+  Eigen::Vector3d p = state->sun_S;
+  if (angle > 0.0) p = Eigen::AngleAxisd(-angle, w_S / w_S.norm()) * p;
+
+  Eigen::Vector3d corrected = snap.sun_S;
+  if (snap.arc) {
+    int face = 0;
+    for (int n = 0; n < 4; ++n) {
+      if (currents[n] > 0.0) face = n;
+    }
+    const Eigen::Vector3d on = OntoArc(p, face, std::min(currents[face] / sensor_.params().i_max, 1.0));
+    const sensor::Currents check = sensor::MeasureCurrents(sensor_, on);
+    bool fits = true;
+    for (int n = 0; n < 4; ++n) fits = fits && ((check[n] > 0.0) == (currents[n] > 0.0));
+    if (fits) {
+      corrected = on;
+    } else {
+      corrected = AngleBetween(p, snap.candidates[0]) < AngleBetween(p, snap.candidates[1]) ? snap.candidates[0]
+                                                                                          : snap.candidates[1];
+    }
+  } else if (!snap.unique) {
+    int best = 0;
+    for (int k = 1; k < snap.n_candidates; ++k) {
+      if (AngleBetween(p, snap.candidates[static_cast<std::size_t>(k)]) <
+          AngleBetween(p, snap.candidates[static_cast<std::size_t>(best)])) {
+        best = k;
+      }
+    }
+    corrected = snap.candidates[static_cast<std::size_t>(best)];
+  }
+  if (AngleBetween(p, corrected) > reset_angle_) {
+    ++state->resets;
+    corrected = snap.arc || !snap.unique ? snap.sun_S : corrected;
+  }
+  state->sun_S = corrected;
+  snap.sun_S = corrected;
+  return snap;
+}
+
+}  // namespace heliotrope::estimation
