@@ -21,6 +21,7 @@ add_library(heliotrope
   estimation/registry.cc
   study/characteristic.cc
   study/error_map.cc
+  study/compare.cc
 )
 target_include_directories(heliotrope PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heliotrope PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads

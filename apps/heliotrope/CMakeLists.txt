@@ -8,6 +8,7 @@ add_executable(heliotrope_cli
   cmd_studies.cc
   cmd_simulate.cc
   cmd_campaign.cc
+  cmd_compare.cc
   campaign_report.cc
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope

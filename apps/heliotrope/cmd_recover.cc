@@ -91,8 +91,9 @@ void AddRecoverCommand(CLI::App& app) {
           "--currents", options->currents,
           "i1,i2,i3,i4 in the unit of sensor.i_max (nan and inf are judged, not parsed away)")
       ->required();
-  command->add_option("--estimator", options->estimator,
-                      "Estimator name (default: config key estimator.name): paper, model, wls");
+  command->add_option(
+      "--estimator", options->estimator,
+      "Estimator name (default: config key estimator.name, tracking): paper, model, wls, tracking");
   command->add_flag("--json", options->json, "Print one JSON object");
   command->callback([options] { Run(*options); });
 }

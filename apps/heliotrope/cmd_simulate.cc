@@ -30,7 +30,8 @@ std::string SummaryJson(const sim::RunResult& r) {
   return fmt::format(
       "{{\"success\":{},\"acquisition_time_s\":{},\"fuel_kg\":{},\"pulses\":{},\"max_alpha_err_"
       "deg\":{},"
-      "\"max_phi_err_deg\":{},\"max_angle_err_deg\":{},\"max_angle_err_after_10s_deg\":{},\"final_pointing_err_deg\":{},\"final_rate_deg_s\":{},\"sim_time_s\":"
+      "\"max_phi_err_deg\":{},\"max_angle_err_deg\":{},\"max_angle_err_after_10s_deg\":{},\"final_"
+      "pointing_err_deg\":{},\"final_rate_deg_s\":{},\"sim_time_s\":"
       "{}}}\n",
       r.success ? "true" : "false",
       r.acquisition_time_s ? io::JsonNumber(*r.acquisition_time_s) : std::string("null"),

@@ -34,6 +34,7 @@ struct ErrmapOptions {
 
 struct StudiesOptions {
   ConfigOptions config;
+  std::string estimator = "paper";  // the paper's Figs. 6-7 are of its own recovery
   std::string out = "results";
   int threads = DefaultThreads();
 };
@@ -106,8 +107,9 @@ void AddErrmapCommand(CLI::App& app) {
                       "[deg] alpha step (default 0.1)");
   command->add_option("--phi-step", options->grid.phi_step_deg,
                       "[deg] azimuth step over [0, 360) (default 0.1)");
-  command->add_option("--estimator", options->estimator,
-                      "Estimator name (default: config key estimator.name): paper, model, wls");
+  command->add_option(
+      "--estimator", options->estimator,
+      "Estimator name (default: config key estimator.name, tracking): paper, model, wls, tracking");
   AddThreadsOption(*command, options->threads);
   command->add_option("--out", options->out, "CSV file to write (default: stdout)");
   command->callback([options] {
@@ -129,6 +131,8 @@ void AddStudiesCommand(CLI::App& app) {
   command->add_option("--out", options->out,
                       "Folder for characteristic.csv and errmap.csv (default results)");
   AddThreadsOption(*command, options->threads);
+  command->add_option("--estimator", options->estimator,
+                      "Estimator of the error map (default paper, as in the paper's Figs. 6-7)");
   command->callback([options] {
     const io::Config config = Load(options->config);
     const sensor::PyramidSensor sensor(config.sensor);
@@ -145,11 +149,11 @@ void AddStudiesCommand(CLI::App& app) {
                CharacteristicSummaryText(sensor, study::SummarizeCharacteristic(characteristic)));
 
     const study::ErrorMapGrid grid;  // 60..90 deg, 0.1 x 0.1 deg
-    const ErrmapRun run = RunErrmap(sensor, config.estimator_name, grid, options->threads);
+    const ErrmapRun run = RunErrmap(sensor, options->estimator, grid, options->threads);
     const std::string errmap_path = options->out + "/errmap.csv";
     WriteFileAtomically(errmap_path, io::ErrorMapCsv(run.rows));
     fmt::print("Error map (Figs. 6, 7): heliotrope errmap --estimator {} --out {}\n{}",
-               config.estimator_name, errmap_path, run.summary);
+               options->estimator, errmap_path, run.summary);
   });
 }
 

@@ -56,5 +56,6 @@ void AddErrmapCommand(CLI::App& app);
 void AddStudiesCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddCampaignCommand(CLI::App& app);
+void AddCompareCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

@@ -14,8 +14,8 @@ namespace heliotrope::estimation {
 std::span<const std::string_view> EstimatorNames();
 
 /// The estimator called `name` for `sensor`. "tracking" is stateful (TrackingEstimator, used
-/// by the simulation); for a single reading it is the model-inverting snapshot. Throws ParameterError ("estimator") naming
-/// the allowed names when there is none of that name.
+/// by the simulation); for a single reading it is the model-inverting snapshot. Throws
+/// ParameterError ("estimator") naming the allowed names when there is none of that name.
 std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
                                             const sensor::PyramidSensor& sensor);
 

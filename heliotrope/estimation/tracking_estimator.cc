@@ -6,9 +6,13 @@
 
 namespace heliotrope::estimation {
 
-TrackingEstimator::TrackingEstimator(const sensor::PyramidSensor& sensor, const Eigen::Matrix3d& R_BS,
-                                     double reset_angle_rad, double tolerance)
-    : sensor_(sensor), model_(sensor, tolerance), R_SB_(R_BS.transpose()), reset_angle_(reset_angle_rad) {}
+TrackingEstimator::TrackingEstimator(const sensor::PyramidSensor& sensor,
+                                     const Eigen::Matrix3d& R_BS, double reset_angle_rad,
+                                     double tolerance)
+    : sensor_(sensor),
+      model_(sensor, tolerance),
+      R_SB_(R_BS.transpose()),
+      reset_angle_(reset_angle_rad) {}
 
 Eigen::Vector3d TrackingEstimator::OntoArc(const Eigen::Vector3d& p, int face, double g) const {
   const Eigen::Vector3d& n = sensor_.normals()[static_cast<std::size_t>(face)];
@@ -31,8 +35,8 @@ Eigen::Vector3d TrackingEstimator::OntoArc(const Eigen::Vector3d& p, int face, d
   return s;
 }
 
-SunEstimate TrackingEstimator::Update(const sensor::Currents& currents, const Eigen::Vector3d& w_B, double dt_s,
-                                      TrackingState* state) const {
+SunEstimate TrackingEstimator::Update(const sensor::Currents& currents, const Eigen::Vector3d& w_B,
+                                      double dt_s, TrackingState* state) const {
   SunEstimate snap = model_.Estimate(currents);
   if (!snap.ok()) {
     state->valid = false;  // the Sun is lost: the next estimate restarts the track
@@ -56,15 +60,17 @@ SunEstimate TrackingEstimator::Update(const sensor::Currents& currents, const Ei
     for (int n = 0; n < 4; ++n) {
       if (currents[n] > 0.0) face = n;
     }
-    const Eigen::Vector3d on = OntoArc(p, face, std::min(currents[face] / sensor_.params().i_max, 1.0));
+    const Eigen::Vector3d on =
+        OntoArc(p, face, std::min(currents[face] / sensor_.params().i_max, 1.0));
     const sensor::Currents check = sensor::MeasureCurrents(sensor_, on);
     bool fits = true;
     for (int n = 0; n < 4; ++n) fits = fits && ((check[n] > 0.0) == (currents[n] > 0.0));
     if (fits) {
       corrected = on;
     } else {
-      corrected = AngleBetween(p, snap.candidates[0]) < AngleBetween(p, snap.candidates[1]) ? snap.candidates[0]
-                                                                                          : snap.candidates[1];
+      corrected = AngleBetween(p, snap.candidates[0]) < AngleBetween(p, snap.candidates[1])
+                      ? snap.candidates[0]
+                      : snap.candidates[1];
     }
   } else if (!snap.unique) {
     int best = 0;

@@ -14,9 +14,9 @@
 namespace heliotrope::estimation {
 
 struct TrackingState {
-  bool valid = false;        ///< a track exists
+  bool valid = false;  ///< a track exists
   Eigen::Vector3d sun_S{1, 0, 0};
-  long resets = 0;           ///< times the track restarted from the snapshot (the first start included)
+  long resets = 0;  ///< times the track restarted from the snapshot (the first start included)
 };
 
 class TrackingEstimator {

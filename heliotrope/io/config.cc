@@ -40,9 +40,10 @@ i_max = 1.0
 r_bs = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0]
 
 [estimator]
-# Sun-direction recovery: "paper" (SPEC section 3, the paper's method), "model" (inverts the
-# full sensor model: shading, cut-off, dark faces) or "wls" (weighted least squares baseline).
-name = "paper"
+# Sun-direction recovery: "tracking" (gyro-aided, the best we measured: docs/estimators.md),
+# "model" (inverts the full sensor model: shading, cut-off, dark faces; one reading at a
+# time), "wls" (weighted least squares baseline) or "paper" (SPEC section 3, the paper's).
+name = "tracking"
 
 [initial]
 # The state at the start of `heliotrope simulate` (the default test turn, SPEC section 5).

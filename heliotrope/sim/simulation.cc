@@ -137,7 +137,8 @@ RunResult RunSimulation(const Scenario& scenario,
       next_gyro_ns += gyro_period_ns;
     }
     const estimation::SunEstimate estimate =
-        tracker ? tracker->Update(currents, w_meas, cp.period_s, &track) : estimator->Estimate(currents);
+        tracker ? tracker->Update(currents, w_meas, cp.period_s, &track)
+                : estimator->Estimate(currents);
     const double t_s = static_cast<double>(t_ns) / 1e9;
     if (t_ns == 0) result.sun_in_view_at_start = estimate.ok();
     if (estimate.ok() && !first_in_view_s) first_in_view_s = t_s;
@@ -148,7 +149,8 @@ RunResult RunSimulation(const Scenario& scenario,
       const double angle_err = AngleBetween(estimate.sun_S, sun_S);
       result.max_angle_err_rad = std::max(result.max_angle_err_rad, angle_err);
       if (t_s >= *first_in_view_s + 10.0) {
-        result.max_angle_err_after_10s_rad = std::max(result.max_angle_err_after_10s_rad, angle_err);
+        result.max_angle_err_after_10s_rad =
+            std::max(result.max_angle_err_after_10s_rad, angle_err);
       }
       result.max_alpha_err_rad =
           std::max(result.max_alpha_err_rad, std::abs(estimate.alpha() - alpha_true));

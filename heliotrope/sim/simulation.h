@@ -33,8 +33,8 @@ struct Scenario {
   sensor::PyramidSensorParams sensor = sensor::DefaultPyramidSensorParams();
   sensor::SensorErrors sensor_errors;  ///< beyond the paper; default ideal
   Eigen::Vector3d sensor_misalignment_rad =
-      Eigen::Vector3d::Zero();  ///< [rad] rotation vector
-                                ///< of the true sensor frame from the nominal one
+      Eigen::Vector3d::Zero();           ///< [rad] rotation vector
+                                         ///< of the true sensor frame from the nominal one
   std::string estimator_name = "paper";  ///< "tracking" runs estimation::TrackingEstimator
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Vector3d(700.0, 650.0, 550.0).asDiagonal();
   std::vector<dynamics::Thruster> thrusters = dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0);
@@ -93,8 +93,8 @@ struct RunResult {
   double max_phi_err_rad = 0.0;    ///< over cycles with an estimate and α ≥ phi_err_min_alpha
   double max_angle_err_rad = 0.0;  ///< angle between estimate and truth, over cycles with one
   double max_angle_err_after_10s_rad = 0.0;  ///< the same from 10 s after the Sun is first seen
-  double final_pointing_err_rad = 0.0;  ///< angle between e_target and the true Sun at the end
-  double final_rate_rad_s = 0.0;        ///< largest |ω_i| at the end
+  double final_pointing_err_rad = 0.0;       ///< angle between e_target and the true Sun at the end
+  double final_rate_rad_s = 0.0;             ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
   std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
 };

@@ -90,7 +90,7 @@ TEST(CliTest, RecoverRoundTripsTheCurrents) {
   const Result r = RunCli(args.str());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex shape(
-      R"(\{"sun_s":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":([-0-9.e]+),"phi_deg":([-0-9.e]+),"lit":([0-4]),"status":"ok"\}\n)");
+      R"(\{"sun_s":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":([-0-9.e]+),"phi_deg":([-0-9.e]+),"lit":([0-4]),"status":"ok"(,"unique":.*)?\}\n)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(r.out, m, shape)) << r.out;
   EXPECT_NEAR(std::stod(m[1]), 40.0, 1e-9);
@@ -115,18 +115,16 @@ TEST(CliTest, RecoverReportsNoSunAndBadCurrents) {
 }
 
 TEST(CliTest, RecoverWithTheModelReportsItsCandidates) {
-  const Result
-      amb =
-          RunCli(
-              "recover --estimator model --json --currents "
-              "0.7530524081576655,0,0.7530524081576656,0");  // α = 65°, φ = 45°
+  const Result amb = RunCli(
+      "recover --estimator model --json --currents "
+      "0.7530524081576655,0,0.7530524081576656,0");  // α = 65°, φ = 45°
   ASSERT_EQ(amb.status, 0) << amb.err;
   EXPECT_NE(amb.out.find("\"unique\":false"), std::string::npos) << amb.out;
   EXPECT_NE(amb.out.find("\"candidates\":[["), std::string::npos) << amb.out;
   const Result arc = RunCli("recover --estimator model --json --currents 0,0,0.2,0");
   EXPECT_NE(arc.out.find("\"arc_length_deg\":"), std::string::npos) << arc.out;
-  const Result paper =
-      RunCli("recover --json --currents 0.7530524081576655,0,0.7530524081576656,0");
+  const Result paper = RunCli(
+      "recover --json --estimator paper --currents 0.7530524081576655,0,0.7530524081576656,0");
   EXPECT_EQ(paper.out.find("candidates"), std::string::npos) << paper.out;
   EXPECT_EQ(RunCli("errmap --estimator wls --alpha-step 2 --phi-step 2 --out " +
                    (TempDir() / "w.csv").string())
@@ -192,7 +190,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
   ASSERT_EQ(json.status, 0) << json.err;
   const std::regex shape(
       R"(\{"success":true,"acquisition_time_s":[0-9.e+-]+,"fuel_kg":[0-9.e+-]+,"pulses":[0-9]+,)"
-      R"("max_alpha_err_deg":[0-9.e+-]+,"max_phi_err_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
+      R"("max_alpha_err_deg":[0-9.e+-]+,"max_phi_err_deg":[0-9.e+-]+,"max_angle_err_deg":[0-9.e+-]+,)"
+      R"("max_angle_err_after_10s_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
       R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+\}\n)");
   EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
 

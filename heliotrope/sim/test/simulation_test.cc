@@ -124,3 +124,33 @@ TEST(SimulationTest, ScenarioIsValidated) {
 
 }  // namespace
 }  // namespace heliotrope::sim
+
+namespace heliotrope::sim {
+namespace {
+
+TEST(SimulationTest, TrackingEstimatorHoldsTheTestTurnWithinTwoDegrees) {
+  // Issue 5: after the first 10 s in view the tracking estimate is within 2° of the truth,
+  // where the paper's recovery errs by tens of degrees.
+  Scenario s = TestTurn();
+  s.estimator_name = "tracking";
+  const RunResult tracking = RunSimulation(s);
+  s.estimator_name = "paper";
+  const RunResult paper = RunSimulation(s);
+  EXPECT_TRUE(tracking.success);
+  EXPECT_LE(RadToDeg(tracking.max_angle_err_after_10s_rad), 2.0);
+  EXPECT_GT(RadToDeg(paper.max_angle_err_after_10s_rad), 10.0);
+}
+
+TEST(SimulationTest, TrackingResolvesTheMirrorAmbiguityWithTheGyro) {
+  // Start in the two-fold band (α = 68°, φ = 45°): a snapshot cannot tell the mirror fits
+  // apart; the track, propagated by the gyro through the turn, keeps the right one once the
+  // Sun has been seen where the fit is unique.
+  Scenario s = TestTurn(80.0, 45.0);
+  s.estimator_name = "tracking";
+  const RunResult r = RunSimulation(s);
+  EXPECT_TRUE(r.success);
+  EXPECT_LE(RadToDeg(r.max_angle_err_after_10s_rad), 2.0);
+}
+
+}  // namespace
+}  // namespace heliotrope::sim
