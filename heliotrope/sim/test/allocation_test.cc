@@ -10,6 +10,7 @@
 
 #include "heliotrope/control/controller.h"
 #include "heliotrope/estimation/registry.h"
+#include "heliotrope/estimation/tracking_estimator.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 
@@ -84,6 +85,26 @@ TEST(AllocationTest, ControlCycleDoesNotAllocate) {
   g_armed = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_GT(tally.pulses, 0);
+}
+
+TEST(AllocationTest, ModelAndTrackingEstimatorsDoNotAllocate) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const auto model = estimation::MakeEstimator("model", sensor);
+  const auto wls = estimation::MakeEstimator("wls", sensor);
+  const estimation::TrackingEstimator tracking(sensor, control::DefaultMounting());
+  estimation::TrackingState state;
+  double sink = 0.0;
+  g_allocations = 0;
+  g_armed = true;
+  for (int k = 0; k < 2000; ++k) {
+    const sensor::Currents i =
+        sensor::MeasureCurrents(sensor, SunFromAngles(DegToRad(0.045 * k), DegToRad(3.0 * k)));
+    sink += model->Estimate(i).sun_S.x() + wls->Estimate(i).sun_S.x();
+    sink += tracking.Update(i, Eigen::Vector3d(0.001, 0.0, -0.002), 0.1, &state).sun_S.x();
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(sink, 0.0);
 }
 
 TEST(AllocationTest, TheCounterCounts) {

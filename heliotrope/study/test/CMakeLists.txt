@@ -1,2 +1,3 @@
 heliotrope_test(error_map_test error_map_test.cc)
 heliotrope_test(characteristic_test characteristic_test.cc)
+heliotrope_test(compare_test compare_test.cc)
