@@ -397,6 +397,7 @@ void AddCampaignCommand(CLI::App& app) {
                       "Number of cases (default: campaign.cases, 10000)");
   command->add_option("--seed", options->seed, "Campaign seed (default: campaign.seed, 1)");
   AddThreadsOption(*command, options->threads);
+  AddEstimatorOption(*command, options->config);
   command->add_option("--out", options->out,
                       "Folder for cases.csv, summary.json, campaign.txt (default campaign)");
   command->add_flag("--resume", options->resume,
@@ -406,6 +407,8 @@ void AddCampaignCommand(CLI::App& app) {
     if (options->config.config_path)
       suffix += fmt::format(" --config {}", *options->config.config_path);
     for (const std::string& set : options->config.sets) suffix += fmt::format(" --set '{}'", set);
+    if (options->config.estimator)
+      suffix += fmt::format(" --estimator {}", *options->config.estimator);
     Run(*options, suffix);
   });
 }

@@ -13,7 +13,6 @@ namespace {
 struct RecoverOptions {
   ConfigOptions config;
   std::string currents;
-  std::optional<std::string> estimator;
   bool json = false;
 };
 
@@ -26,8 +25,7 @@ void Run(const RecoverOptions& options) {
         fmt::format("--currents '{}' is not four numbers i1,i2,i3,i4", options.currents));
   }
   const sensor::Currents currents{(*values)[0], (*values)[1], (*values)[2], (*values)[3]};
-  const auto estimator =
-      estimation::MakeEstimator(options.estimator.value_or(config.estimator_name), sensor);
+  const auto estimator = estimation::MakeEstimator(config.estimator_name, sensor);
   const estimation::SunEstimate estimate = estimator->Estimate(currents);
   const std::string reason = estimation::DescribeStatus(estimate, currents, sensor.params().i_max);
   const bool bad_input = !estimate.ok() && estimate.status != estimation::EstimateStatus::kNoSun;
@@ -91,9 +89,7 @@ void AddRecoverCommand(CLI::App& app) {
           "--currents", options->currents,
           "i1,i2,i3,i4 in the unit of sensor.i_max (nan and inf are judged, not parsed away)")
       ->required();
-  command->add_option(
-      "--estimator", options->estimator,
-      "Estimator name (default: config key estimator.name, tracking): paper, model, wls, tracking");
+  AddEstimatorOption(*command, options->config);
   command->add_flag("--json", options->json, "Print one JSON object");
   command->callback([options] { Run(*options); });
 }

@@ -113,6 +113,7 @@ void AddSimulateCommand(CLI::App& app) {
   AddConfigOptions(*command, options->config);
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");
   command->add_flag("--json", options->json, "Print the summary as one JSON object");
+  AddEstimatorOption(*command, options->config);
   command->add_option(
       "--case", options->case_index,
       "Run case K of a campaign (its attitude, rate and dispersions) instead of the test turn");

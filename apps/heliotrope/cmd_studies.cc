@@ -27,7 +27,6 @@ struct CharacteristicOptions {
 struct ErrmapOptions {
   ConfigOptions config;
   study::ErrorMapGrid grid;
-  std::optional<std::string> estimator;
   int threads = DefaultThreads();
   std::optional<std::string> out;
 };
@@ -107,16 +106,13 @@ void AddErrmapCommand(CLI::App& app) {
                       "[deg] alpha step (default 0.1)");
   command->add_option("--phi-step", options->grid.phi_step_deg,
                       "[deg] azimuth step over [0, 360) (default 0.1)");
-  command->add_option(
-      "--estimator", options->estimator,
-      "Estimator name (default: config key estimator.name, tracking): paper, model, wls, tracking");
+  AddEstimatorOption(*command, options->config);
   AddThreadsOption(*command, options->threads);
   command->add_option("--out", options->out, "CSV file to write (default: stdout)");
   command->callback([options] {
     const io::Config config = Load(options->config);
     const sensor::PyramidSensor sensor(config.sensor);
-    const ErrmapRun run = RunErrmap(sensor, options->estimator.value_or(config.estimator_name),
-                                    options->grid, options->threads);
+    const ErrmapRun run = RunErrmap(sensor, config.estimator_name, options->grid, options->threads);
     Emit(options->out, io::ErrorMapCsv(run.rows), run.summary);
   });
 }

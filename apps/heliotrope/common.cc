@@ -19,10 +19,19 @@ void AddConfigOptions(CLI::App& command, ConfigOptions& options) {
       ->allow_extra_args(false);
 }
 
+void AddEstimatorOption(CLI::App& command, ConfigOptions& options) {
+  command.add_option("--estimator", options.estimator,
+                     "Sun-direction estimator, the config key estimator.name (default tracking): "
+                     "paper, model, wls, "
+                     "tracking");
+}
+
 io::Config Load(const ConfigOptions& options) {
   io::Config config;
+  std::vector<std::string> sets = options.sets;
+  if (options.estimator) sets.push_back("estimator.name=" + *options.estimator);
   try {
-    config = io::LoadConfig(options.config_path, options.sets);
+    config = io::LoadConfig(options.config_path, sets);
   } catch (const io::ConfigError& error) {
     throw UsageError(error.what());
   }

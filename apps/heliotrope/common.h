@@ -26,10 +26,14 @@ struct ExitRequest {
 struct ConfigOptions {
   std::optional<std::string> config_path;
   std::vector<std::string> sets;
+  std::optional<std::string> estimator;  ///< --estimator NAME: estimator.name, after the --sets
 };
 
 /// Adds --config FILE and --set key=value (repeatable) to `command`.
 void AddConfigOptions(CLI::App& command, ConfigOptions& options);
+
+/// Adds --estimator NAME (the config key estimator.name) to `command`.
+void AddEstimatorOption(CLI::App& command, ConfigOptions& options);
 
 /// Loads the configuration; prints its warnings to stderr.
 io::Config Load(const ConfigOptions& options);

@@ -7,10 +7,11 @@
 namespace heliotrope::study {
 namespace {
 
-const CompareRow& Find(const std::vector<CompareRow>& rows, const std::string& estimator, const std::string& condition,
-                       double alpha_lo) {
+const CompareRow& Find(const std::vector<CompareRow>& rows, const std::string& estimator,
+                       const std::string& condition, double alpha_lo) {
   for (const auto& r : rows) {
-    if (r.estimator == estimator && r.condition == condition && r.alpha_lo_deg == alpha_lo) return r;
+    if (r.estimator == estimator && r.condition == condition && r.alpha_lo_deg == alpha_lo)
+      return r;
   }
   throw std::runtime_error("row not found");
 }
@@ -27,7 +28,8 @@ TEST(CompareTest, EveryEstimatorBandAndCondition) {
   // unique band above α_M + 4°, so its 70-90° maximum is far below the paper's.
   EXPECT_LT(Find(rows, "paper", "ideal", 0.0).max_err_deg, 1e-6);
   EXPECT_LT(Find(rows, "model", "ideal", 0.0).max_err_deg, 1e-6);
-  EXPECT_LT(Find(rows, "model", "ideal", 70.0).max_err_deg, 0.6 * Find(rows, "paper", "ideal", 70.0).max_err_deg);
+  EXPECT_LT(Find(rows, "model", "ideal", 70.0).max_err_deg,
+            0.6 * Find(rows, "paper", "ideal", 70.0).max_err_deg);
   for (const auto& r : rows) EXPECT_GT(r.points, 0) << r.estimator << " " << r.condition;
 }
 
