@@ -32,15 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CampaignOptions {
-  ConfigOptions config;
-  std::optional<long> cases;
-  std::optional<std::uint64_t> seed;
-  int threads = DefaultThreads();
-  std::string out = "campaign";
-  bool resume = false;
-};
-
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSignal(int) { g_interrupted = true; }
 
@@ -293,7 +284,18 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
   return p;
 }
 
-void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
+}  // namespace
+
+std::string RerunSuffix(const ConfigOptions& config) {
+  std::string suffix;
+  if (config.config_path) suffix += fmt::format(" --config {}", *config.config_path);
+  for (const std::string& set : config.sets) suffix += fmt::format(" --set '{}'", set);
+  if (config.estimator) suffix += fmt::format(" --estimator {}", *config.estimator);
+  return suffix;
+}
+
+void RunCampaign(const CampaignOptions& o) {
+  const std::string rerun_suffix = RerunSuffix(o.config);
   const World world;
   const io::Config config = Load(o.config);
   const long cases = o.cases.value_or(config.cases);
@@ -385,8 +387,6 @@ void Run(const CampaignOptions& o, const std::string& rerun_suffix) {
   fmt::print("wrote {} and {}\n", p.csv.string(), (p.dir / "summary.json").string());
 }
 
-}  // namespace
-
 void AddCampaignCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
       "campaign",
@@ -402,15 +402,7 @@ void AddCampaignCommand(CLI::App& app) {
                       "Folder for cases.csv, summary.json, campaign.txt (default campaign)");
   command->add_flag("--resume", options->resume,
                     "Finish an interrupted campaign in --out: run only the missing cases");
-  command->callback([options] {
-    std::string suffix;
-    if (options->config.config_path)
-      suffix += fmt::format(" --config {}", *options->config.config_path);
-    for (const std::string& set : options->config.sets) suffix += fmt::format(" --set '{}'", set);
-    if (options->config.estimator)
-      suffix += fmt::format(" --estimator {}", *options->config.estimator);
-    Run(*options, suffix);
-  });
+  command->callback([options] { RunCampaign(*options); });
 }
 
 }  // namespace heliotrope::cli

@@ -3,6 +3,7 @@
 // and writing results to a file or to stdout.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -51,6 +52,22 @@ void AddThreadsOption(CLI::App& command, int& threads);
 /// Creates the folder `path` (given as option --out) if needed; throws UsageError if it cannot.
 void EnsureFolder(const std::string& path);
 
+/// `heliotrope campaign`'s options, shared with `report`, which runs one.
+struct CampaignOptions {
+  ConfigOptions config;
+  std::optional<long> cases;
+  std::optional<std::uint64_t> seed;
+  int threads = DefaultThreads();
+  std::string out = "campaign";
+  bool resume = false;
+};
+
+/// Runs a campaign as `heliotrope campaign` does (printing its summary table).
+void RunCampaign(const CampaignOptions& options);
+
+/// The --config/--set/--estimator arguments that a rerun command must repeat.
+std::string RerunSuffix(const ConfigOptions& config);
+
 // Each subcommand registers itself on the application.
 void AddConfigCommand(CLI::App& app);
 void AddCurrentsCommand(CLI::App& app);
@@ -61,5 +78,6 @@ void AddStudiesCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddCampaignCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
+void AddReportCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

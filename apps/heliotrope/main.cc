@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   AddSimulateCommand(app);
   AddCampaignCommand(app);
   AddCompareCommand(app);
+  AddReportCommand(app);
   // CLI11 would call an unknown command a missing one; say what was typed instead.
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

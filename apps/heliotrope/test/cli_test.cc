@@ -321,6 +321,41 @@ TEST(CliTest, CampaignKilledAndResumedEndsAsAnUninterruptedRun) {
   }
 }
 
+TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "Debian's python3-matplotlib is not installed (tools/deps.sh installs it)";
+  }
+  const fs::path dir = TempDir() / "report";
+  const Result r = RunCli("report --cases 80 --threads 2 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  for (const char* name : {"fig4", "fig5", "fig6", "fig7", "fig9", "fig10", "fig11", "campaign_time", "campaign_fuel",
+                           "campaign_time_vs_alpha", "campaign_success"}) {
+    const std::string png = Slurp(dir / (std::string(name) + ".png"));
+    ASSERT_GT(png.size(), 2000u) << name;
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
+    const std::string svg = Slurp(dir / (std::string(name) + ".svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+  }
+  // Every number in report.html's tables is one that summary.json holds.
+  const std::string summary = Slurp(dir / "campaign" / "summary.json");
+  std::vector<double> known;
+  const std::regex number(R"((-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?))");
+  for (auto it = std::sregex_iterator(summary.begin(), summary.end(), number); it != std::sregex_iterator(); ++it) {
+    known.push_back(std::stod(it->str()));
+  }
+  const std::string report = Slurp(dir / "report.html");
+  const std::regex cell(R"(class='num'>([^<]+)<)");
+  int checked = 0;
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), cell); it != std::sregex_iterator(); ++it) {
+    const double value = std::stod((*it)[1].str());
+    EXPECT_NE(std::find(known.begin(), known.end(), value), known.end()) << (*it)[1].str();
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+  EXPECT_NE(report.find("heliotrope report --out"), std::string::npos);
+  EXPECT_NE(report.find("data:image/png;base64,"), std::string::npos);
+}
+
 TEST(CliTest, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);
   EXPECT_EQ(RunCli("errmap --help").status, 0);

@@ -1,0 +1,125 @@
+// `heliotrope report --out DIR [--cases N]`: runs the studies, the test turn and a campaign,
+// writes their data into DIR, then draws the figures and report.html with
+// tools/plot/report.py (Debian's python3-matplotlib). The script only draws what the C++
+// wrote; every figure names the command that made its data (DIR/manifest.json).
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "apps/heliotrope/common.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/format.h"
+#include "heliotrope/io/study_csv.h"
+#include "heliotrope/io/trace_csv.h"
+#include "heliotrope/sim/simulation.h"
+#include "heliotrope/study/characteristic.h"
+#include "heliotrope/study/error_map.h"
+
+#ifndef HELIOTROPE_PLOT_SCRIPT
+#define HELIOTROPE_PLOT_SCRIPT "tools/plot/report.py"
+#endif
+
+namespace heliotrope::cli {
+namespace {
+
+struct ReportOptions {
+  ConfigOptions config;
+  std::string out = "report";
+  std::optional<long> cases;
+  int threads = DefaultThreads();
+};
+
+void Run(const ReportOptions& o) {
+  const io::Config config = Load(o.config);
+  EnsureFolder(o.out);
+  const sensor::PyramidSensor sensor(config.sensor);
+  const std::string args = RerunSuffix(o.config);
+  std::string manifest = "{\"figures\":{";
+  bool first = true;
+  const auto figure = [&](const std::string& name, const std::string& command) {
+    manifest += fmt::format("{}{}:{}", first ? "" : ",", io::JsonString(name), io::JsonString(command));
+    first = false;
+  };
+
+  fmt::print("report: the characteristic (Figs. 4-5)\n");
+  WriteFileAtomically(o.out + "/characteristic.csv",
+                      io::CharacteristicCsv(study::ComputeCharacteristic(sensor, 0.1)));
+  figure("fig4", "heliotrope characteristic --step 0.1 --out characteristic.csv" + args);
+  figure("fig5", "heliotrope characteristic --step 0.1 --out characteristic.csv" + args);
+
+  fmt::print("report: the error maps (Figs. 6-7), one per estimator\n");
+  for (const char* name : {"paper", "model", "wls"}) {
+    const auto estimator = estimation::MakeEstimator(name, sensor);
+    WriteFileAtomically(fmt::format("{}/errmap_{}.csv", o.out, name),
+                        io::ErrorMapCsv(study::ComputeErrorMap(sensor, *estimator, study::ErrorMapGrid{}, o.threads)));
+  }
+  const std::string errmaps = "heliotrope errmap --estimator E --out errmap_E.csv for E = paper, model, wls" + args;
+  figure("fig6", errmaps);
+  figure("fig7", errmaps);
+
+  fmt::print("report: the test turn (Figs. 9-11), with the paper's estimator and with tracking\n");
+  for (const char* name : {"paper", "tracking"}) {
+    sim::Scenario s = config.scenario;
+    s.estimator_name = name;
+    std::string trace = std::string(io::kTraceHeader) + "\n";
+    sim::RunSimulation(s, [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace); });
+    EnsureFolder(fmt::format("{}/turn_{}", o.out, name));
+    WriteFileAtomically(fmt::format("{}/turn_{}/trace.csv", o.out, name), trace);
+  }
+  const std::string turns = "heliotrope simulate --estimator E --out turn_E for E = paper, tracking" + args;
+  figure("fig9", turns);
+  figure("fig10", turns);
+  figure("fig11", "heliotrope simulate --estimator paper --out turn_paper" + args);
+
+  CampaignOptions c;
+  c.config = o.config;
+  c.cases = o.cases;
+  c.threads = o.threads;
+  c.out = o.out + "/campaign";
+  c.resume = true;  // a report rerun into the same folder finishes or reuses its campaign
+  fmt::print("report: the campaign\n");
+  RunCampaign(c);
+  const std::string campaign = fmt::format("heliotrope campaign --cases {} --out campaign{}",
+                                           o.cases.value_or(config.cases), args);
+  for (const char* name : {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
+    figure(name, campaign);
+  }
+  manifest += "},\"parameters\":[";
+  for (std::size_t k = 0; k < config.resolved.size(); ++k) {
+    const auto& key = config.resolved[k];
+    manifest += fmt::format("{}[{},{},{}]", k == 0 ? "" : ",", io::JsonString(key.key), io::JsonString(key.value),
+                            io::JsonString(key.origin));
+  }
+  manifest += fmt::format("],\"command\":{}}}\n", io::JsonString(fmt::format(
+                                                      "heliotrope report --out {} --cases {}{}", o.out,
+                                                      o.cases.value_or(config.cases), args)));
+  WriteFileAtomically(o.out + "/manifest.json", manifest);
+
+  const char* python = std::getenv("HELIOTROPE_PYTHON");
+  const std::string command = fmt::format("\"{}\" \"{}\" \"{}\"", python ? python : "/usr/bin/python3",
+                                          HELIOTROPE_PLOT_SCRIPT, o.out);
+  fmt::print("report: drawing the figures ({})\n", command);
+  if (std::system(command.c_str()) != 0) {
+    throw UsageError(fmt::format("drawing the figures failed: {} (python3-matplotlib from Debian is needed; "
+                                 "tools/deps.sh installs it)",
+                                 command));
+  }
+  fmt::print("report: {}/report.html\n", o.out);
+}
+
+}  // namespace
+
+void AddReportCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "report", "Run the studies, the test turn and a campaign; write their figures (PNG, SVG) and report.html");
+  auto o = std::make_shared<ReportOptions>();
+  AddConfigOptions(*command, o->config);
+  command->add_option("--out", o->out, "Folder for the report (default report)");
+  command->add_option("--cases", o->cases, "Campaign cases (default: campaign.cases, 10000)");
+  AddThreadsOption(*command, o->threads);
+  command->callback([o] { Run(*o); });
+}
+
+}  // namespace heliotrope::cli
