@@ -3,10 +3,10 @@
 // tools/plot/report.py (Debian's python3-matplotlib). The script only draws what the C++
 // wrote; every figure names the command that made its data (DIR/manifest.json).
 
+#include <fmt/format.h>
+
 #include <cstdlib>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/estimation/registry.h"
@@ -39,7 +39,8 @@ void Run(const ReportOptions& o) {
   std::string manifest = "{\"figures\":{";
   bool first = true;
   const auto figure = [&](const std::string& name, const std::string& command) {
-    manifest += fmt::format("{}{}:{}", first ? "" : ",", io::JsonString(name), io::JsonString(command));
+    manifest +=
+        fmt::format("{}{}:{}", first ? "" : ",", io::JsonString(name), io::JsonString(command));
     first = false;
   };
 
@@ -53,9 +54,11 @@ void Run(const ReportOptions& o) {
   for (const char* name : {"paper", "model", "wls"}) {
     const auto estimator = estimation::MakeEstimator(name, sensor);
     WriteFileAtomically(fmt::format("{}/errmap_{}.csv", o.out, name),
-                        io::ErrorMapCsv(study::ComputeErrorMap(sensor, *estimator, study::ErrorMapGrid{}, o.threads)));
+                        io::ErrorMapCsv(study::ComputeErrorMap(sensor, *estimator,
+                                                               study::ErrorMapGrid{}, o.threads)));
   }
-  const std::string errmaps = "heliotrope errmap --estimator E --out errmap_E.csv for E = paper, model, wls" + args;
+  const std::string errmaps =
+      "heliotrope errmap --estimator E --out errmap_E.csv for E = paper, model, wls" + args;
   figure("fig6", errmaps);
   figure("fig7", errmaps);
 
@@ -68,7 +71,8 @@ void Run(const ReportOptions& o) {
     EnsureFolder(fmt::format("{}/turn_{}", o.out, name));
     WriteFileAtomically(fmt::format("{}/turn_{}/trace.csv", o.out, name), trace);
   }
-  const std::string turns = "heliotrope simulate --estimator E --out turn_E for E = paper, tracking" + args;
+  const std::string turns =
+      "heliotrope simulate --estimator E --out turn_E for E = paper, tracking" + args;
   figure("fig9", turns);
   figure("fig10", turns);
   figure("fig11", "heliotrope simulate --estimator paper --out turn_paper" + args);
@@ -83,28 +87,30 @@ void Run(const ReportOptions& o) {
   RunCampaign(c);
   const std::string campaign = fmt::format("heliotrope campaign --cases {} --out campaign{}",
                                            o.cases.value_or(config.cases), args);
-  for (const char* name : {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
+  for (const char* name :
+       {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
     figure(name, campaign);
   }
   manifest += "},\"parameters\":[";
   for (std::size_t k = 0; k < config.resolved.size(); ++k) {
     const auto& key = config.resolved[k];
-    manifest += fmt::format("{}[{},{},{}]", k == 0 ? "" : ",", io::JsonString(key.key), io::JsonString(key.value),
-                            io::JsonString(key.origin));
+    manifest += fmt::format("{}[{},{},{}]", k == 0 ? "" : ",", io::JsonString(key.key),
+                            io::JsonString(key.value), io::JsonString(key.origin));
   }
-  manifest += fmt::format("],\"command\":{}}}\n", io::JsonString(fmt::format(
-                                                      "heliotrope report --out {} --cases {}{}", o.out,
-                                                      o.cases.value_or(config.cases), args)));
+  manifest += fmt::format("],\"command\":{}}}\n",
+                          io::JsonString(fmt::format("heliotrope report --out {} --cases {}{}",
+                                                     o.out, o.cases.value_or(config.cases), args)));
   WriteFileAtomically(o.out + "/manifest.json", manifest);
 
   const char* python = std::getenv("HELIOTROPE_PYTHON");
-  const std::string command = fmt::format("\"{}\" \"{}\" \"{}\"", python ? python : "/usr/bin/python3",
-                                          HELIOTROPE_PLOT_SCRIPT, o.out);
+  const std::string command = fmt::format(
+      "\"{}\" \"{}\" \"{}\"", python ? python : "/usr/bin/python3", HELIOTROPE_PLOT_SCRIPT, o.out);
   fmt::print("report: drawing the figures ({})\n", command);
   if (std::system(command.c_str()) != 0) {
-    throw UsageError(fmt::format("drawing the figures failed: {} (python3-matplotlib from Debian is needed; "
-                                 "tools/deps.sh installs it)",
-                                 command));
+    throw UsageError(
+        fmt::format("drawing the figures failed: {} (python3-matplotlib from Debian is needed; "
+                    "tools/deps.sh installs it)",
+                    command));
   }
   fmt::print("report: {}/report.html\n", o.out);
 }
@@ -112,8 +118,9 @@ void Run(const ReportOptions& o) {
 }  // namespace
 
 void AddReportCommand(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "report", "Run the studies, the test turn and a campaign; write their figures (PNG, SVG) and report.html");
+  auto* command = app.add_subcommand("report",
+                                     "Run the studies, the test turn and a campaign; write their "
+                                     "figures (PNG, SVG) and report.html");
   auto o = std::make_shared<ReportOptions>();
   AddConfigOptions(*command, o->config);
   command->add_option("--out", o->out, "Folder for the report (default report)");

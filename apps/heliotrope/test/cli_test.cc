@@ -328,8 +328,9 @@ TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
   const fs::path dir = TempDir() / "report";
   const Result r = RunCli("report --cases 80 --threads 2 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err << r.out;
-  for (const char* name : {"fig4", "fig5", "fig6", "fig7", "fig9", "fig10", "fig11", "campaign_time", "campaign_fuel",
-                           "campaign_time_vs_alpha", "campaign_success"}) {
+  for (const char* name :
+       {"fig4", "fig5", "fig6", "fig7", "fig9", "fig10", "fig11", "campaign_time", "campaign_fuel",
+        "campaign_time_vs_alpha", "campaign_success"}) {
     const std::string png = Slurp(dir / (std::string(name) + ".png"));
     ASSERT_GT(png.size(), 2000u) << name;
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
@@ -340,13 +341,15 @@ TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
   const std::string summary = Slurp(dir / "campaign" / "summary.json");
   std::vector<double> known;
   const std::regex number(R"((-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?))");
-  for (auto it = std::sregex_iterator(summary.begin(), summary.end(), number); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(summary.begin(), summary.end(), number);
+       it != std::sregex_iterator(); ++it) {
     known.push_back(std::stod(it->str()));
   }
   const std::string report = Slurp(dir / "report.html");
   const std::regex cell(R"(class='num'>([^<]+)<)");
   int checked = 0;
-  for (auto it = std::sregex_iterator(report.begin(), report.end(), cell); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), cell);
+       it != std::sregex_iterator(); ++it) {
     const double value = std::stod((*it)[1].str());
     EXPECT_NE(std::find(known.begin(), known.end(), value), known.end()) << (*it)[1].str();
     ++checked;

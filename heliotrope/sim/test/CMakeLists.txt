@@ -1,2 +1,3 @@
 heliotrope_test(simulation_test simulation_test.cc)
 heliotrope_test(allocation_test allocation_test.cc)
+heliotrope_test(edge_cases_test edge_cases_test.cc)

@@ -1,0 +1,113 @@
+// Named edge cases of the geometry and of the loop (issue 7's list, the first part).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "heliotrope/control/cso_guidance.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/sim/simulation.h"
+
+namespace heliotrope {
+namespace {
+
+const sensor::PyramidSensor& Sensor() {
+  static const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  return sensor;
+}
+
+// Every estimator gives a unit, finite vector and, where the recovery is exact, the truth.
+void ExpectAllEstimate(const Eigen::Vector3d& sun, double tolerance_rad) {
+  const sensor::Currents i = sensor::MeasureCurrents(Sensor(), sun);
+  for (std::string_view name : estimation::EstimatorNames()) {
+    const estimation::SunEstimate e = estimation::MakeEstimator(name, Sensor())->Estimate(i);
+    ASSERT_TRUE(e.ok()) << name;
+    EXPECT_NEAR(e.sun_S.norm(), 1.0, 1e-12) << name;
+    if (name != "wls") {
+      EXPECT_LE(AngleBetween(e.sun_S, sun), tolerance_rad) << name;
+    }
+  }
+}
+
+TEST(EdgeCasesTest, SunOnTheBoresight) {
+  const sensor::Currents i = sensor::MeasureCurrents(Sensor(), Eigen::Vector3d::UnitX());
+  for (double c : i) EXPECT_NEAR(c, Sensor().cos_beta(), 1e-15);  // four equal currents
+  ExpectAllEstimate(Eigen::Vector3d::UnitX(), 1e-12);
+}
+
+TEST(EdgeCasesTest, SunOnEachFaceNormal) {
+  for (const Eigen::Vector3d& n : Sensor().normals()) {
+    const sensor::Currents i = sensor::MeasureCurrents(Sensor(), n);
+    EXPECT_NEAR(*std::max_element(i.begin(), i.end()), 1.0, 1e-15);
+    ExpectAllEstimate(n, 1e-9);
+  }
+}
+
+TEST(EdgeCasesTest, SunAtAlphaM) {
+  // K is 1 at α_M exactly and continuous across it; recovery with 3 faces stays exact.
+  const double alpha_m = Sensor().params().alpha_m;
+  const Eigen::Vector3d sun = SunFromAngles(alpha_m, 0.0);
+  EXPECT_EQ(Sensor().IlluminationFromCosAlpha(sun.x()), 1.0);
+  ExpectAllEstimate(sun, 1e-9);
+}
+
+TEST(EdgeCasesTest, FaceExactlyAtTheCutOff) {
+  // On the ε_PR boundary (ε = ε_PR) a face gives no current, just inside it does.
+  const double eps = Sensor().params().eps_pr;
+  for (int face = 0; face < 4; ++face) {
+    // A direction at incidence ε_PR to this face, in the plane of its normal and the boresight.
+    const Eigen::Vector3d n = Sensor().normals()[static_cast<std::size_t>(face)];
+    const Eigen::Vector3d axis = n.cross(Eigen::Vector3d::UnitX()).normalized();
+    const Eigen::Vector3d on = Eigen::AngleAxisd(eps, axis) * n;
+    const Eigen::Vector3d inside = Eigen::AngleAxisd(eps - 1e-6, axis) * n;
+    EXPECT_LT(sensor::MeasureCurrents(Sensor(), on)[static_cast<std::size_t>(face)], 1e-9) << face;
+    EXPECT_GT(sensor::MeasureCurrents(Sensor(), inside)[static_cast<std::size_t>(face)], 0.0)
+        << face;
+  }
+}
+
+TEST(EdgeCasesTest, SunAtExactlyNinetyDegrees) {
+  for (double phi_deg : {0.0, 30.0, 45.0}) {
+    const sensor::Currents i = sensor::MeasureCurrentsAt(Sensor(), kHalfPi, DegToRad(phi_deg));
+    for (double c : i) EXPECT_EQ(c, 0.0);
+    for (std::string_view name : estimation::EstimatorNames()) {
+      EXPECT_EQ(estimation::MakeEstimator(name, Sensor())->Estimate(i).status,
+                estimation::EstimateStatus::kNoSun);
+    }
+  }
+}
+
+TEST(EdgeCasesTest, CurrentsExactlyAtImax) {
+  for (std::string_view name : estimation::EstimatorNames()) {
+    const auto e = estimation::MakeEstimator(name, Sensor())->Estimate({1.0, 0.0, 0.0, 0.0});
+    EXPECT_TRUE(e.ok()) << name;
+    EXPECT_TRUE(e.sun_S.allFinite()) << name;
+    const auto all = estimation::MakeEstimator(name, Sensor())->Estimate({1.0, 1.0, 1.0, 1.0});
+    EXPECT_NEAR(all.sun_S.norm(), 1.0, 1e-12) << name;
+  }
+}
+
+TEST(EdgeCasesTest, TurnNearOneEightyDegrees) {
+  // Guidance stays finite and turns the right way with the Sun almost opposite the target.
+  const Eigen::Vector3d target(0, 0, -1);
+  const Eigen::Vector3d sun = Eigen::Vector3d(1e-6, 0, 1).normalized();
+  const control::CsoError e = control::ComputeCsoError(sun, target);
+  EXPECT_TRUE(e.sigma.allFinite());
+  EXPECT_NEAR(e.alpha_c, kPi, 1e-5);
+  EXPECT_LE(e.sigma.norm(), 1.0 + 1e-12);
+}
+
+TEST(EdgeCasesTest, RatesAtTheDispersionLimitAreDampedAndTheRunSucceeds) {
+  sim::Scenario s;
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(40.0), DegToRad(100.0), s.control.R_BS, s.sun_N);
+  s.w_NB_B = Eigen::Vector3d::Constant(DegToRad(1.0));  // every axis at ±rate_max
+  const sim::RunResult r = sim::RunSimulation(s);
+  EXPECT_TRUE(r.success);
+  ASSERT_FALSE(r.modes.empty());
+  EXPECT_EQ(r.modes.front().mode, control::Mode::kRateDamping);
+}
+
+}  // namespace
+}  // namespace heliotrope
