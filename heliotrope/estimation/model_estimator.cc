@@ -64,21 +64,15 @@ Eigen::Vector3d ModelEstimator::FromAzimuthPlane(int face, double x, double alon
 
 SunEstimate ModelEstimator::Estimate(const sensor::Currents& currents) const {
   SunEstimate e;
-  e.status = CheckCurrents(currents, sensor_.params().i_max, &e.bad_face);
-  if (!e.ok()) return e;
-  std::array<double, 4> g{};
-  std::array<int, 4> lit{};
-  for (int n = 0; n < 4; ++n) {
-    g[static_cast<std::size_t>(n)] = std::min(currents[n] / sensor_.params().i_max, 1.0);
-    if (g[static_cast<std::size_t>(n)] > 0.0) lit[static_cast<std::size_t>(e.lit++)] = n;
-  }
-  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta();
+  LitReadings readings;
+  if (!ReadCurrents(currents, sensor_.params().i_max, &e, &readings)) return e;
+  const std::array<double, 4>& g = readings.g;
+  const std::array<int, 4>& lit = readings.faces;
   if (e.lit >= 3) {
     // n_n · v = g_n on the lit faces; K only scales v.
     Eigen::Vector3d v;
     if (e.lit == 4) {
-      v = {(g[0] + g[1] + g[2] + g[3]) / (4.0 * cb), (g[2] - g[3]) / (2.0 * sb),
-           (g[0] - g[1]) / (2.0 * sb)};
+      v = FourFaceLeastSquares(sensor_, g);
     } else {
       Eigen::Matrix3d rows;
       Eigen::Vector3d rhs;

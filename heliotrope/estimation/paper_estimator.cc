@@ -42,26 +42,16 @@ PaperEstimator::PaperEstimator(const sensor::PyramidSensor& sensor) : sensor_(se
 
 SunEstimate PaperEstimator::Estimate(const sensor::Currents& currents) const {
   SunEstimate estimate;
-  estimate.status = CheckCurrents(currents, sensor_.params().i_max, &estimate.bad_face);
-  if (!estimate.ok()) return estimate;
-
-  const double inv_i_max = 1.0 / sensor_.params().i_max;
-  std::array<double, 4> i{};
-  std::array<int, 4> lit_faces{};
-  int lit = 0;
-  for (int n = 0; n < 4; ++n) {
-    i[n] = std::min(currents[n] * inv_i_max, 1.0);  // within tolerance of I_max → I_max
-    if (i[n] > 0.0) lit_faces[lit++] = n;
-  }
-  estimate.lit = lit;
+  LitReadings r;
+  if (!ReadCurrents(currents, sensor_.params().i_max, &estimate, &r)) return estimate;
+  const std::array<double, 4>& i = r.g;
+  const std::array<int, 4>& lit_faces = r.faces;
 
   const auto& normals = sensor_.normals();
   Eigen::Vector3d sun;
-  switch (lit) {
+  switch (r.count) {
     case 4:
-      sun = {(i[0] + i[1] + i[2] + i[3]) / (4.0 * sensor_.cos_beta()),
-             (i[2] - i[3]) / (2.0 * sensor_.sin_beta()),
-             (i[0] - i[1]) / (2.0 * sensor_.sin_beta())};
+      sun = FourFaceLeastSquares(sensor_, i);
       break;
     case 3: {
       int dark = 0;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace heliotrope::estimation {
@@ -66,6 +67,27 @@ std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& 
           n + 1, i, i_max, kOverRangeTolerance, i_max * (1.0 + kOverRangeTolerance));
   }
   return "unknown status";
+}
+
+bool ReadCurrents(const sensor::Currents& currents, double i_max, SunEstimate* estimate,
+                  LitReadings* readings) {
+  estimate->status = CheckCurrents(currents, i_max, &estimate->bad_face);
+  if (!estimate->ok()) return false;
+  const double inv_i_max = 1.0 / i_max;
+  readings->count = 0;
+  for (int n = 0; n < 4; ++n) {
+    const double g = std::min(currents[n] * inv_i_max, 1.0);  // within tolerance of I_max → I_max
+    readings->g[static_cast<std::size_t>(n)] = g;
+    if (g > 0.0) readings->faces[static_cast<std::size_t>(readings->count++)] = n;
+  }
+  estimate->lit = readings->count;
+  return true;
+}
+
+Eigen::Vector3d FourFaceLeastSquares(const sensor::PyramidSensor& sensor,
+                                     const std::array<double, 4>& g) {
+  return {(g[0] + g[1] + g[2] + g[3]) / (4.0 * sensor.cos_beta()),
+          (g[2] - g[3]) / (2.0 * sensor.sin_beta()), (g[0] - g[1]) / (2.0 * sensor.sin_beta())};
 }
 
 Eigen::Vector3d UnitOrBoresight(const Eigen::Vector3d& v) {

@@ -60,6 +60,24 @@ EstimateStatus CheckCurrents(const sensor::Currents& currents, double i_max, int
 std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& currents,
                            double i_max);
 
+/// The readings of a good set of currents, as the estimators use them.
+struct LitReadings {
+  std::array<double, 4> g{};   ///< [-] i_n / I_max, at most 1 (kOverRangeTolerance)
+  std::array<int, 4> faces{};  ///< the lit faces (non-zero currents), in order
+  int count = 0;               ///< how many are lit
+};
+
+/// What every estimator does first: CheckCurrents into `estimate` (status, bad_face) and, when
+/// the currents are good, their readings into `readings` and the lit count into
+/// estimate->lit. Returns estimate->ok().
+bool ReadCurrents(const sensor::Currents& currents, double i_max, SunEstimate* estimate,
+                  LitReadings* readings);
+
+/// The least-squares solution of eq. (5) with all four faces lit, in closed form (SPEC §3):
+/// X = Σg / (4 cos β), Y = (g3 − g4) / (2 sin β), Z = (g1 − g2) / (2 sin β). Not normalised.
+Eigen::Vector3d FourFaceLeastSquares(const sensor::PyramidSensor& sensor,
+                                     const std::array<double, 4>& g);
+
 /// A snapshot estimator: four currents in, one estimate out. Implementations are
 /// immutable after construction, so one instance serves many threads.
 class SunEstimator {

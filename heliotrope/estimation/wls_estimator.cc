@@ -7,14 +7,10 @@ namespace heliotrope::estimation {
 
 SunEstimate WlsEstimator::Estimate(const sensor::Currents& currents) const {
   SunEstimate e;
-  e.status = CheckCurrents(currents, sensor_.params().i_max, &e.bad_face);
-  if (!e.ok()) return e;
-  std::array<int, 4> lit{};
-  std::array<double, 4> g{};
-  for (int n = 0; n < 4; ++n) {
-    g[static_cast<std::size_t>(n)] = currents[n] / sensor_.params().i_max;
-    if (g[static_cast<std::size_t>(n)] > 0.0) lit[static_cast<std::size_t>(e.lit++)] = n;
-  }
+  LitReadings r;
+  if (!ReadCurrents(currents, sensor_.params().i_max, &e, &r)) return e;
+  const std::array<double, 4>& g = r.g;
+  const std::array<int, 4>& lit = r.faces;
   const auto& normals = sensor_.normals();
   Eigen::Vector3d v;
   if (e.lit >= 3) {
