@@ -63,8 +63,7 @@ ErrmapRun RunErrmap(const sensor::PyramidSensor& sensor, std::string_view estima
   run.rows = study::ComputeErrorMap(sensor, *estimator, grid, threads);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::size_t n_phi =
-      static_cast<std::size_t>(std::max(1.0, std::ceil(360.0 / grid.phi_step_deg - 1e-9)));
+  const std::size_t n_phi = static_cast<std::size_t>(study::CountBelow(360.0, grid.phi_step_deg));
   run.summary = fmt::format(
       "errmap: {} alpha x {} phi = {:.3g} points (alpha {}..{} step {}, phi step {} deg), "
       "estimator {}, {} thread{}, {:.3f} s wall\n",

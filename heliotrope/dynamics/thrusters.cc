@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "heliotrope/core/parameter_error.h"
+#include "heliotrope/math/angles.h"
 
 namespace heliotrope::dynamics {
 
@@ -49,7 +50,7 @@ ThrusterSet::ThrusterSet(std::vector<Thruster> thrusters) : thrusters_(std::move
     torques_.push_back(t.position_B.cross(t.thrust_n * t.direction_B));
     mass_flows_.push_back(t.thrust_n / (t.isp_s * kStandardGravity));
   }
-  const double cos_limit = std::cos(25.0 * 3.141592653589793 / 180.0);
+  const double cos_limit = std::cos(DegToRad(25.0));
   for (int axis = 0; axis < 3; ++axis) {
     for (int sign : {+1, -1}) {
       const int g = GroupIndex(axis, sign);

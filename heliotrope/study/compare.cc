@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <memory>
-#include <thread>
 
+#include "heliotrope/campaign/statistics.h"
+#include "heliotrope/core/parallel.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
@@ -34,8 +34,8 @@ std::vector<CompareRow> CompareEstimators(const sensor::PyramidSensor& sensor,
 
   const auto& p = sensor.params();
   const double bands[4] = {0.0, RadToDeg(sensor::AlphaGr(p.beta)), RadToDeg(p.alpha_m), 90.0};
-  const long n_alpha = static_cast<long>(std::ceil(90.0 / o.alpha_step_deg - 1e-9));
-  const long n_phi = static_cast<long>(std::ceil(360.0 / o.phi_step_deg - 1e-9));
+  const long n_alpha = CountBelow(90.0, o.alpha_step_deg);
+  const long n_phi = CountBelow(360.0, o.phi_step_deg);
   sensor::SensorErrors noisy;
   noisy.noise_sigma = o.noise * p.i_max;
   noisy.adc_bits = o.adc_bits;
@@ -47,30 +47,22 @@ std::vector<CompareRow> CompareEstimators(const sensor::PyramidSensor& sensor,
     for (int condition = 0; condition < 2; ++condition) {
       // errors[band] over the whole grid; rows of α are shared among the threads.
       std::vector<std::vector<double>> per_row(static_cast<std::size_t>(n_alpha));
-      std::atomic<long> next{0};
-      const auto work = [&] {
-        for (long k; (k = next.fetch_add(1)) < n_alpha;) {
-          const double alpha = DegToRad(GridPoint(0.0, k, o.alpha_step_deg));
-          Rng rng(MixSeed(o.seed, static_cast<std::uint64_t>(k)));
-          auto& errors = per_row[static_cast<std::size_t>(k)];
-          for (long j = 0; j < n_phi; ++j) {
-            const Eigen::Vector3d sun =
-                SunFromAngles(alpha, DegToRad(GridPoint(0.0, j, o.phi_step_deg)));
-            sensor::Currents i = sensor::MeasureCurrents(sensor, sun);
-            if (condition == 1) {
-              const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
-              i = sensor::ApplySensorErrors(sensor, noisy, i, z);
-            }
-            const estimation::SunEstimate e = estimator->Estimate(i);
-            errors.push_back(e.ok() ? AngleBetween(e.sun_S, sun) : -1.0);
+      ParallelFor(n_alpha, o.threads, [&](long k) {
+        const double alpha = DegToRad(GridPoint(0.0, k, o.alpha_step_deg));
+        Rng rng(MixSeed(o.seed, static_cast<std::uint64_t>(k)));
+        auto& errors = per_row[static_cast<std::size_t>(k)];
+        for (long j = 0; j < n_phi; ++j) {
+          const Eigen::Vector3d sun =
+              SunFromAngles(alpha, DegToRad(GridPoint(0.0, j, o.phi_step_deg)));
+          sensor::Currents i = sensor::MeasureCurrents(sensor, sun);
+          if (condition == 1) {
+            const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+            i = sensor::ApplySensorErrors(sensor, noisy, i, z);
           }
+          const estimation::SunEstimate e = estimator->Estimate(i);
+          errors.push_back(e.ok() ? AngleBetween(e.sun_S, sun) : -1.0);
         }
-      };
-      {
-        std::vector<std::jthread> pool;
-        for (int t = 1; t < o.threads; ++t) pool.emplace_back(work);
-        work();
-      }
+      });
       for (int b = 0; b < 3; ++b) {
         std::vector<double> band;
         for (long k = 0; k < n_alpha; ++k) {
@@ -84,13 +76,9 @@ std::vector<CompareRow> CompareEstimators(const sensor::PyramidSensor& sensor,
                        bands[b + 1], static_cast<long>(band.size()),     0.0,
                        0.0};
         if (!band.empty()) {
-          std::sort(band.begin(), band.end());
-          row.max_err_deg = RadToDeg(band.back());
-          const double pos = 0.95 * static_cast<double>(band.size() - 1);
-          const auto lo = static_cast<std::size_t>(pos);
-          const std::size_t hi = std::min(lo + 1, band.size() - 1);
-          row.p95_err_deg =
-              RadToDeg(band[lo] + (pos - static_cast<double>(lo)) * (band[hi] - band[lo]));
+          const campaign::Distribution d = campaign::Describe(band);  // the campaign's percentiles
+          row.max_err_deg = RadToDeg(d.max);
+          row.p95_err_deg = RadToDeg(d.p95);
         }
         rows.push_back(row);
       }

@@ -3,21 +3,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
+#include "heliotrope/core/parallel.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/study/grid.h"
 
 namespace heliotrope::study {
 namespace {
-
-long CountBelow(double span, double step) {
-  // Points k·step < span; the 1e-9 keeps 30/0.01 from becoming 3000.0000000000005 → 3001.
-  return std::max(1L, static_cast<long>(std::ceil(span / step - 1e-9)));
-}
 
 // The angle whose chord on the unit circle is sqrt(chord2): 2·asin(chord / 2). Monotone,
 // so the largest chord over a row gives its largest angle with one asin per row.
@@ -149,19 +143,11 @@ std::vector<ErrorMapRow> ComputeErrorMap(const sensor::PyramidSensor& sensor,
 
   // Rows are handed out one at a time, so a slow band (many two-face points) cannot leave
   // a worker idle; each row is written only by the worker that took it.
-  std::atomic<long> next{0};
-  const auto work = [&] {
-    for (long k; (k = next.fetch_add(1, std::memory_order_relaxed)) < n_alpha;) {
-      const double alpha_deg = GridPoint(grid.alpha_min_deg, k, grid.alpha_step_deg);
-      rows[static_cast<std::size_t>(k)] =
-          ComputeRow(sensor, estimator, table, grid.phi_step_deg, alpha_deg);
-    }
-  };
-  const int n_workers = static_cast<int>(std::min<long>(threads, n_alpha));
-  std::vector<std::jthread> workers;
-  workers.reserve(static_cast<std::size_t>(n_workers - 1));
-  for (int w = 1; w < n_workers; ++w) workers.emplace_back(work);
-  work();
+  ParallelFor(n_alpha, threads, [&](long k) {
+    const double alpha_deg = GridPoint(grid.alpha_min_deg, k, grid.alpha_step_deg);
+    rows[static_cast<std::size_t>(k)] =
+        ComputeRow(sensor, estimator, table, grid.phi_step_deg, alpha_deg);
+  });
   return rows;
 }
 

@@ -8,6 +8,13 @@ namespace heliotrope::study {
 /// The finest step a study grid takes. [deg]
 inline constexpr double kMinStepDeg = 1e-4;
 
+/// How many grid points k·step lie below `span` (at least 1); the 1e-9 keeps 30 / 0.01 from
+/// becoming 3000.0000000000005 and so 3001.
+inline long CountBelow(double span, double step) {
+  const double n = std::ceil(span / step - 1e-9);
+  return n < 1.0 ? 1L : static_cast<long>(n);
+}
+
 /// start + k·step, rounded to 1e-9 so that 60 + 3·0.1 is written 60.3, not
 /// 60.300000000000004; far below any step a study uses, and the rounded value is the one
 /// the study evaluates, so what the CSV shows is exactly what was computed.
