@@ -43,18 +43,26 @@ std::string SummaryJson(const campaign::CampaignSummary& s, const CampaignRun& r
   std::string worst;
   for (const auto& c : s.worst) {
     worst += fmt::format(
-        R"({}{{"case":{},"success":{},"acquisition_time_s":{},"fuel_kg":{},"final_pointing_err_deg":{},"command":{}}})",
+        R"({}{{"case":{},"success":{},"acquisition_time_s":{},"fuel_kg":{},"final_pointing_err_deg":{},"failure":{},"command":{}}})",
         worst.empty() ? "" : ",", c.case_index, c.success ? "true" : "false",
         c.acquisition_time_s ? io::JsonNumber(*c.acquisition_time_s) : "null",
         io::JsonNumber(c.fuel_kg), io::JsonNumber(c.final_pointing_err_deg),
+        c.failure.empty() ? "null" : io::JsonString(c.failure),
         io::JsonString(RerunCommand(run, c.case_index)));
+  }
+  std::string internal;
+  for (const auto& c : s.first_internal_failures) {
+    internal += fmt::format(R"({}{{"case":{},"reason":{},"command":{}}})",
+                            internal.empty() ? "" : ",", c.case_index, io::JsonString(c.failure),
+                            io::JsonString(RerunCommand(run, c.case_index)));
   }
   return fmt::format(
       R"({{"cases":{},"seed":{},"all":{},"sun_in_view_at_start":{},"sun_not_in_view_at_start":{},"worst":[{}],)"
+      R"("internal_failures":{{"count":{},"first":[{}]}},)"
       R"("timing":{{"threads":{},"cases_run":{},"wall_s":{},"cases_per_s":{},"sim_s_per_wall_s":{}}}}})"
       "\n",
       run.cases, run.seed, GroupJson(s.all), GroupJson(s.sun_in_view), GroupJson(s.sun_not_in_view),
-      worst, run.threads, run.cases_run, io::JsonNumber(run.wall_s),
+      worst, s.internal_failures, internal, run.threads, run.cases_run, io::JsonNumber(run.wall_s),
       io::JsonNumber(run.wall_s > 0 ? static_cast<double>(run.cases_run) / run.wall_s : 0.0),
       io::JsonNumber(run.wall_s > 0 ? run.simulated_s / run.wall_s : 0.0));
 }
@@ -78,14 +86,25 @@ std::string SummaryTable(const campaign::CampaignSummary& s, const CampaignRun& 
   out += Row("all", s.all);
   out += Row("Sun in view at start", s.sun_in_view);
   out += Row("Sun not in view", s.sun_not_in_view);
+  if (s.internal_failures > 0) {
+    out +=
+        fmt::format("internal failures (an error or a non-finite state; recorded as failed): {}\n",
+                    s.internal_failures);
+    for (const auto& c : s.first_internal_failures) {
+      out += fmt::format("  case {}: {}: {}\n", c.case_index, c.failure,
+                         RerunCommand(run, c.case_index));
+    }
+  }
   out += "worst cases:\n";
   for (const auto& c : s.worst) {
-    out += fmt::format("  case {}: {}, {}, fuel {:.4f} kg, final pointing error {:.3f} deg: {}\n",
-                       c.case_index, c.success ? "success" : "FAILURE",
-                       c.acquisition_time_s
-                           ? fmt::format("acquisition {:.1f} s", *c.acquisition_time_s)
-                           : std::string("no acquisition"),
-                       c.fuel_kg, c.final_pointing_err_deg, RerunCommand(run, c.case_index));
+    out += fmt::format(
+        "  case {}: {}, {}, fuel {:.4f} kg, final pointing error {:.3f} deg: {}\n", c.case_index,
+        c.success           ? std::string("success")
+        : c.failure.empty() ? std::string("FAILURE")
+                            : "FAILURE (" + c.failure + ")",
+        c.acquisition_time_s ? fmt::format("acquisition {:.1f} s", *c.acquisition_time_s)
+                             : std::string("no acquisition"),
+        c.fuel_kg, c.final_pointing_err_deg, RerunCommand(run, c.case_index));
   }
   return out;
 }

@@ -52,39 +52,10 @@ std::string Fingerprint(const io::Config& config, long cases, std::uint64_t seed
   return text;
 }
 
-// Reads the finished cases of an interrupted run; cuts off a last line that a kill left
-// without its newline, so that appending continues on a clean line.
-std::vector<campaign::CaseRecord> ReadFinished(const fs::path& path, std::uint64_t seed,
-                                               long cases) {
-  std::string text = ReadFile(path);
-  const std::size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-  if (complete < text.size()) {
-    fs::resize_file(path, complete);
-    text.resize(complete);
-  }
-  std::vector<campaign::CaseRecord> records;
-  if (text.empty()) return records;
-  std::istringstream lines(text);
-  std::string line;
-  std::getline(lines, line);
-  if (line != io::kCasesHeader) {
-    throw UsageError(
-        fmt::format("--resume: {} does not start with the cases.csv header", path.string()));
-  }
-  std::set<long> seen;
-  for (long number = 2; std::getline(lines, line); ++number) {
-    const auto record = io::ParseCaseRow(line);
-    if (!record)
-      throw UsageError(
-          fmt::format("--resume: {}:{} is not a cases.csv row", path.string(), number));
-    if (record->campaign_seed != seed) {
-      throw UsageError(fmt::format("--resume: {}:{} has seed {}, this campaign has seed {}",
-                                   path.string(), number, record->campaign_seed, seed));
-    }
-    if (record->case_index >= cases || !seen.insert(record->case_index).second) continue;
-    records.push_back(*record);
-  }
-  return records;
+// Cuts `path` to its first `bytes` (a line a kill left without its newline), so that
+// appending continues on a clean line.
+void CutTo(const fs::path& path, std::size_t bytes) {
+  if (fs::exists(path) && fs::file_size(path) > bytes) fs::resize_file(path, bytes);
 }
 
 void WriteAll(int fd, const std::string& text, const fs::path& path) {
@@ -95,6 +66,15 @@ void WriteAll(int fd, const std::string& text, const fs::path& path) {
       throw UsageError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
     done += static_cast<std::size_t>(n);
   }
+}
+
+// Opens `path` for appending whole rows, writing `header` first when it is empty.
+int OpenForAppend(const fs::path& path, const char* header) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+  if (fd < 0)
+    throw UsageError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
+  if (::lseek(fd, 0, SEEK_END) == 0) WriteAll(fd, std::string(header) + "\n", path);
+  return fd;
 }
 
 // Progress on stderr: a bar redrawn in place on a terminal, a plain line every 5 s elsewhere.
@@ -236,8 +216,9 @@ class World {
 // Rank 0's preparation: folder, fingerprint, finished cases (on --resume), the open
 // cases.csv and the cases still to run.
 struct Prepared {
-  fs::path dir, csv;
+  fs::path dir, csv, failures_csv;
   int fd = -1;
+  int failures_fd = -1;  // opened at the first internal failure
   std::vector<campaign::CaseRecord> records;
   std::vector<long> todo;
   long already_successes = 0;
@@ -249,8 +230,10 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
   p.dir = fs::path(o.out);
   EnsureFolder(o.out);
   p.csv = p.dir / "cases.csv";
+  p.failures_csv = p.dir / "failures.csv";
   const fs::path stamp = p.dir / "campaign.txt";
   const std::string fingerprint = Fingerprint(config, cases, seed);
+  if (!fs::exists(p.csv)) fs::remove(p.failures_csv);  // a stale one without its cases
   if (fs::exists(p.csv)) {
     if (!o.resume) {
       throw UsageError(
@@ -263,13 +246,18 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
                       "with the same options",
                       stamp.string()));
     }
-    p.records = ReadFinished(p.csv, seed, cases);
+    try {
+      io::FinishedCases finished = io::ReadFinishedCases(
+          ReadFile(p.csv), fs::exists(p.failures_csv) ? ReadFile(p.failures_csv) : "", seed, cases);
+      CutTo(p.csv, finished.cases_bytes);
+      CutTo(p.failures_csv, finished.failures_bytes);
+      p.records = std::move(finished.records);
+    } catch (const io::CasesCsvError& error) {
+      throw UsageError(fmt::format("--resume: {}/{}", p.dir.string(), error.what()));
+    }
   }
   WriteFileAtomically(stamp.string(), fingerprint);
-  p.fd = ::open(p.csv.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
-  if (p.fd < 0)
-    throw UsageError(fmt::format("cannot write {}: {}", p.csv.string(), std::strerror(errno)));
-  if (::lseek(p.fd, 0, SEEK_END) == 0) WriteAll(p.fd, std::string(io::kCasesHeader) + "\n", p.csv);
+  p.fd = OpenForAppend(p.csv, io::kCasesHeader);
   std::set<long> done;
   for (const auto& r : p.records) {
     done.insert(r.case_index);
@@ -332,7 +320,10 @@ void RunCampaign(const CampaignOptions& o) {
   if (world.rank() != 0) {
     campaign::RunCases(
         config.scenario, config.dispersion, seed, mine, o.threads,
-        [&](const campaign::CaseRecord& r) { world.Send(io::FormatCaseRow(r)); }, stop);
+        [&](const campaign::CaseRecord& r) {
+          world.Send(io::FormatCaseRow(r) + (r.failure.empty() ? "" : io::FormatFailureRow(r)));
+        },
+        stop);
     world.Send("");
     return;
   }
@@ -345,6 +336,11 @@ void RunCampaign(const CampaignOptions& o) {
     std::mutex lock;  // rows from this rank's workers and from the other ranks
     const auto keep = [&](const campaign::CaseRecord& r) {
       const std::lock_guard<std::mutex> guard(lock);
+      if (!r.failure.empty()) {
+        // The reason first: a case in cases.csv then always has its reason on --resume.
+        if (p.failures_fd < 0) p.failures_fd = OpenForAppend(p.failures_csv, io::kFailuresHeader);
+        WriteAll(p.failures_fd, io::FormatFailureRow(r), p.failures_csv);
+      }
       WriteAll(p.fd, io::FormatCaseRow(r),
                p.csv);  // one write per row: a kill loses at most this row
       p.records.push_back(r);
@@ -360,14 +356,22 @@ void RunCampaign(const CampaignOptions& o) {
       }
     });
     world.Receive([&](const std::string& text) {
-      std::string line = text;
-      if (!line.empty() && line.back() == '\n') line.pop_back();
-      if (const auto r = io::ParseCaseRow(line)) keep(*r);
+      // The case's row, then (for an internal failure) its failures.csv row.
+      const std::size_t end = text.find('\n');
+      auto r = io::ParseCaseRow(std::string_view(text).substr(0, end));
+      if (!r) return;
+      if (end != std::string::npos && end + 1 < text.size()) {
+        std::string_view rest = std::string_view(text).substr(end + 1);
+        if (!rest.empty() && rest.back() == '\n') rest.remove_suffix(1);
+        if (const auto row = io::ParseFailureRow(rest)) r->failure = row->reason;
+      }
+      keep(*r);
     });
     local.join();
     if (local_failure) std::rethrow_exception(local_failure);
   }
   ::close(p.fd);
+  if (p.failures_fd >= 0) ::close(p.failures_fd);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const double wall_s =
@@ -384,7 +388,12 @@ void RunCampaign(const CampaignOptions& o) {
   WriteFileAtomically((p.dir / "summary.json").string(), SummaryJson(summary, run));
   fmt::print("{}", SummaryTable(summary, run));
   if (world.size() > 1) fmt::print("({} MPI ranks of {} threads each)\n", world.size(), o.threads);
-  fmt::print("wrote {} and {}\n", p.csv.string(), (p.dir / "summary.json").string());
+  if (summary.internal_failures > 0) {
+    fmt::print("wrote {}, {} and {}\n", p.csv.string(), p.failures_csv.string(),
+               (p.dir / "summary.json").string());
+  } else {
+    fmt::print("wrote {} and {}\n", p.csv.string(), (p.dir / "summary.json").string());
+  }
 }
 
 void AddCampaignCommand(CLI::App& app) {

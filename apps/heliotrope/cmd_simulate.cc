@@ -32,14 +32,15 @@ std::string SummaryJson(const sim::RunResult& r) {
       "deg\":{},"
       "\"max_phi_err_deg\":{},\"max_angle_err_deg\":{},\"max_angle_err_after_10s_deg\":{},\"final_"
       "pointing_err_deg\":{},\"final_rate_deg_s\":{},\"sim_time_s\":"
-      "{}}}\n",
+      "{},\"failure\":{}}}\n",
       r.success ? "true" : "false",
       r.acquisition_time_s ? io::JsonNumber(*r.acquisition_time_s) : std::string("null"),
       io::JsonNumber(r.fuel_kg), r.pulses, io::JsonNumber(RadToDeg(r.max_alpha_err_rad)),
       io::JsonNumber(RadToDeg(r.max_phi_err_rad)), io::JsonNumber(RadToDeg(r.max_angle_err_rad)),
       io::JsonNumber(RadToDeg(r.max_angle_err_after_10s_rad)),
       io::JsonNumber(RadToDeg(r.final_pointing_err_rad)),
-      io::JsonNumber(RadToDeg(r.final_rate_rad_s)), io::JsonNumber(r.sim_time_s));
+      io::JsonNumber(RadToDeg(r.final_rate_rad_s)), io::JsonNumber(r.sim_time_s),
+      r.failure.empty() ? std::string("null") : io::JsonString(r.failure));
 }
 
 void Run(const SimulateOptions& options) {
@@ -76,6 +77,7 @@ void Run(const SimulateOptions& options) {
   fmt::print("{} after {} s simulated ({:.3f} s wall, {:.3g} simulated s per wall s)\n",
              result.success ? "SUCCESS" : "FAILURE", result.sim_time_s, wall_s,
              result.sim_time_s / wall_s);
+  if (!result.failure.empty()) fmt::print("internal failure: {}\n", result.failure);
   if (result.acquisition_time_s)
     fmt::print("acquisition (start of the success window): {} s\n", *result.acquisition_time_s);
   fmt::print(

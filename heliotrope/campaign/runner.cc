@@ -3,16 +3,45 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "heliotrope/math/angles.h"
 
 namespace heliotrope::campaign {
 
+namespace {
+
+// The record of a case that threw: failed, with the figures of its scenario if it was made.
+CaseRecord FailedRecord(const sim::Scenario* s, std::uint64_t campaign_seed, long case_index,
+                        std::string reason) {
+  CaseRecord c;
+  c.case_index = case_index;
+  c.campaign_seed = campaign_seed;
+  if (s != nullptr && s->q_NB.coeffs().allFinite() && s->w_NB_B.allFinite()) {
+    const sim::RunResult none;
+    c = MakeRecord(*s, none, campaign_seed, case_index);
+  }
+  c.success = false;
+  c.acquisition_time_s.reset();
+  c.failure = reason.empty() ? std::string("an unknown error") : std::move(reason);
+  return c;
+}
+
+}  // namespace
+
 CaseRecord RunCase(const sim::Scenario& base, const DispersionParams& dispersion,
                    std::uint64_t campaign_seed, long case_index) {
-  const sim::Scenario s = MakeCase(base, dispersion, campaign_seed, case_index);
-  return MakeRecord(s, sim::RunSimulation(s), campaign_seed, case_index);
+  std::optional<sim::Scenario> s;
+  try {
+    s = MakeCase(base, dispersion, campaign_seed, case_index);
+    return MakeRecord(*s, sim::RunSimulation(*s), campaign_seed, case_index);
+  } catch (const std::exception& error) {
+    return FailedRecord(s ? &*s : nullptr, campaign_seed, case_index, error.what());
+  } catch (...) {
+    return FailedRecord(s ? &*s : nullptr, campaign_seed, case_index, {});
+  }
 }
 
 CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint64_t campaign_seed,
@@ -34,26 +63,34 @@ CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint
   c.final_pointing_err_deg = RadToDeg(r.final_pointing_err_rad);
   c.final_rate_deg_s = RadToDeg(r.final_rate_rad_s);
   c.sim_time_s = r.sim_time_s;
+  c.failure = r.failure;
   return c;
 }
 
 void RunCases(const sim::Scenario& base, const DispersionParams& dispersion,
               std::uint64_t campaign_seed, const std::vector<long>& cases, int threads,
-              const std::function<void(const CaseRecord&)>& done,
-              const std::function<bool()>& stop) {
+              const std::function<void(const CaseRecord&)>& done, const std::function<bool()>& stop,
+              const CaseFunction& run) {
   std::atomic<std::size_t> next{0};
   std::mutex lock;
   std::exception_ptr failure;
   const auto work = [&] {
     for (std::size_t k; (k = next.fetch_add(1)) < cases.size();) {
       if (stop && stop()) return;
+      CaseRecord record;
       try {
-        const CaseRecord record = RunCase(base, dispersion, campaign_seed, cases[k]);
-        const std::lock_guard<std::mutex> guard(lock);
+        record = run(base, dispersion, campaign_seed, cases[k]);
+      } catch (const std::exception& error) {
+        record = FailedRecord(nullptr, campaign_seed, cases[k], error.what());
+      } catch (...) {
+        record = FailedRecord(nullptr, campaign_seed, cases[k], {});
+      }
+      const std::lock_guard<std::mutex> guard(lock);
+      if (failure) return;
+      try {
         done(record);
       } catch (...) {
-        const std::lock_guard<std::mutex> guard(lock);
-        if (!failure) failure = std::current_exception();
+        failure = std::current_exception();
         next = cases.size();
         return;
       }

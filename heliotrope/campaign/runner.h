@@ -29,22 +29,32 @@ struct CaseRecord {
   double final_pointing_err_deg = 0.0;
   double final_rate_deg_s = 0.0;
   double sim_time_s = 0.0;
+  /// Empty, or why the case failed internally: the error it threw, or a non-finite state
+  /// (sim::RunResult::failure). Such a case is recorded as failed and the campaign goes on.
+  std::string failure;
 };
 
 /// The record of a finished run of case `case_index` (scenario `s`, result `r`).
 CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint64_t campaign_seed,
                       long case_index);
 
-/// Runs case `case_index` and makes its record.
+/// Runs case `case_index` and makes its record. Never throws for a case that cannot run:
+/// its error becomes the record's `failure` (with success false and the figures known so far).
 CaseRecord RunCase(const sim::Scenario& base, const DispersionParams& dispersion,
                    std::uint64_t campaign_seed, long case_index);
 
+/// How one case is run: RunCase, or a stand-in (tests).
+using CaseFunction =
+    std::function<CaseRecord(const sim::Scenario&, const DispersionParams&, std::uint64_t, long)>;
+
 /// Runs `cases` on `threads` workers; `done` is called (from the worker, under a lock, so one
 /// call at a time) with each record as its case finishes. `stop` (optional) is polled
-/// between cases: when it returns true no new case starts.
+/// between cases: when it returns true no new case starts. A case that throws (from `run`)
+/// is recorded as failed with the error as its reason; an error thrown by `done` (the
+/// caller's own, e.g. a full disk) stops the campaign and is rethrown.
 void RunCases(const sim::Scenario& base, const DispersionParams& dispersion,
               std::uint64_t campaign_seed, const std::vector<long>& cases, int threads,
               const std::function<void(const CaseRecord&)>& done,
-              const std::function<bool()>& stop = {});
+              const std::function<bool()>& stop = {}, const CaseFunction& run = RunCase);
 
 }  // namespace heliotrope::campaign

@@ -5,6 +5,8 @@
 namespace heliotrope::campaign {
 namespace {
 
+constexpr long kListedInternalFailures = 20;
+
 Group Collect(const std::vector<CaseRecord>& records, int in_view) {  // in_view: −1 = all
   long successes = 0, trials = 0;
   std::vector<double> times, fuel;
@@ -32,11 +34,16 @@ CampaignSummary Summarize(std::vector<CaseRecord> records, std::size_t worst_cou
   std::vector<CaseRecord> order = records;
   std::stable_sort(order.begin(), order.end(), [](const CaseRecord& a, const CaseRecord& b) {
     if (a.success != b.success) return !a.success;
+    if (a.failure.empty() != b.failure.empty()) return !a.failure.empty();
     if (!a.success) return a.final_pointing_err_deg > b.final_pointing_err_deg;
     return *a.acquisition_time_s > *b.acquisition_time_s;
   });
   order.resize(std::min(worst_count, order.size()));
   s.worst = order;
+  for (const CaseRecord& c : records) {
+    if (c.failure.empty()) continue;
+    if (++s.internal_failures <= kListedInternalFailures) s.first_internal_failures.push_back(c);
+  }
   return s;
 }
 

@@ -18,8 +18,11 @@ struct Group {
 
 struct CampaignSummary {
   Group all, sun_in_view, sun_not_in_view;
-  std::vector<CaseRecord> worst;  ///< failures first (largest final pointing error), then the
-                                  ///< slowest acquisitions; at most five
+  std::vector<CaseRecord> worst;  ///< internal failures first, then the other failures
+                                  ///< (largest final pointing error), then the slowest
+                                  ///< acquisitions; at most five
+  long internal_failures = 0;     ///< cases that threw or went non-finite (CaseRecord::failure)
+  std::vector<CaseRecord> first_internal_failures;  ///< the first (by case) of them; at most 20
 };
 
 /// Order-independent: the records are sorted by case first.

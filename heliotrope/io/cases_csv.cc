@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <charconv>
-#include <vector>
+#include <cmath>
+#include <map>
+#include <set>
 
 namespace heliotrope::io {
 
@@ -26,39 +28,148 @@ bool ParseNumber(std::string_view text, T* value) {
   return ec == std::errc() && ptr == text.data() + text.size();
 }
 
+// A finite number in [low, high].
+bool ParseIn(std::string_view text, double low, double high, double* value) {
+  return ParseNumber(text, value) && std::isfinite(*value) && *value >= low && *value <= high;
+}
+
 bool ParseBool(std::string_view text, bool* value) {
   if (text == "true") return *value = true, true;
   if (text == "false") return *value = false, true;
   return false;
 }
 
+// Splits at the first `count - 1` commas; the last field keeps any further commas.
+std::vector<std::string_view> Split(std::string_view line, std::size_t count) {
+  std::vector<std::string_view> f;
+  std::size_t start = 0;
+  while (f.size() + 1 < count) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) break;
+    f.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+  f.push_back(line.substr(start));
+  return f;
+}
+
+constexpr double kInf = HUGE_VAL;
+
+// The complete lines of `text` (each without its newline) and the bytes they cover.
+std::vector<std::string_view> CompleteLines(std::string_view text, std::size_t* bytes) {
+  const std::size_t last = text.rfind('\n');
+  *bytes = last == std::string_view::npos ? 0 : last + 1;
+  std::vector<std::string_view> lines;
+  for (std::size_t start = 0; start < *bytes;) {
+    const std::size_t end = text.find('\n', start);
+    lines.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return lines;
+}
+
 }  // namespace
 
 std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
-  std::vector<std::string_view> f;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    f.push_back(line.substr(
-        start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string_view> f = Split(line, 15);
   if (f.size() != 14) return std::nullopt;
   campaign::CaseRecord c;
   double acquisition = 0.0;
   const bool ok =
       ParseNumber(f[0], &c.case_index) && c.case_index >= 0 &&
       ParseNumber(f[1], &c.campaign_seed) && ParseBool(f[2], &c.success) &&
-      (f[3].empty() || ParseNumber(f[3], &acquisition)) && ParseNumber(f[4], &c.fuel_kg) &&
-      ParseNumber(f[5], &c.pulses) && ParseBool(f[6], &c.sun_in_view_at_start) &&
-      ParseNumber(f[7], &c.initial_alpha_deg) && ParseNumber(f[8], &c.initial_rate_deg_s) &&
-      ParseNumber(f[9], &c.max_alpha_err_deg) && ParseNumber(f[10], &c.max_phi_err_deg) &&
-      ParseNumber(f[11], &c.final_pointing_err_deg) && ParseNumber(f[12], &c.final_rate_deg_s) &&
-      ParseNumber(f[13], &c.sim_time_s);
+      (f[3].empty() || ParseIn(f[3], 0.0, kInf, &acquisition)) &&
+      ParseIn(f[4], 0.0, kInf, &c.fuel_kg) && ParseNumber(f[5], &c.pulses) && c.pulses >= 0 &&
+      ParseBool(f[6], &c.sun_in_view_at_start) && ParseIn(f[7], 0.0, 180.0, &c.initial_alpha_deg) &&
+      ParseIn(f[8], 0.0, kInf, &c.initial_rate_deg_s) &&
+      ParseIn(f[9], 0.0, 180.0, &c.max_alpha_err_deg) &&
+      ParseIn(f[10], 0.0, 180.0, &c.max_phi_err_deg) &&
+      ParseIn(f[11], 0.0, 180.0, &c.final_pointing_err_deg) &&
+      ParseIn(f[12], 0.0, kInf, &c.final_rate_deg_s) && ParseIn(f[13], 0.0, kInf, &c.sim_time_s);
   if (!ok || c.success != !f[3].empty()) return std::nullopt;
   if (!f[3].empty()) c.acquisition_time_s = acquisition;
   return c;
+}
+
+std::string FormatFailureRow(const campaign::CaseRecord& c) {
+  std::string quoted = "\"";
+  for (char ch : c.failure) {
+    if (ch == '"')
+      quoted += "\"\"";
+    else if (ch == '\n' || ch == '\r')
+      quoted += ' ';
+    else
+      quoted += ch;
+  }
+  quoted += '"';
+  return fmt::format("{},{},{}\n", c.case_index, c.campaign_seed, quoted);
+}
+
+std::optional<FailureRow> ParseFailureRow(std::string_view line) {
+  const std::vector<std::string_view> f = Split(line, 3);
+  if (f.size() != 3) return std::nullopt;
+  FailureRow row;
+  if (!ParseNumber(f[0], &row.case_index) || row.case_index < 0 ||
+      !ParseNumber(f[1], &row.campaign_seed)) {
+    return std::nullopt;
+  }
+  const std::string_view q = f[2];
+  if (q.size() < 2 || q.front() != '"' || q.back() != '"') return std::nullopt;
+  for (std::size_t i = 1; i + 1 < q.size(); ++i) {
+    if (q[i] == '\n' || q[i] == '\r') return std::nullopt;
+    if (q[i] == '"') {
+      if (i + 2 >= q.size() || q[i + 1] != '"') return std::nullopt;  // a lone quote
+      ++i;
+    }
+    row.reason += q[i];
+  }
+  if (row.reason.empty()) return std::nullopt;
+  return row;
+}
+
+FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view failures_text,
+                                std::uint64_t seed, long cases) {
+  FinishedCases finished;
+  const auto seed_error = [&](const char* file, std::size_t number, std::uint64_t other) {
+    return CasesCsvError(
+        fmt::format("{}:{} has seed {}, this campaign has seed {}", file, number, other, seed));
+  };
+  std::map<long, std::string> reasons;
+  const std::vector<std::string_view> failure_lines =
+      CompleteLines(failures_text, &finished.failures_bytes);
+  for (std::size_t i = 0; i < failure_lines.size(); ++i) {
+    if (i == 0) {
+      if (failure_lines[0] != kFailuresHeader)
+        throw CasesCsvError("failures.csv:1 is not the failures.csv header");
+      continue;
+    }
+    const auto row = ParseFailureRow(failure_lines[i]);
+    if (!row) throw CasesCsvError(fmt::format("failures.csv:{} is not a failures.csv row", i + 1));
+    if (row->campaign_seed != seed) throw seed_error("failures.csv", i + 1, row->campaign_seed);
+    reasons.emplace(row->case_index, row->reason);
+  }
+  const std::vector<std::string_view> lines = CompleteLines(cases_text, &finished.cases_bytes);
+  std::set<long> seen;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (i == 0) {
+      if (lines[0] != kCasesHeader) throw CasesCsvError("cases.csv:1 is not the cases.csv header");
+      continue;
+    }
+    auto record = ParseCaseRow(lines[i]);
+    if (!record) throw CasesCsvError(fmt::format("cases.csv:{} is not a cases.csv row", i + 1));
+    if (record->campaign_seed != seed) throw seed_error("cases.csv", i + 1, record->campaign_seed);
+    if (record->case_index >= cases || !seen.insert(record->case_index).second) continue;
+    if (const auto reason = reasons.find(record->case_index); reason != reasons.end()) {
+      if (record->success) {
+        throw CasesCsvError(
+            fmt::format("cases.csv:{}: case {} succeeded, but failures.csv gives it a failure",
+                        i + 1, record->case_index));
+      }
+      record->failure = reason->second;
+    }
+    finished.records.push_back(std::move(*record));
+  }
+  return finished;
 }
 
 }  // namespace heliotrope::io

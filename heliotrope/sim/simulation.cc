@@ -206,9 +206,19 @@ RunResult RunSimulation(const Scenario& scenario,
     }
     if (t_ns + period_ns > limit_ns) break;
 
-    x = dynamics::PropagateCycle(body, thrusters, x,
-                                 std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
-                                 cp.period_s, scenario.step_s, scenario.disturbance_B, &tally);
+    const dynamics::BodyState next = dynamics::PropagateCycle(
+        body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
+        cp.period_s, scenario.step_s, scenario.disturbance_B, &tally);
+    if (!next.q_NB.coeffs().allFinite() || !next.w_NB_B.allFinite()) {
+      // Overflow (a huge torque or rate): stop with the last finite state, as a failure.
+      result.success = false;
+      result.acquisition_time_s.reset();
+      result.failure =
+          fmt::format("the state became non-finite in the cycle from t = {} s (|w| was {} deg/s)",
+                      t_s, RadToDeg(x.w_NB_B.norm()));
+      break;
+    }
+    x = next;
   }
   result.sim_time_s = static_cast<double>(t_ns) / 1e9;
   result.fuel_kg = tally.fuel_kg;

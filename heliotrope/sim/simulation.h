@@ -97,6 +97,9 @@ struct RunResult {
   double final_rate_rad_s = 0.0;             ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
   std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
+  /// Empty, or why the run stopped early as a failure: the state stopped being finite
+  /// (the final figures are those of the last finite state).
+  std::string failure;
 };
 
 /// Throws ParameterError for parameters that cannot run (naming the field as its config key

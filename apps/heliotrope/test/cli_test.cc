@@ -192,7 +192,7 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
       R"(\{"success":true,"acquisition_time_s":[0-9.e+-]+,"fuel_kg":[0-9.e+-]+,"pulses":[0-9]+,)"
       R"("max_alpha_err_deg":[0-9.e+-]+,"max_phi_err_deg":[0-9.e+-]+,"max_angle_err_deg":[0-9.e+-]+,)"
       R"("max_angle_err_after_10s_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
-      R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+\}\n)");
+      R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"failure":null\}\n)");
   EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
 
   const fs::path a = TempDir() / "sim_a", b = TempDir() / "sim_b";
@@ -287,17 +287,24 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
 #ifdef HELIOTROPE_MPIRUN
 TEST(CliTest, CampaignOnTwoMpiRanksEqualsTheThreadedOne) {
   const fs::path threaded = TempDir() / "mpi_threaded", ranks = TempDir() / "mpi_ranks";
-  ASSERT_EQ(RunCli("campaign --cases 400 --seed 3 --threads 2 --out " + threaded.string()).status,
-            0);
+  // With thrusters so misaligned that some cases fail internally, so that their reasons
+  // cross between ranks too.
+  const std::string misaligned = " --set dispersion.thruster_misalignment_sigma_deg=20";
+  ASSERT_EQ(
+      RunCli("campaign --cases 400 --seed 3 --threads 2 --out " + threaded.string() + misaligned)
+          .status,
+      0);
   const std::string command = std::string(HELIOTROPE_MPIRUN) +
                               " --allow-run-as-root --oversubscribe -np 2 " + HELIOTROPE_CLI +
                               " campaign --cases 400 --seed 3 --threads 1 --out " + ranks.string() +
-                              " >" + (TempDir() / "mpi_out").string() + " 2>&1";
+                              misaligned + " >" + (TempDir() / "mpi_out").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << Slurp(TempDir() / "mpi_out");
   EXPECT_NE(Slurp(TempDir() / "mpi_out").find("2 MPI ranks"), std::string::npos)
       << Slurp(TempDir() / "mpi_out");
   EXPECT_EQ(SortedRows(ranks / "cases.csv"), SortedRows(threaded / "cases.csv"));
   EXPECT_EQ(Untimed(ranks / "summary.json"), Untimed(threaded / "summary.json"));
+  EXPECT_FALSE(SortedRows(threaded / "failures.csv").empty());
+  EXPECT_EQ(SortedRows(ranks / "failures.csv"), SortedRows(threaded / "failures.csv"));
 }
 #endif
 
@@ -319,6 +326,57 @@ TEST(CliTest, CampaignKilledAndResumedEndsAsAnUninterruptedRun) {
     EXPECT_EQ(SortedRows(dir / "cases.csv"), SortedRows(whole / "cases.csv")) << signal;
     EXPECT_EQ(Untimed(dir / "summary.json"), Untimed(whole / "summary.json")) << signal;
   }
+}
+
+TEST(CliTest, CampaignRecordsCasesThatFailInternallyAndGoesOn) {
+  // 20 deg thruster misalignment leaves some cases without a thruster for an axis: those
+  // throw, are recorded as failed with their reason, and the others run.
+  const fs::path dir = TempDir() / "internal", whole = TempDir() / "internal_whole";
+  const std::string options =
+      "campaign --cases 60 --threads 2 --set dispersion.thruster_misalignment_sigma_deg=20 ";
+  const Result r = RunCli(options + "--out " + whole.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = SortedRows(whole / "cases.csv");
+  const auto failures = SortedRows(whole / "failures.csv");
+  ASSERT_EQ(rows.size(), 60u);
+  ASSERT_GT(failures.size(), 0u);
+  ASSERT_LT(failures.size(), 60u);
+  EXPECT_EQ(Slurp(whole / "failures.csv").substr(0, 17), "case,seed,reason\n");
+  for (const std::string& f : failures) {
+    EXPECT_NE(f.find("thruster whose torque points within 25 deg"), std::string::npos) << f;
+    const long k = std::stol(f.substr(0, f.find(',')));
+    EXPECT_NE(rows[static_cast<std::size_t>(k)].find(",false,,"), std::string::npos);
+  }
+  EXPECT_NE(Slurp(whole / "summary.json")
+                .find("\"internal_failures\":{\"count\":" + std::to_string(failures.size())),
+            std::string::npos);
+  EXPECT_NE(r.out.find("internal failures"), std::string::npos) << r.out;
+
+  // Cut both files as a kill would (mid-row), resume: the same files and summary.
+  fs::create_directories(dir);
+  for (const char* name : {"cases.csv", "failures.csv", "campaign.txt"}) {
+    fs::copy_file(whole / name, dir / name);
+  }
+  fs::resize_file(dir / "cases.csv", Slurp(whole / "cases.csv").size() / 3);
+  fs::resize_file(dir / "failures.csv", Slurp(whole / "failures.csv").size() / 2);
+  const Result resumed = RunCli(options + "--resume --out " + dir.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(SortedRows(dir / "cases.csv"), rows);
+  auto resumed_failures = SortedRows(dir / "failures.csv");
+  resumed_failures.erase(std::unique(resumed_failures.begin(), resumed_failures.end()),
+                         resumed_failures.end());  // a case cut from cases.csv only is rerun
+  EXPECT_EQ(resumed_failures, failures);
+  EXPECT_EQ(Untimed(dir / "summary.json"), Untimed(whole / "summary.json"));
+
+  // A state that overflows: every case fails with that reason, and the campaign ends.
+  const fs::path blown = TempDir() / "blown";
+  const Result b = RunCli(
+      "campaign --cases 4 --set 'spacecraft.disturbance_n_m=[1e305,0,0]' --out " + blown.string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto blown_failures = SortedRows(blown / "failures.csv");
+  ASSERT_EQ(blown_failures.size(), 4u);
+  for (const std::string& f : blown_failures) EXPECT_NE(f.find("non-finite"), std::string::npos);
+  EXPECT_EQ(Slurp(blown / "cases.csv").find("nan"), std::string::npos);
 }
 
 TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {

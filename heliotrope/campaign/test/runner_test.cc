@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "heliotrope/campaign/summary.h"
 #include "heliotrope/io/cases_csv.h"
+#include "heliotrope/math/angles.h"
 
 namespace heliotrope::campaign {
 namespace {
@@ -46,6 +49,129 @@ TEST(RunnerTest, RowsReadBackExactly) {
       io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1").has_value());  // success needs a time
   EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1").has_value());
   EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1").has_value());
+  // Nothing non-finite or out of its range reads back.
+  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1").has_value());
+  for (const char* bad :
+       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,inf,1,1,1,1,1,1",
+        "1,9,false,,0,0,true,181,1,1,1,1,1,1", "1,9,false,,0,-1,true,1,1,1,1,1,1,1",
+        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1", "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,", "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300"}) {
+    EXPECT_FALSE(io::ParseCaseRow(bad).has_value()) << bad;
+  }
+}
+
+// Cases 2 and 5 throw (the stand-in for any internal error), case 7 goes non-finite.
+CaseRecord Flaky(const sim::Scenario& base, const DispersionParams& d, std::uint64_t seed, long k) {
+  if (k == 2 || k == 5) throw std::runtime_error("boom in case " + std::to_string(k));
+  if (k == 7) {
+    sim::Scenario s = MakeCase(base, d, seed, k);
+    s.disturbance_B = Eigen::Vector3d(1e305, 0.0, 0.0);
+    return MakeRecord(s, sim::RunSimulation(s), seed, k);
+  }
+  return RunCase(base, d, seed, k);
+}
+
+TEST(RunnerTest, ACaseThatFailsInternallyIsRecordedAsFailedAndTheCampaignGoesOn) {
+  std::vector<long> cases(10);
+  for (long k = 0; k < 10; ++k) cases[static_cast<std::size_t>(k)] = k;
+  for (int threads : {1, 2}) {
+    std::vector<CaseRecord> records;
+    RunCases(
+        sim::Scenario{}, DispersionParams{}, 9, cases, threads,
+        [&](const CaseRecord& r) { records.push_back(r); }, {}, Flaky);
+    ASSERT_EQ(records.size(), 10u) << threads;
+    std::sort(records.begin(), records.end(),
+              [](const CaseRecord& a, const CaseRecord& b) { return a.case_index < b.case_index; });
+    for (const CaseRecord& r : records) {
+      if (r.case_index == 2 || r.case_index == 5) {
+        EXPECT_FALSE(r.success);
+        EXPECT_EQ(r.failure, "boom in case " + std::to_string(r.case_index));
+      } else if (r.case_index == 7) {
+        EXPECT_FALSE(r.success);
+        EXPECT_NE(r.failure.find("non-finite"), std::string::npos) << r.failure;
+        EXPECT_TRUE(std::isfinite(r.final_pointing_err_deg));
+        EXPECT_TRUE(std::isfinite(r.final_rate_deg_s));
+      } else {
+        EXPECT_TRUE(r.success) << r.case_index;
+        EXPECT_TRUE(r.failure.empty()) << r.failure;
+      }
+      // Every record, failed or not, is a well-formed row.
+      std::string row = io::FormatCaseRow(r);
+      row.pop_back();
+      EXPECT_TRUE(io::ParseCaseRow(row).has_value()) << row;
+    }
+    const CampaignSummary summary = Summarize(records);
+    EXPECT_EQ(summary.internal_failures, 3);
+    EXPECT_EQ(summary.all.success.successes, 7);
+    ASSERT_EQ(summary.first_internal_failures.size(), 3u);
+    EXPECT_EQ(summary.first_internal_failures[0].case_index, 2);
+    ASSERT_GE(summary.worst.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_FALSE(summary.worst[k].failure.empty());
+  }
+}
+
+TEST(RunnerTest, AnErrorOfTheCallerStopsTheCampaignAndIsRethrown) {
+  std::vector<long> cases(50);
+  for (long k = 0; k < 50; ++k) cases[static_cast<std::size_t>(k)] = k;
+  long calls = 0;
+  EXPECT_THROW(RunCases(sim::Scenario{}, DispersionParams{}, 9, cases, 2,
+                        [&](const CaseRecord&) {
+                          if (++calls == 3) throw std::runtime_error("disk full");
+                        }),
+               std::runtime_error);
+  EXPECT_EQ(calls, 3);
+}
+
+TEST(RunnerTest, ACaseWhoseDispersedThrustersCannotWorkFailsWithTheReason) {
+  DispersionParams d;
+  d.thruster_misalignment_sigma_rad = DegToRad(20.0);  // some couples no longer serve an axis
+  int internal = 0;
+  for (long k = 0; k < 20; ++k) {
+    const CaseRecord r = RunCase(sim::Scenario{}, d, 1, k);
+    if (r.failure.empty()) continue;
+    ++internal;
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.failure.find("thrusters"), std::string::npos) << r.failure;
+    EXPECT_GT(r.initial_rate_deg_s, 0.0);  // the case's own figures are kept
+  }
+  EXPECT_GT(internal, 0);
+}
+
+TEST(RunnerTest, FailureRowsRoundTripAndResumeReadsThemBack) {
+  CaseRecord r;
+  r.case_index = 12;
+  r.campaign_seed = 3;
+  r.failure = "a \"quoted\", comma\nand a line break";
+  const std::string row = io::FormatFailureRow(r);
+  EXPECT_EQ(row, "12,3,\"a \"\"quoted\"\", comma and a line break\"\n");
+  const auto back = io::ParseFailureRow(std::string_view(row).substr(0, row.size() - 1));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->reason, "a \"quoted\", comma and a line break");
+  for (const char* bad : {"12,3,unquoted", "12,3,\"a\"b\"", "12,3,\"\"", "x,3,\"a\"", "12,\"a\""}) {
+    EXPECT_FALSE(io::ParseFailureRow(bad).has_value()) << bad;
+  }
+
+  CaseRecord ok = RunCase(sim::Scenario{}, DispersionParams{}, 3, 11);
+  const std::string cases = std::string(io::kCasesHeader) + "\n" + io::FormatCaseRow(ok) +
+                            io::FormatCaseRow(r) + "13,3,fal";  // a kill's cut-off
+  const std::string failures = std::string(io::kFailuresHeader) + "\n" + row + "14,3,\"x";
+  const io::FinishedCases f = io::ReadFinishedCases(cases, failures, 3, 100);
+  ASSERT_EQ(f.records.size(), 2u);
+  EXPECT_EQ(f.records[1].failure, back->reason);
+  EXPECT_TRUE(f.records[0].failure.empty());
+  EXPECT_EQ(f.cases_bytes, cases.size() - 8);
+  EXPECT_EQ(f.failures_bytes, failures.size() - 7);
+  EXPECT_THROW(io::ReadFinishedCases(cases, failures, 4, 100), io::CasesCsvError);  // seed
+  EXPECT_THROW(io::ReadFinishedCases("case,seed\n", "", 3, 100), io::CasesCsvError);
+  EXPECT_THROW(io::ReadFinishedCases(std::string(io::kCasesHeader) + "\n1,3\n", "", 3, 100),
+               io::CasesCsvError);
+  // A succeeded case cannot have a failure.
+  r.case_index = 11;
+  EXPECT_THROW(
+      io::ReadFinishedCases(
+          cases, std::string(io::kFailuresHeader) + "\n" + io::FormatFailureRow(r), 3, 100),
+      io::CasesCsvError);
+  EXPECT_TRUE(io::ReadFinishedCases("", "", 3, 100).records.empty());
 }
 
 TEST(RunnerTest, SummaryIsIndependentOfOrderAndPutsFailuresFirst) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "heliotrope/control/cso_guidance.h"
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sim/simulation.h"
@@ -107,6 +108,44 @@ TEST(EdgeCasesTest, RatesAtTheDispersionLimitAreDampedAndTheRunSucceeds) {
   EXPECT_TRUE(r.success);
   ASSERT_FALSE(r.modes.empty());
   EXPECT_EQ(r.modes.front().mode, control::Mode::kRateDamping);
+}
+
+TEST(EdgeCasesTest, MinimumOnTimeEqualToTheControlPeriod) {
+  // The largest minimum on-time allowed: every pulse is a whole cycle. The run is accepted
+  // and holds the Sun, limit-cycling within the minimum impulse bit, which no relay can go
+  // below: Δω = 2 F L t_min / J per axis (0.104 deg/s about z, twice the 0.05 deg/s success
+  // bound, so whether the success window ever completes depends on the cycle's phase).
+  sim::Scenario s;  // the test turn of `heliotrope simulate`
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.control.R_BS, s.sun_N);
+  s.w_NB_B = Eigen::Vector3d(DegToRad(0.05), DegToRad(-0.03), DegToRad(0.02));
+  for (auto& t : s.thrusters) t.min_on_time_s = s.control.period_s;
+  const sim::RunResult r = sim::RunSimulation(s);
+  EXPECT_TRUE(r.failure.empty()) << r.failure;
+  EXPECT_TRUE(std::isfinite(r.fuel_kg));
+  EXPECT_LT(r.final_pointing_err_rad, s.success.angle_rad);
+  const double bit_z = 2.0 * 5.0 * 1.0 * s.control.period_s / s.inertia_kg_m2(2, 2);
+  EXPECT_LE(r.final_rate_rad_s, bit_z);
+  EXPECT_GT(r.pulses, 0);
+  // One step longer than the period is refused, naming the key.
+  for (auto& t : s.thrusters) t.min_on_time_s = s.control.period_s + 1e-9;
+  EXPECT_THROW(sim::RunSimulation(s), ParameterError);
+}
+
+TEST(EdgeCasesTest, AStateThatOverflowsEndsTheRunAsAFailureWithItsReason) {
+  // A finite but absurd torque: ω overflows in the first cycles. The run stops, says why,
+  // and keeps the last finite state; nothing it reports is NaN.
+  sim::Scenario s;
+  s.disturbance_B = Eigen::Vector3d(1e305, 0.0, 0.0);
+  const sim::RunResult r = sim::RunSimulation(s);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.failure.find("non-finite"), std::string::npos) << r.failure;
+  for (double v : {r.fuel_kg, r.final_pointing_err_rad, r.final_rate_rad_s, r.sim_time_s,
+                   r.max_alpha_err_rad, r.max_angle_err_rad}) {
+    EXPECT_TRUE(std::isfinite(v));
+  }
+  EXPECT_LT(r.sim_time_s, 1.0);
+  s.disturbance_B = Eigen::Vector3d(1e-3, 0.0, 0.0);  // a real one leaves no failure
+  EXPECT_TRUE(sim::RunSimulation(s).failure.empty());
 }
 
 }  // namespace
