@@ -9,6 +9,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HELIOTROPE_WERROR "Treat compiler warnings as errors" ON)
 option(HELIOTROPE_BUILD_TESTS "Build the unit and property tests" ON)
 option(HELIOTROPE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HELIOTROPE_BUILD_CLI "Build the heliotrope command" ON)
+option(HELIOTROPE_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 # Every dependency is a Debian package, found here, never downloaded.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -24,7 +26,9 @@ target_compile_options(heliotrope_warnings INTERFACE -Wall -Wextra -Wpedantic -W
                        $<$<BOOL:${HELIOTROPE_WERROR}>:-Werror>)
 
 add_subdirectory(heliotrope)
-add_subdirectory(apps/heliotrope)
+if(HELIOTROPE_BUILD_CLI)
+  add_subdirectory(apps/heliotrope)
+endif()
 
 if(HELIOTROPE_BUILD_TESTS)
   enable_testing()
@@ -49,7 +53,14 @@ if(HELIOTROPE_BUILD_TESTS)
   add_subdirectory(heliotrope/sim/test)
   add_subdirectory(heliotrope/campaign/test)
   add_subdirectory(heliotrope/io/test)
-  add_subdirectory(apps/heliotrope/test)
+  if(HELIOTROPE_BUILD_CLI)
+    add_subdirectory(apps/heliotrope/test)
+  endif()
+endif()
+
+if(HELIOTROPE_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 if(HELIOTROPE_BUILD_BENCH)

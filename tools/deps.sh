@@ -2,9 +2,11 @@
 # Installs, with apt-get, whichever of heliotrope's Debian 12 build and test packages are
 # missing; does nothing (and needs no network) when all are there. Run as root.
 # OpenMPI is optional for the build (`mpirun -np K heliotrope campaign`); the tests use it.
+# clang-14 and libclang-rt-14-dev build the libFuzzer targets (the fuzz preset).
 set -eu
 packages="cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev libfmt-dev \
-libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev libopenmpi-dev openmpi-bin python3-matplotlib"
+libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev libopenmpi-dev openmpi-bin python3-matplotlib \
+clang-14 libclang-rt-14-dev"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

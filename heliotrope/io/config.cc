@@ -256,7 +256,7 @@ std::vector<std::string> LeafKeys(const toml::table& table, const std::string& p
 
 class Builder {
  public:
-  Builder() : merged_(toml::parse(kDefaultToml, std::string_view("default"))) {
+  Builder() : merged_(DefaultTable()) {
     for (const std::string& key : LeafKeys(merged_)) origin_[key] = "default";
   }
 
@@ -544,23 +544,42 @@ void ReadScenario(const Builder& b, Config* config) {
 
 std::string_view DefaultConfigToml() { return kDefaultToml; }
 
+namespace {
+
+std::string OneLine(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(const std::string& message) : std::runtime_error(OneLine(message)) {}
+
 Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets) {
+  if (!path) return ParseConfig(std::nullopt, "", sets);
+  std::ifstream file(*path);
+  if (!file) throw ConfigError(fmt::format("--config {}: cannot read the file", *path));
+  std::stringstream text;
+  text << file.rdbuf();
+  if (file.bad()) throw ConfigError(fmt::format("--config {}: cannot read the file", *path));
+  return ParseConfig(text.str(), *path, sets);
+}
+
+Config ParseConfig(const std::optional<std::string_view>& text, std::string_view source,
+                   const std::vector<std::string>& sets) {
   Builder builder;
-  if (path) {
-    std::ifstream file(*path);
-    if (!file) {
-      throw ConfigError(fmt::format("--config {}: cannot read the file", *path));
-    }
-    std::stringstream text;
-    text << file.rdbuf();
+  if (text) {
+    const std::string name(source);
     toml::table table;
     try {
-      table = toml::parse(text.str(), *path);
+      table = toml::parse(*text, name);
     } catch (const toml::parse_error& error) {
       throw ConfigError(
-          fmt::format("{}:{}: {}", *path, error.source().begin.line, error.description()));
+          fmt::format("{}:{}: {}", name, error.source().begin.line, error.description()));
     }
-    builder.Apply(table, *path);
+    builder.Apply(table, name);
   }
   for (const std::string& setting : sets) ApplySet(builder, setting);
 

@@ -22,7 +22,9 @@ namespace heliotrope::io {
 
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// Every line break in `message` (a --set argument may hold one) becomes a space: errors
+  /// are one line.
+  explicit ConfigError(const std::string& message);
 };
 
 /// One key's final value, as TOML text, and where it came from ("default", "FILE:LINE",
@@ -51,5 +53,10 @@ std::string_view DefaultConfigToml();
 /// written as in TOML; a bare word that is not a number or boolean is a string). Throws
 /// ConfigError with a one-line message.
 Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets);
+
+/// LoadConfig for a document already read: `text` (none: the default alone) named `source`
+/// in messages, then `sets`. Throws ConfigError with a one-line message, and nothing else.
+Config ParseConfig(const std::optional<std::string_view>& text, std::string_view source,
+                   const std::vector<std::string>& sets);
 
 }  // namespace heliotrope::io

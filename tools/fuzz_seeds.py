@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Writes the committed seed corpus of the fuzz targets (fuzz/corpus/*): a handful of
+inputs each, from real runs of the heliotrope command, so that fuzzing starts inside the
+valid region. Run from the repository root after a release build:
+    /usr/bin/python3 tools/fuzz_seeds.py build/release/bin/heliotrope
+"""
+import json
+import os
+import struct
+import subprocess
+import sys
+
+cli = sys.argv[1] if len(sys.argv) > 1 else "build/release/bin/heliotrope"
+root = "fuzz/corpus"
+
+
+def write(folder, name, data):
+    os.makedirs(os.path.join(root, folder), exist_ok=True)
+    with open(os.path.join(root, folder, name), "wb") as f:
+        f.write(data)
+
+
+# estimators: byte 0 = 4 (raw doubles, the default sensor), four currents, a gyro rate.
+for alpha, phi in [(0, 0), (30, 10), (55, 45), (60, 0), (65, 20), (72, 80), (80, 30),
+                   (85, 30), (89.9, 10), (95, 0)]:
+    out = subprocess.run([cli, "currents", "--alpha", str(alpha), "--phi", str(phi), "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    currents = json.loads(out)["currents"]
+    rate = (0.001, -0.002, 0.0005)
+    write("estimators", f"alpha{alpha}_phi{phi}", bytes([4]) + struct.pack("<7d", *currents, *rate))
+write("estimators", "bad_values", bytes([4]) + struct.pack("<7d", float("nan"), -0.1, 1.5, float("inf"), 0, 0, 0))
+write("estimators", "scaled", bytes([1]) + bytes(range(1, 57)))
+
+# config: the default document, a few --set lines after a NUL.
+default = subprocess.run([cli, "config"], check=True, capture_output=True).stdout
+write("config", "default.toml", default)
+write("config", "sets", b"[sensor]\nbeta_deg = 60\n\0control.period_s=0.2\nestimator.name=model\n"
+      b"initial.attitude=[1,0,0,0]\ndispersion.adc_bits_min=0\ndispersion.adc_bits_max=0\n")
+write("config", "custom_thrusters",
+      b"[thrusters]\ncustom = [[1,0,0, 0,1,0, 5,0.02,220],[1,0,0, 0,-1,0, 5,0.02,220],"
+      b"[0,1,0, 0,0,1, 5,0.02,220],[0,1,0, 0,0,-1, 5,0.02,220],[0,0,1, 1,0,0, 5,0.02,220],"
+      b"[0,0,1, -1,0,0, 5,0.02,220]]\n")
+write("config", "bad", b"[sensor]\nbeta_deg = nan\nunknown = 1\n[nope]\n")
+
+# cases_csv: a real campaign's files (some cases failing internally), and a cut one.
+tmp = "/tmp/heliotrope_fuzz_seeds"
+subprocess.run(["rm", "-rf", tmp], check=True)
+subprocess.run([cli, "campaign", "--cases", "6", "--seed", "1", "--out", tmp, "--set",
+                "dispersion.thruster_misalignment_sigma_deg=20"], check=True,
+               capture_output=True)
+cases = open(os.path.join(tmp, "cases.csv"), "rb").read()
+failures_path = os.path.join(tmp, "failures.csv")
+failures = open(failures_path, "rb").read() if os.path.exists(failures_path) else b""
+write("cases_csv", "campaign", cases + b"\0" + failures)
+write("cases_csv", "cut", cases[: len(cases) * 2 // 3])
+write("cases_csv", "header_only", cases.split(b"\n")[0] + b"\n")
