@@ -22,9 +22,9 @@ namespace heliotrope::control {
 Eigen::Matrix3d DefaultMounting();
 
 struct CsoError {
-  Eigen::Quaterniond q_c;  ///< eq. (13): unit, q_0 ≥ 0
-  double alpha_c = 0.0;    ///< [rad] eq. (12), in [0, π]
-  Eigen::Vector3d sigma;   ///< modified Rodrigues parameters of q_c
+  Eigen::Quaterniond q_c = Eigen::Quaterniond::Identity();  ///< eq. (13): unit, q_0 ≥ 0
+  double alpha_c = 0.0;                                     ///< [rad] eq. (12), in [0, π]
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();  ///< modified Rodrigues parameters of q_c
 };
 
 /// Eqs. (11)-(13) for unit vectors in B. The half-angle formula q_v = (e_meas × e_target) /

@@ -115,7 +115,7 @@ RunResult RunSimulation(const Scenario& scenario,
   control::ControllerState cstate;
   dynamics::ThrusterTally tally;
   RunResult result;
-  std::optional<std::int64_t> window_start;
+  std::int64_t window_start = -1;  // [ns] start of the current success window; -1: none
   Eigen::Vector3d w_meas = Eigen::Vector3d::Zero();
   std::int64_t next_gyro_ns = 0;
   std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
@@ -195,13 +195,13 @@ RunResult RunSimulation(const Scenario& scenario,
     const bool good = sun_B.dot(cp.e_target_B) >= cos_success_angle &&
                       x.w_NB_B.cwiseAbs().maxCoeff() <= scenario.success.rate_rad_s;
     if (!good) {
-      window_start.reset();
-    } else if (!window_start) {
+      window_start = -1;
+    } else if (window_start < 0) {
       window_start = t_ns;
     }
-    if (window_start && t_ns - *window_start >= window_ns && !result.success) {
+    if (window_start >= 0 && t_ns - window_start >= window_ns && !result.success) {
       result.success = true;
-      result.acquisition_time_s = static_cast<double>(*window_start) / 1e9;
+      result.acquisition_time_s = static_cast<double>(window_start) / 1e9;
       if (scenario.stop_at_success) break;
     }
     if (t_ns + period_ns > limit_ns) break;

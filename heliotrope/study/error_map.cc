@@ -37,7 +37,8 @@ ErrorMapRow ComputeRow(const sensor::PyramidSensor& sensor,
   // angles follow at the end. α_rec falls as X_rec grows on the unit sphere.
   double max_chord3 = -1.0, max_phi_key = -1.0;
   std::size_t at_chord3 = 0, at_phi = 0, at_x_min = 0, at_x_max = 0;
-  Eigen::Vector3d x_min_sun(2.0, 0.0, 0.0), x_max_sun(-2.0, 0.0, 0.0), phi_sun;
+  Eigen::Vector3d x_min_sun(2.0, 0.0, 0.0), x_max_sun(-2.0, 0.0, 0.0),
+      phi_sun = Eigen::Vector3d::Zero();
   int lit_min = 4, lit_max = 0;
 
   const std::size_t n_phi = table.cos_phi.size();

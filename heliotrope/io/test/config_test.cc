@@ -117,10 +117,13 @@ TEST(ConfigTest, ScenarioKeysReachTheScenario) {
   // The default couples written out as a custom list give the same thrusters.
   std::string rows = "thrusters.custom=[";
   for (const auto& t : def.scenario.thrusters) {
-    rows += "[" + std::to_string(t.position_B.x()) + "," + std::to_string(t.position_B.y()) + "," +
-            std::to_string(t.position_B.z()) + "," + std::to_string(t.direction_B.x()) + "," +
-            std::to_string(t.direction_B.y()) + "," + std::to_string(t.direction_B.z()) +
-            ",5,0.02,220],";
+    rows += '[';
+    for (double v : {t.position_B.x(), t.position_B.y(), t.position_B.z(), t.direction_B.x(),
+                     t.direction_B.y(), t.direction_B.z()}) {
+      rows += std::to_string(v);
+      rows += ',';
+    }
+    rows += "5,0.02,220],";
   }
   rows.back() = ']';
   const Config custom = LoadConfig(std::nullopt, {rows});
