@@ -30,8 +30,12 @@ struct DispersionParams {
       0.008726646259971648;  ///< [rad] per thruster direction (0.5°)
 };
 
-/// Throws ParameterError naming the field (its config key leaf) for a negative or
-/// non-finite spread, or bits outside 0..24 with min ≤ max.
+/// Throws ParameterError naming the field (its config key leaf), with the value in that key's
+/// unit, unless every spread is finite and >= 0, with: rate_max at most sim::kMaxRateRadS;
+/// sensor_scale_sigma and inertia_sigma below 0.3; sensor bias and noise at most 1 I_max;
+/// dark_threshold below 1 I_max; the sensor's misalignment at most 180 deg, the thrusters'
+/// at most 5 deg (their torques must stay within 25 deg of their axes); 0 <= bits min <= max
+/// <= 24.
 void ValidateDispersion(const DispersionParams& params);
 
 /// The seed of case k: MixSeed(campaign seed, k).

@@ -56,13 +56,23 @@ void ValidateControllerParams(const ControllerParams& p) {
     throw ParameterError("hold_exit_deg", fmt::format("{}", p.hold_exit_rad * deg),
                          fmt::format("at least hold_enter_deg = {}", p.hold_enter_rad * deg));
   }
+  for (const auto& [field, angle] : {std::pair{"hold_enter_deg", p.hold_enter_rad},
+                                     std::pair{"hold_exit_deg", p.hold_exit_rad}}) {
+    if (angle > kPi) {
+      throw ParameterError(field, fmt::format("{}", angle * deg),
+                           fmt::format("a finite angle in deg, 0 < {} <= 180", field));
+    }
+  }
   if (!IsProperRotation(p.R_BS)) {
-    throw ParameterError("r_bs", "the given matrix",
+    throw ParameterError("r_bs",
+                         fmt::format("[{}]", fmt::join(p.R_BS.reshaped<Eigen::RowMajor>(), ", ")),
                          "an orthonormal matrix with determinant +1 (row by row)");
   }
   if (!TryNormalize(p.e_target_B)) {
-    throw ParameterError("e_target_b", "a zero or non-finite vector",
-                         "a non-zero finite vector in the body frame");
+    throw ParameterError(
+        "e_target_b",
+        fmt::format("[{}, {}, {}]", p.e_target_B.x(), p.e_target_B.y(), p.e_target_B.z()),
+        "a non-zero finite vector in the body frame");
   }
   const auto axis = TryNormalize(p.search_axis_B);
   const Eigen::Vector3d boresight_B = p.R_BS.col(0);

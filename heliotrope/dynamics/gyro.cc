@@ -11,7 +11,9 @@ namespace heliotrope::dynamics {
 
 void ValidateGyroParams(const GyroParams& p) {
   if (!p.bias_rad_s.allFinite()) {
-    throw ParameterError("bias_deg_h", "non-finite", "three finite numbers in deg/h");
+    const Eigen::Vector3d deg_h = p.bias_rad_s * (RadToDeg(1.0) * 3600.0);
+    throw ParameterError("bias_deg_h", fmt::format("[{}, {}, {}]", deg_h.x(), deg_h.y(), deg_h.z()),
+                         "three finite numbers in deg/h");
   }
   if (!std::isfinite(p.arw_rad_sqrt_s) || p.arw_rad_sqrt_s < 0.0) {
     throw ParameterError("arw_deg_sqrt_h", fmt::format("{}", RadToDeg(p.arw_rad_sqrt_s) * 60.0),

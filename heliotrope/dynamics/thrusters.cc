@@ -39,11 +39,14 @@ ThrusterSet::ThrusterSet(std::vector<Thruster> thrusters) : thrusters_(std::move
   }
   for (int k = 0; k < size(); ++k) {
     Thruster& t = thrusters_[static_cast<std::size_t>(k)];
-    if (!t.position_B.allFinite()) fail(k, "a finite position in m");
+    if (!t.position_B.allFinite() || t.position_B.cwiseAbs().maxCoeff() > kMaxThrusterPositionM)
+      fail(k, fmt::format("a finite position in m, each coordinate within +/- {:.0f}",
+                          kMaxThrusterPositionM));
     const double n = t.direction_B.norm();
     if (!t.direction_B.allFinite() || !(n > 0.0)) fail(k, "a finite non-zero direction");
     t.direction_B /= n;
-    if (!std::isfinite(t.thrust_n) || !(t.thrust_n > 0.0)) fail(k, "a finite thrust_n > 0");
+    if (!std::isfinite(t.thrust_n) || !(t.thrust_n > 0.0) || t.thrust_n > kMaxThrustN)
+      fail(k, fmt::format("a finite thrust_n in N, 0 < thrust_n <= {:.0f}", kMaxThrustN));
     if (!std::isfinite(t.min_on_time_s) || t.min_on_time_s < 0.0)
       fail(k, "a finite min_on_time_s >= 0");
     if (!std::isfinite(t.isp_s) || !(t.isp_s > 0.0)) fail(k, "a finite isp_s > 0");

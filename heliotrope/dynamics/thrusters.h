@@ -30,6 +30,11 @@ std::vector<Thruster> CouplesLayout(double thrust_n, double lever_arm_m, double 
 /// The most thrusters a set may have (the per-cycle path uses fixed-size arrays).
 inline constexpr int kMaxThrusters = 24;
 
+/// [m] The farthest a thruster may sit from the body origin, per coordinate; [N] the largest
+/// thrust. Far beyond any attitude thruster; they keep every torque and rate finite.
+inline constexpr double kMaxThrusterPositionM = 1e3;
+inline constexpr double kMaxThrustN = 1e6;
+
 /// A validated set of thrusters with, for each signed body axis, the group that gives torque
 /// about it. Immutable.
 class ThrusterSet {

@@ -3,11 +3,16 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "heliotrope/campaign/dispersion.h"
 #include "heliotrope/core/parameter_error.h"
@@ -49,86 +54,94 @@ name = "tracking"
 # The state at the start of `heliotrope simulate` (the default test turn, SPEC section 5).
 # [deg] where the Sun is first seen in the sensor frame: off-boresight angle, 0..180
 sun_alpha_deg = 85.0
-# [deg] ... and its azimuth from +Y towards +Z
+# [deg] ... and its azimuth from +Y towards +Z, any finite angle
 sun_phi_deg = 30.0
-# [deg/s] initial body rate, body frame (x, y, z)
+# [deg/s] initial body rate, body frame (x, y, z), each within +/- 360
 rate_deg_s = [0.05, -0.03, 0.02]
-# [-] initial attitude q_NB as (w, x, y, z), instead of the two Sun angles; [] to use the angles
+# [-] initial attitude q_NB as (w, x, y, z), instead of the two Sun angles; [] to use the angles.
+# Four finite numbers, not all zero (normalised).
 attitude = []
 
 [spacecraft]
 # [kg m^2] inertia tensor in the body frame, row by row; symmetric, positive definite.
 # Ours: Luna-25's inertia is not published (launch mass 1,750 kg).
 inertia_kg_m2 = [700.0, 0.0, 0.0, 0.0, 650.0, 0.0, 0.0, 0.0, 550.0]
-# [-] the Sun direction in the inertial frame (fixed)
+# [-] the Sun direction in the inertial frame (fixed); finite, not zero (normalised)
 sun_n = [1.0, 0.0, 0.0]
-# [N m] constant disturbance torque, body frame
+# [N m] constant disturbance torque, body frame; finite
 disturbance_n_m = [0.0, 0.0, 0.0]
 
 [thrusters]
 # The default layout: 12 thrusters in six pure couples, +/- torque about each body axis.
-# [N] thrust of each thruster
+# [N] thrust of each thruster, 0 < thrust_n <= 1e6
 thrust_n = 5.0
-# [m] lever arm of each couple's thrusters (a couple gives 2 * thrust * arm)
+# [m] lever arm of each couple's thrusters (a couple gives 2 * thrust * arm), 0 < lever_arm_m <= 1e3
 lever_arm_m = 1.0
-# [s] minimum on-time (shortest pulse), at most control.period_s
+# [s] minimum on-time (shortest pulse), 0 <= min_on_time_s <= control.period_s
 min_on_time_s = 0.02
-# [s] specific impulse, for fuel = impulse / (Isp g0)
+# [s] specific impulse, for fuel = impulse / (Isp g0), > 0
 isp_s = 220.0
-# Instead of the couples: a list of thrusters, each
-# [x_m, y_m, z_m, dir_x, dir_y, dir_z, thrust_n, min_on_time_s, isp_s]; [] for the couples.
+# Instead of the couples: a list of up to 24 thrusters, each
+# [x_m, y_m, z_m, dir_x, dir_y, dir_z, thrust_n, min_on_time_s, isp_s] (coordinates within
+# +/- 1e3 m, the other numbers as above), with torque about each signed body axis; [] for the
+# couples.
 custom = []
 
 [gyro]
 # The angular-rate sensor; the default is ideal.
-# [deg/h] constant bias per body axis
+# [deg/h] constant bias per body axis, finite
 bias_deg_h = [0.0, 0.0, 0.0]
 # [deg/sqrt(h)] angle random walk (white rate noise), >= 0
 arw_deg_sqrt_h = 0.0
 # [deg/s] output resolution, >= 0 (0: none)
 quantisation_deg_s = 0.0
-# [s] sample period, > 0
+# [s] sample period, 0 < sample_period_s <= 1e7
 sample_period_s = 0.1
 
 [control]
 # The CSO controller (SPEC section 5; docs/control.md). false: a torque-free body.
 enabled = true
-# [s] control cycle
+# [s] control cycle, 0 < period_s <= 1e7
 period_s = 0.1
-# [rad/s] natural frequency of each axis' attitude loop; [-] its damping ratio
+# [rad/s] natural frequency of each axis' attitude loop; [-] its damping ratio; both > 0
 bandwidth_rad_s = 0.1
 damping = 1.0
-# [deg/s] turn-rate limit
+# [deg/s] turn-rate limit, > 0
 rate_limit_deg_s = 1.0
-# [deg/s] relay dead band on the rate error; [-] hysteresis: it stops below deadband * (1 - h)
+# [deg/s] relay dead band on the rate error, > 0; [-] hysteresis, 0 <= h < 1: the relay
+# stops below deadband * (1 - h)
 rate_deadband_deg_s = 0.015
 hysteresis = 0.67
-# [deg/s] rate damping starts when a rate component exceeds enter, ends when all are below exit
+# [deg/s] rate damping starts when a rate component exceeds enter, ends when all are below
+# exit; 0 < exit <= enter
 rate_damping_enter_deg_s = 1.2
 rate_damping_exit_deg_s = 0.8
-# [deg/s] search rate when no face is lit, about search_axis_b (perpendicular to the boresight)
+# [deg/s] search rate when no face is lit (> 0), about search_axis_b (not zero, perpendicular
+# to the boresight)
 search_rate_deg_s = 0.5
 search_axis_b = [1.0, 0.0, 0.0]
-# [deg] hold starts when the estimated angle to the target is below enter, ends above exit
+# [deg] hold starts when the estimated angle to the target is below enter, ends above exit;
+# 0 < enter <= exit <= 180
 hold_enter_deg = 1.0
 hold_exit_deg = 3.0
-# [-] the commanded Sun direction in the body frame (eq. 8): solar panels (-Z) at the Sun
+# [-] the commanded Sun direction in the body frame (eq. 8): solar panels (-Z) at the Sun;
+# finite, not zero (normalised)
 e_target_b = [0.0, 0.0, -1.0]
 # Steer by the estimate only when the sensor model fed with it gives back the readings
-# (each current within consistency_tolerance * I_max); otherwise by the lit faces' normals.
+# (each current within consistency_tolerance * I_max, > 0); otherwise by the lit faces' normals.
 guard_estimate = true
 consistency_tolerance = 0.001
 
 [sim]
 # [s] integration step (RK4); a whole number of nanoseconds dividing control.period_s
 step_s = 0.1
-# [s] the run ends here if it has not succeeded
+# [s] the run ends here if it has not succeeded, 0 < time_limit_s <= 1e7
 time_limit_s = 3600.0
 # end the run when the success window completes
 stop_at_success = true
-# [deg] azimuth errors count only where the true off-boresight angle is at least this
+# [deg] azimuth errors count only where the true off-boresight angle is at least this, 0..180
 phi_err_min_alpha_deg = 5.0
-# the run's random seed (gyro noise)
+# the run's random seed (gyro noise), an integer >= 0
 seed = 1
 
 [dispersion]
@@ -136,44 +149,72 @@ seed = 1
 # rotations and a rate uniform in +/- rate_max_deg_s per axis; with enabled = true also the
 # parameters below (1 sigma, normal, unless "max": uniform in [0, max]).
 enabled = true
-# [deg/s] initial rate bound per axis
+# Every value is finite and >= 0.
+# [deg/s] initial rate bound per axis, at most 360
 rate_max_deg_s = 1.0
-# [-] per-face scale-factor error of the sun sensor
+# [-] per-face scale-factor error of the sun sensor, below 0.3
 sensor_scale_sigma = 0.01
-# [x I_max] per-face bias
+# [x I_max] per-face bias, at most 1
 sensor_bias_sigma = 0.002
-# [x I_max] white-noise sigma per reading, uniform in [0, max]
+# [x I_max] white-noise sigma per reading, uniform in [0, max]; at most 1
 sensor_noise_max = 0.002
-# ADC bits, uniform integer in [min, max]; 0 and 0: no ADC
+# ADC bits, uniform integer in [min, max], 0 <= min <= max <= 24; 0 and 0: no ADC
 adc_bits_min = 10
 adc_bits_max = 14
-# [x I_max] readings below this read 0 (not dispersed)
+# [x I_max] readings below this read 0 (not dispersed), below 1
 dark_threshold = 0.01
-# [deg] sensor mounting misalignment, per axis
+# [deg] sensor mounting misalignment, per axis, at most 180
 sensor_misalignment_sigma_deg = 0.2
 # [deg/h] gyro bias per axis
 gyro_bias_sigma_deg_h = 1.0
 # [deg/sqrt(h)] gyro angle random walk, uniform in [0, max]
 gyro_arw_max_deg_sqrt_h = 0.05
-# [-] relative error of each principal moment of inertia (the controller keeps the nominal)
+# [-] relative error of each principal moment of inertia (the controller keeps the nominal),
+# below 0.3
 inertia_sigma = 0.05
 # [-] relative thrust error of each thruster
 thrust_sigma = 0.03
-# [deg] misalignment of each thruster's direction
+# [deg] misalignment of each thruster's direction, at most 5 (each couple's torque must stay
+# within 25 deg of its axis)
 thruster_misalignment_sigma_deg = 0.5
 
 [campaign]
-# number of cases and the campaign seed; case k draws from (seed, k) alone
+# number of cases, 1..100000000, and the campaign seed, an integer >= 0; case k draws from
+# (seed, k) alone
 cases = 10000
 seed = 1
 
 [success]
 # SPEC section 5: the true Sun within angle_deg of e_target and every rate component within
-# rate_deg_s, for window_s without a break.
+# rate_deg_s, for window_s without a break: 0 < angle_deg <= 180, rate_deg_s > 0,
+# 0 <= window_s <= 1e7.
 angle_deg = 2.0
 rate_deg_s = 0.05
 window_s = 100.0
 )";
+
+// What the items of an array whose default is empty must look like (the default document
+// alone cannot say).
+const toml::array* ElementSchema(const std::string& path) {
+  static const toml::table table = toml::parse(R"("initial.attitude" = [0.0]
+"thrusters.custom" = [[0.0]]
+)");
+  return table[path].as_array();
+}
+
+const toml::table& DefaultTable() {
+  static const toml::table table = toml::parse(kDefaultToml, std::string_view("default"));
+  return table;
+}
+
+// The key's default, as the schema: an empty array replaced by its element schema.
+const toml::node& Schema(const std::string& path, const toml::node& expected) {
+  if (const auto* array = expected.as_array(); array && array->empty()) {
+    if (const toml::array* schema = ElementSchema(path)) return *schema;
+    throw std::logic_error("config: the default array '" + path + "' has no element schema");
+  }
+  return expected;
+}
 
 std::string Where(const toml::node& node, std::string_view fallback) {
   const toml::source_region& src = node.source();
@@ -181,13 +222,20 @@ std::string Where(const toml::node& node, std::string_view fallback) {
   return std::string(fallback);
 }
 
-std::string Describe(const toml::node& node) {
-  if (node.is_floating_point() || node.is_integer()) return "a number";
-  if (node.is_boolean()) return "true or false";
-  if (node.is_string()) return "a string";
-  if (node.is_array()) return "an array";
-  if (node.is_table()) return "a table";
-  return "a date or time";
+// "an integer", "an array of numbers", ...; `items` gives the plural for array elements;
+// `deep` = false leaves an array's items unnamed (a given array may mix types).
+std::string Describe(const toml::node& node, bool items = false, bool deep = true) {
+  const auto pick = [&](const char* one, const char* many) { return items ? many : one; };
+  if (node.is_integer()) return pick("an integer", "integers");
+  if (node.is_floating_point()) return pick("a number", "numbers");
+  if (node.is_boolean()) return pick("true or false", "booleans");
+  if (node.is_string()) return pick("a string", "strings");
+  if (const auto* array = node.as_array()) {
+    const std::string what = pick("an array", "arrays");
+    return array->empty() || !deep ? what : what + " of " + Describe(*array->get(0), true);
+  }
+  if (node.is_table()) return pick("a table", "tables");
+  return pick("a date or time", "dates or times");
 }
 
 std::string Show(const toml::node& node) {
@@ -207,6 +255,21 @@ std::string Show(const toml::node& node) {
   return out.str();
 }
 
+// The message on one line, whatever a key or string held.
+std::string OneLine(std::string text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 bool Compatible(const toml::node& expected, const toml::node& given) {
   if (expected.is_floating_point()) return given.is_floating_point() || given.is_integer();
   if (const auto* array = expected.as_array()) {
@@ -221,7 +284,7 @@ bool Compatible(const toml::node& expected, const toml::node& given) {
   return expected.type() == given.type();
 }
 
-// The value stored under the default's type: integers become floats where floats are due.
+// The value stored under the schema's type: integers become floats where floats are due.
 void Store(toml::table& parent, std::string_view key, const toml::node& expected,
            const toml::node& given) {
   if (expected.is_floating_point() && given.is_integer()) {
@@ -254,9 +317,29 @@ std::vector<std::string> LeafKeys(const toml::table& table, const std::string& p
   return keys;
 }
 
+// The names directly in `table`.
+std::vector<std::string> Names(const toml::table& table) {
+  std::vector<std::string> names;
+  for (const auto& [key, node] : table) names.emplace_back(key.str());
+  return names;
+}
+
+// What may stand where the unknown key `path` stands: its table's keys, or the tables.
+std::string KnownNear(const std::string& path) {
+  const std::size_t dot = path.rfind('.');
+  if (dot != std::string::npos) {
+    const std::string parent = path.substr(0, dot);
+    if (const toml::table* table = DefaultTable().at_path(parent).as_table()) {
+      return fmt::format("the keys of [{}] are {}", parent, fmt::join(Names(*table), ", "));
+    }
+  }
+  return fmt::format("the tables are {} (see `heliotrope config`)",
+                     fmt::join(Names(DefaultTable()), ", "));
+}
+
 class Builder {
  public:
-  Builder() : merged_(toml::parse(kDefaultToml, std::string_view("default"))) {
+  Builder() : merged_(DefaultTable()) {
     for (const std::string& key : LeafKeys(merged_)) origin_[key] = "default";
   }
 
@@ -276,24 +359,58 @@ class Builder {
   }
 
   void Set(const std::string& path, const toml::node& node, const std::string& where) {
-    const toml::node* expected = merged_.at_path(path).node();
-    if (expected == nullptr || origin_.count(path) == 0) {
-      throw ConfigError(fmt::format("{}: unknown key '{}'; known keys: {}", where, path,
-                                    fmt::join(LeafKeys(DefaultTable()), ", ")));
+    const toml::node* expected = DefaultTable().at_path(path).node();
+    if (expected != nullptr && expected->is_table() && !path.empty()) {
+      throw ConfigError(fmt::format(
+          "{}: '{}' (= {}) is a table, not a key: set one of its keys, {}.{}", where, path,
+          Show(node), path, fmt::join(Names(*expected->as_table()), ", " + path + ".")));
     }
-    if (!Compatible(*expected, node)) {
+    if (expected == nullptr || origin_.count(path) == 0) {
+      if (node.is_table()) {
+        throw ConfigError(
+            fmt::format("{}: unknown key '{}' (a table); {}", where, path, KnownNear(path)));
+      }
+      throw ConfigError(
+          fmt::format("{}: unknown key '{}' (= {}); {}", where, path, Show(node), KnownNear(path)));
+    }
+    const toml::node& schema = Schema(path, *expected);
+    if (!Compatible(schema, node)) {
       throw ConfigError(fmt::format("{}: key '{}' must be {}, got {} ({})", where, path,
-                                    Describe(*expected), Describe(node), Show(node)));
+                                    Describe(schema), Describe(node, false, false), Show(node)));
     }
     const std::size_t dot = path.rfind('.');
     toml::table* parent =
         dot == std::string::npos ? &merged_ : merged_.at_path(path.substr(0, dot)).as_table();
-    Store(*parent, dot == std::string::npos ? path : path.substr(dot + 1), *expected, node);
+    Store(*parent, dot == std::string::npos ? path : path.substr(dot + 1), schema, node);
     origin_[path] = where;
+  }
+
+  bool Has(const std::string& path) const { return origin_.count(path) > 0; }
+  // Where the key's value came from; "configuration" for a name that is not a key.
+  std::string Origin(const std::string& path) const {
+    const auto it = origin_.find(path);
+    return it == origin_.end() ? std::string("configuration") : it->second;
+  }
+  // The key's value as written in messages.
+  std::string Shown(const std::string& path) const { return Show(*merged_.at_path(path).node()); }
+
+  // Throws "ORIGIN: key = VALUE is not allowed: ALLOWED".
+  [[noreturn]] void Fail(const std::string& path, const std::string& allowed) const {
+    throw ConfigError(
+        fmt::format("{}: {} = {} is not allowed: {}", Origin(path), path, Shown(path), allowed));
   }
 
   double Number(const std::string& path) const {
     return merged_.at_path(path).value<double>().value();
+  }
+  // A number in [lo, hi] (ends excluded where open); `allowed` is the message.
+  double NumberIn(const std::string& path, double lo, double hi, bool lo_open, bool hi_open,
+                  const std::string& allowed) const {
+    const double v = Number(path);
+    const bool ok =
+        std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok) Fail(path, allowed);
+    return v;
   }
   std::string String(const std::string& path) const {
     return merged_.at_path(path).value<std::string>().value();
@@ -302,20 +419,32 @@ class Builder {
   std::int64_t Integer(const std::string& path) const {
     return merged_.at_path(path).value<std::int64_t>().value();
   }
-  // An array of numbers; `count` > 0 demands exactly that many (an error names the key).
+  std::int64_t IntegerIn(const std::string& path, std::int64_t lo, std::int64_t hi,
+                         const std::string& allowed) const {
+    const std::int64_t v = Integer(path);
+    if (v < lo || v > hi) Fail(path, allowed);
+    return v;
+  }
+  // An array of numbers; `count` > 0 demands exactly that many.
   std::vector<double> Numbers(const std::string& path, std::size_t count = 0) const {
     std::vector<double> out;
     for (const toml::node& item : *merged_.at_path(path).as_array())
       out.push_back(item.value<double>().value());
     if (count > 0 && out.size() != count) {
-      throw ConfigError(fmt::format("{}: key '{}' must be an array of {} numbers, got {}",
-                                    Origin(path), path, count, out.size()));
+      Fail(path, fmt::format("an array of {} numbers", count));
     }
     return out;
   }
   Eigen::Vector3d Vector3(const std::string& path) const {
     const auto v = Numbers(path, 3);
     return {v[0], v[1], v[2]};
+  }
+  // A direction: only its sense matters, so a finite non-zero vector is scaled to a largest
+  // component of 1 (1e300 or 1e-300 components then normalise without overflow).
+  Eigen::Vector3d Direction(const std::string& path) const {
+    const Eigen::Vector3d v = Vector3(path);
+    const double largest = v.cwiseAbs().maxCoeff();
+    return v.allFinite() && largest > 0.0 ? Eigen::Vector3d(v / largest) : v;
   }
   Eigen::Matrix3d Matrix3(const std::string& path) const {
     const auto v = Numbers(path, 9);
@@ -328,35 +457,25 @@ class Builder {
     std::vector<std::vector<double>> rows;
     for (const toml::node& row : *merged_.at_path(path).as_array()) {
       const toml::array* items = row.as_array();
+      if (items == nullptr || items->size() != count) {
+        Fail(path, fmt::format("[] or a list of arrays of {} numbers each", count));
+      }
       std::vector<double> values;
-      if (items != nullptr) {
-        for (const toml::node& item : *items) {
-          if (auto v = item.value<double>()) values.push_back(*v);
-        }
-      }
-      if (items == nullptr || values.size() != count || items->size() != count) {
-        throw ConfigError(fmt::format("{}: key '{}' must list arrays of {} numbers each",
-                                      Origin(path), path, count));
-      }
+      for (const toml::node& item : *items) values.push_back(item.value<double>().value());
       rows.push_back(values);
     }
     return rows;
   }
-  const std::string& Origin(const std::string& path) const { return origin_.at(path); }
 
   std::vector<ResolvedKey> Resolved() const {
     std::vector<ResolvedKey> resolved;
     for (const std::string& key : LeafKeys(DefaultTable())) {
-      resolved.push_back({key, Show(*merged_.at_path(key).node()), origin_.at(key)});
+      resolved.push_back({key, Shown(key), origin_.at(key)});
     }
     return resolved;
   }
 
  private:
-  static const toml::table& DefaultTable() {
-    static const toml::table table = toml::parse(kDefaultToml, std::string_view("default"));
-    return table;
-  }
   bool IsSection(const std::string& path) const {
     const toml::node* node = DefaultTable().at_path(path).node();
     return node != nullptr && node->is_table();
@@ -370,13 +489,13 @@ class Builder {
 void ApplySet(Builder& builder, const std::string& setting) {
   const std::size_t eq = setting.find('=');
   const std::string where = fmt::format("--set '{}'", setting);
-  if (eq == std::string::npos || eq == 0) {
-    throw ConfigError(fmt::format("{}: expected key=value, e.g. --set sensor.beta_deg=60", where));
-  }
-  std::string key = setting.substr(0, eq);
-  std::string value = setting.substr(eq + 1);
+  std::string key = eq == std::string::npos ? setting : setting.substr(0, eq);
   while (!key.empty() && key.back() == ' ') key.pop_back();
   while (!key.empty() && key.front() == ' ') key.erase(key.begin());
+  if (eq == std::string::npos || key.empty()) {
+    throw ConfigError(fmt::format("{}: expected key=value, e.g. --set sensor.beta_deg=60", where));
+  }
+  std::string value = setting.substr(eq + 1);
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
@@ -388,7 +507,7 @@ void ApplySet(Builder& builder, const std::string& setting) {
 }
 
 // Runs `fn`; a ParameterError it throws becomes a ConfigError naming the key (`section`.field,
-// unless `keys` maps the field elsewhere) and where its value came from.
+// unless `keys` maps the field elsewhere), its value as configured and where it came from.
 template <typename Fn>
 void WithOrigin(const Builder& builder, const std::string& section, Fn&& fn,
                 const std::map<std::string, std::string>& keys = {}) {
@@ -398,7 +517,8 @@ void WithOrigin(const Builder& builder, const std::string& section, Fn&& fn,
     const auto mapped = keys.find(error.field());
     const std::string key = mapped != keys.end() ? mapped->second : section + "." + error.field();
     throw ConfigError(fmt::format("{}: {} = {} is not allowed: {}", builder.Origin(key), key,
-                                  error.value(), error.allowed()));
+                                  builder.Has(key) ? builder.Shown(key) : error.value(),
+                                  error.allowed()));
   }
 }
 
@@ -418,10 +538,10 @@ void ReadScenario(const Builder& b, Config* config) {
   s.control.rate_damping_enter_rad_s = b.Number("control.rate_damping_enter_deg_s") * deg;
   s.control.rate_damping_exit_rad_s = b.Number("control.rate_damping_exit_deg_s") * deg;
   s.control.search_rate_rad_s = b.Number("control.search_rate_deg_s") * deg;
-  s.control.search_axis_B = b.Vector3("control.search_axis_b");
+  s.control.search_axis_B = b.Direction("control.search_axis_b");
   s.control.hold_enter_rad = b.Number("control.hold_enter_deg") * deg;
   s.control.hold_exit_rad = b.Number("control.hold_exit_deg") * deg;
-  s.control.e_target_B = b.Vector3("control.e_target_b");
+  s.control.e_target_B = b.Direction("control.e_target_b");
   WithOrigin(b, "control", [&] { control::ValidateControllerParams(s.control); },
              {{"r_bs", "sensor.r_bs"}});
   s.control_enabled = b.Bool("control.enabled");
@@ -430,25 +550,23 @@ void ReadScenario(const Builder& b, Config* config) {
 
   s.inertia_kg_m2 = b.Matrix3("spacecraft.inertia_kg_m2");
   WithOrigin(b, "spacecraft", [&] { dynamics::RigidBody check(s.inertia_kg_m2); });
-  s.sun_N = b.Vector3("spacecraft.sun_n");
+  s.sun_N = b.Direction("spacecraft.sun_n");
   s.disturbance_B = b.Vector3("spacecraft.disturbance_n_m");
 
   const auto custom = b.Rows("thrusters.custom", 9);
   if (custom.empty()) {
     // The couples' four numbers, each checked against its own key and origin.
-    const auto positive = [&](const char* key, bool allow_zero, const char* allowed) {
-      const double v = b.Number(key);
-      if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
-        throw ConfigError(
-            fmt::format("{}: {} = {} is not allowed: {}", b.Origin(key), key, v, allowed));
-      }
-      return v;
-    };
+    const double inf = std::numeric_limits<double>::infinity();
     s.thrusters = dynamics::CouplesLayout(
-        positive("thrusters.thrust_n", false, "a finite thrust > 0 in N"),
-        positive("thrusters.lever_arm_m", false, "a finite arm > 0 in m"),
-        positive("thrusters.min_on_time_s", true, "a finite time >= 0 in s"),
-        positive("thrusters.isp_s", false, "a finite specific impulse > 0 in s"));
+        b.NumberIn(
+            "thrusters.thrust_n", 0.0, dynamics::kMaxThrustN, true, false,
+            fmt::format("a finite thrust in N, 0 < thrust_n <= {:.0f}", dynamics::kMaxThrustN)),
+        b.NumberIn("thrusters.lever_arm_m", 0.0, dynamics::kMaxThrusterPositionM, true, false,
+                   fmt::format("a finite arm in m, 0 < lever_arm_m <= {:.0f}",
+                               dynamics::kMaxThrusterPositionM)),
+        b.NumberIn("thrusters.min_on_time_s", 0.0, inf, false, true,
+                   "a finite time >= 0 in s, at most control.period_s"),
+        b.NumberIn("thrusters.isp_s", 0.0, inf, true, true, "a finite specific impulse > 0 in s"));
   } else {
     s.thrusters.clear();
     for (const auto& r : custom) {
@@ -457,8 +575,7 @@ void ReadScenario(const Builder& b, Config* config) {
     try {
       dynamics::ThrusterSet check(s.thrusters);
     } catch (const ParameterError& error) {
-      throw ConfigError(fmt::format("{}: thrusters.custom: {} is not allowed: {}",
-                                    b.Origin("thrusters.custom"), error.value(), error.allowed()));
+      b.Fail("thrusters.custom", error.value() + ": " + error.allowed());
     }
   }
 
@@ -472,7 +589,8 @@ void ReadScenario(const Builder& b, Config* config) {
   s.time_limit_s = b.Number("sim.time_limit_s");
   s.stop_at_success = b.Bool("sim.stop_at_success");
   s.phi_err_min_alpha_rad = b.Number("sim.phi_err_min_alpha_deg") * deg;
-  s.seed = static_cast<std::uint64_t>(b.Integer("sim.seed"));
+  s.seed = static_cast<std::uint64_t>(
+      b.IntegerIn("sim.seed", 0, std::numeric_limits<std::int64_t>::max(), "an integer >= 0"));
   s.success.angle_rad = b.Number("success.angle_deg") * deg;
   s.success.rate_rad_s = b.Number("success.rate_deg_s") * deg;
   s.success.window_s = b.Number("success.window_s");
@@ -481,30 +599,21 @@ void ReadScenario(const Builder& b, Config* config) {
   s.w_NB_B = rate * deg;
   const auto attitude = b.Numbers("initial.attitude");
   if (attitude.empty()) {
-    const double alpha_deg = b.Number("initial.sun_alpha_deg");
-    const double phi_deg = b.Number("initial.sun_phi_deg");
-    if (!std::isfinite(alpha_deg) || alpha_deg < 0.0 || alpha_deg > 180.0) {
-      throw ConfigError(fmt::format(
-          "{}: initial.sun_alpha_deg = {} is not allowed: an angle in deg, 0 <= alpha <= 180",
-          b.Origin("initial.sun_alpha_deg"), alpha_deg));
-    }
-    if (!std::isfinite(phi_deg)) {
-      throw ConfigError(
-          fmt::format("{}: initial.sun_phi_deg = {} is not allowed: a finite angle in deg",
-                      b.Origin("initial.sun_phi_deg"), phi_deg));
-    }
+    const double alpha_deg = b.NumberIn("initial.sun_alpha_deg", 0.0, 180.0, false, false,
+                                        "an angle in deg, 0 <= alpha <= 180");
+    const double phi_deg =
+        b.NumberIn("initial.sun_phi_deg", -std::numeric_limits<double>::max(),
+                   std::numeric_limits<double>::max(), false, false, "a finite angle in deg");
     s.q_NB = sim::AttitudeFromSunAngles(alpha_deg * deg, phi_deg * deg, s.control.R_BS,
                                         s.sun_N.normalized());
   } else {
-    const Eigen::Vector4d q(
-        attitude.size() == 4 ? attitude[1] : 0.0, attitude.size() == 4 ? attitude[2] : 0.0,
-        attitude.size() == 4 ? attitude[3] : 0.0, attitude.size() == 4 ? attitude[0] : 0.0);
-    if (attitude.size() != 4 || !q.allFinite() || !(q.norm() > 0.0)) {
-      throw ConfigError(fmt::format(
-          "{}: initial.attitude is not allowed: [] or four finite numbers w, x, y, z, not all zero",
-          b.Origin("initial.attitude")));
+    Eigen::Vector4d q = Eigen::Vector4d::Zero();  // Eigen's coefficient order (x, y, z, w)
+    if (attitude.size() == 4) q = {attitude[1], attitude[2], attitude[3], attitude[0]};
+    const double largest = q.cwiseAbs().maxCoeff();
+    if (attitude.size() != 4 || !q.allFinite() || !(largest > 0.0)) {
+      b.Fail("initial.attitude", "[] or four finite numbers w, x, y, z, not all zero");
     }
-    s.q_NB.coeffs() = q.normalized();  // Eigen's coefficient order is (x, y, z, w)
+    s.q_NB.coeffs() = (q / largest).normalized();
   }
   campaign::DispersionParams& d = config->dispersion;
   d.enabled = b.Bool("dispersion.enabled");
@@ -512,8 +621,12 @@ void ReadScenario(const Builder& b, Config* config) {
   d.sensor_scale_sigma = b.Number("dispersion.sensor_scale_sigma");
   d.sensor_bias_sigma = b.Number("dispersion.sensor_bias_sigma");
   d.sensor_noise_max = b.Number("dispersion.sensor_noise_max");
-  d.adc_bits_min = static_cast<int>(b.Integer("dispersion.adc_bits_min"));
-  d.adc_bits_max = static_cast<int>(b.Integer("dispersion.adc_bits_max"));
+  // Checked here as 64-bit integers: a cast to int would wrap 2^32 + 10 to 10.
+  d.adc_bits_min = static_cast<int>(
+      b.IntegerIn("dispersion.adc_bits_min", 0, 24, "an integer 0..24 (0 and 0: no ADC)"));
+  d.adc_bits_max = static_cast<int>(
+      b.IntegerIn("dispersion.adc_bits_max", d.adc_bits_min, 24,
+                  fmt::format("an integer adc_bits_min..24 ({}..24)", d.adc_bits_min)));
   d.dark_threshold = b.Number("dispersion.dark_threshold");
   d.sensor_misalignment_sigma_rad = b.Number("dispersion.sensor_misalignment_sigma_deg") * deg;
   d.gyro_bias_sigma_rad_s = b.Number("dispersion.gyro_bias_sigma_deg_h") * (deg / 3600.0);
@@ -522,17 +635,17 @@ void ReadScenario(const Builder& b, Config* config) {
   d.thrust_sigma = b.Number("dispersion.thrust_sigma");
   d.thruster_misalignment_sigma_rad = b.Number("dispersion.thruster_misalignment_sigma_deg") * deg;
   WithOrigin(b, "dispersion", [&] { campaign::ValidateDispersion(d); });
-  config->cases = b.Integer("campaign.cases");
-  if (config->cases < 1 || config->cases > 100000000) {
-    throw ConfigError(fmt::format("{}: campaign.cases = {} is not allowed: an integer 1..100000000",
-                                  b.Origin("campaign.cases"), config->cases));
-  }
-  config->campaign_seed = static_cast<std::uint64_t>(b.Integer("campaign.seed"));
+  config->cases =
+      b.IntegerIn("campaign.cases", 1, kMaxCases, fmt::format("an integer 1..{}", kMaxCases));
+  config->campaign_seed = static_cast<std::uint64_t>(
+      b.IntegerIn("campaign.seed", 0, std::numeric_limits<std::int64_t>::max(), "an integer >= 0"));
 
   WithOrigin(b, "sim", [&] { sim::ValidateScenario(s); },
              {{"angle_deg", "success.angle_deg"},
               {"rate_deg_s", "success.rate_deg_s"},
               {"window_s", "success.window_s"},
+              {"period_s", "control.period_s"},
+              {"sample_period_s", "gyro.sample_period_s"},
               {"disturbance_n_m", "spacecraft.disturbance_n_m"},
               {"sun_n", "spacecraft.sun_n"},
               {"initial_rate_deg_s", "initial.rate_deg_s"},
@@ -540,25 +653,35 @@ void ReadScenario(const Builder& b, Config* config) {
               {"min_on_time_s", "thrusters.min_on_time_s"}});
 }
 
-}  // namespace
-
-std::string_view DefaultConfigToml() { return kDefaultToml; }
-
-Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets) {
+Config Load(const std::optional<std::string>& path, const std::vector<std::string>& sets) {
   Builder builder;
   if (path) {
-    std::ifstream file(*path);
+    std::error_code ec;
+    if (std::filesystem::is_directory(*path, ec)) {
+      throw ConfigError(fmt::format(
+          "--config {}: cannot read the file: it is a folder; a TOML file is needed", *path));
+    }
+    std::ifstream file(*path, std::ios::binary);
     if (!file) {
-      throw ConfigError(fmt::format("--config {}: cannot read the file", *path));
+      throw ConfigError(
+          fmt::format("--config {}: cannot read the file: {}; a readable TOML "
+                      "file is needed",
+                      *path, std::strerror(errno)));
     }
     std::stringstream text;
     text << file.rdbuf();
+    if (file.bad()) {
+      throw ConfigError(
+          fmt::format("--config {}: cannot read the file: {}; a readable TOML "
+                      "file is needed",
+                      *path, std::strerror(errno)));
+    }
     toml::table table;
     try {
       table = toml::parse(text.str(), *path);
     } catch (const toml::parse_error& error) {
-      throw ConfigError(
-          fmt::format("{}:{}: {}", *path, error.source().begin.line, error.description()));
+      throw ConfigError(fmt::format("{}:{}: not valid TOML: {}", *path, error.source().begin.line,
+                                    error.description()));
     }
     builder.Apply(table, *path);
   }
@@ -576,9 +699,7 @@ Config LoadConfig(const std::optional<std::string>& path, const std::vector<std:
   try {
     estimation::ValidateEstimatorName(config.estimator_name);
   } catch (const ParameterError& error) {
-    throw ConfigError(fmt::format("{}: estimator.name = {} is not allowed: {}",
-                                  builder.Origin("estimator.name"), error.value(),
-                                  error.allowed()));
+    builder.Fail("estimator.name", error.allowed());
   }
   const double min_eps_pr = sensor::MinEpsPrWithoutSingleFace(config.sensor.beta);
   if (config.sensor.eps_pr < min_eps_pr) {
@@ -589,6 +710,18 @@ Config LoadConfig(const std::optional<std::string>& path, const std::vector<std:
         RadToDeg(sensor::AlphaGr(config.sensor.beta))));
   }
   return config;
+}
+
+}  // namespace
+
+std::string_view DefaultConfigToml() { return kDefaultToml; }
+
+Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets) {
+  try {
+    return Load(path, sets);
+  } catch (const ConfigError& error) {
+    throw ConfigError(OneLine(error.what()));
+  }
 }
 
 }  // namespace heliotrope::io

@@ -33,6 +33,9 @@ struct ResolvedKey {
   std::string origin;
 };
 
+/// The most cases a campaign may have (campaign.cases, campaign --cases).
+inline constexpr long kMaxCases = 100000000;
+
 struct Config {
   sensor::PyramidSensorParams sensor;     ///< [sensor] table, converted to radians
   std::string estimator_name;             ///< estimator.name

@@ -16,10 +16,19 @@
 #include "heliotrope/control/controller.h"
 #include "heliotrope/dynamics/gyro.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sensor/sensor_errors.h"
 
 namespace heliotrope::sim {
+
+/// [s] The longest time a scenario may give (time limit, success window, control and gyro
+/// periods): 1e7 s, 116 days. Time runs in std::int64_t nanoseconds, which end at 9.2e9 s.
+inline constexpr double kMaxTimeS = 1e7;
+
+/// [rad/s] The largest initial body rate per axis: one turn per second (360 deg/s), a tenth
+/// of a turn per default 0.1 s step; beyond it the run says nothing about a spacecraft.
+inline constexpr double kMaxRateRadS = kTwoPi;
 
 /// SPEC §5's success: the true angle between e_target and the Sun ≤ angle and every body
 /// rate component ≤ rate, without a break for `window_s`.

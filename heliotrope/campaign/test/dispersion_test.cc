@@ -4,8 +4,10 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
 
@@ -137,6 +139,55 @@ TEST(DispersionTest, CasesDependOnSeedAndIndexOnly) {
   EXPECT_EQ(MakeCase(base, d, 5, 42).q_NB.coeffs(), MakeCase(base, d, 5, 42).q_NB.coeffs());
   EXPECT_NE(MakeCase(base, d, 5, 42).q_NB.coeffs(), MakeCase(base, d, 5, 43).q_NB.coeffs());
   EXPECT_NE(MakeCase(base, d, 6, 42).q_NB.coeffs(), MakeCase(base, d, 5, 42).q_NB.coeffs());
+}
+
+TEST(DispersionTest, EveryCaseOfTheWidestAllowedSpreadsIsValid) {
+  // At the edge of what ValidateDispersion allows, every draw still gives a scenario that
+  // ValidateScenario takes (a scale factor below -1 used to stop the campaign midway).
+  const sim::Scenario base;
+  DispersionParams d;
+  d.rate_max_rad_s = sim::kMaxRateRadS;
+  d.sensor_scale_sigma = 0.299;
+  d.sensor_bias_sigma = d.sensor_noise_max = 1.0;
+  d.dark_threshold = 0.999;
+  d.adc_bits_min = 0;
+  d.adc_bits_max = 24;
+  d.sensor_misalignment_sigma_rad = kPi;
+  d.thruster_misalignment_sigma_rad = DegToRad(5.0);
+  d.inertia_sigma = 0.299;
+  d.thrust_sigma = 10.0;
+  ASSERT_NO_THROW(ValidateDispersion(d));
+  for (long k = 0; k < 2000; ++k) {
+    const sim::Scenario s = MakeCase(base, d, 3, k);
+    ASSERT_NO_THROW(sim::ValidateScenario(s)) << "case " << k;
+    for (double scale : s.sensor_errors.scale) ASSERT_GE(scale, -0.9);
+  }
+}
+
+TEST(DispersionTest, RefusalsNameTheKeyInItsOwnUnit) {
+  const auto refusal = [](DispersionParams d) {
+    try {
+      ValidateDispersion(d);
+    } catch (const ParameterError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  DispersionParams d;
+  d.rate_max_rad_s = DegToRad(-1.0);
+  EXPECT_EQ(refusal(d),
+            "rate_max_deg_s = -1 is not allowed: a finite value in deg/s, 0 <= "
+            "rate_max_deg_s <= 360");
+  d = {};
+  d.sensor_scale_sigma = 0.3;
+  EXPECT_NE(refusal(d).find("sensor_scale_sigma = 0.3 is not allowed"), std::string::npos);
+  d = {};
+  d.adc_bits_max = 25;
+  EXPECT_NE(refusal(d).find("adc_bits_max = 25 is not allowed"), std::string::npos);
+  d = {};
+  d.gyro_bias_sigma_rad_s = std::nan("");
+  EXPECT_NE(refusal(d).find("gyro_bias_sigma_deg_h = nan is not allowed: a finite value in deg/h"),
+            std::string::npos);
 }
 
 }  // namespace
