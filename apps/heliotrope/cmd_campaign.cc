@@ -14,6 +14,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -107,7 +108,7 @@ class Progress {
   ~Progress() {
     thread_.request_stop();
     thread_.join();
-    Print(true);
+    if (std::uncaught_exceptions() == 0) Print(true);  // a failure says only why
   }
   void Count(bool success) {
     done_.fetch_add(1);
@@ -300,7 +301,7 @@ void RunCampaign(const CampaignOptions& o) {
   const io::Config config = Load(o.config);
   const long cases = o.cases.value_or(config.cases);
   const std::uint64_t seed = o.seed.value_or(config.campaign_seed);
-  if (cases < 1) throw UsageError(fmt::format("--cases {} is not allowed: an integer >= 1", cases));
+  CheckCases(cases);
 
   // Rank 0 prepares and tells the others what to run (or that it failed, and why not).
   Prepared p;
@@ -395,7 +396,8 @@ void AddCampaignCommand(CLI::App& app) {
   AddConfigOptions(*command, options->config);
   command->add_option("--cases", options->cases,
                       "Number of cases (default: campaign.cases, 10000)");
-  command->add_option("--seed", options->seed, "Campaign seed (default: campaign.seed, 1)");
+  command->add_option("--seed", options->seed, "Campaign seed (default: campaign.seed, 1)")
+      ->check(SeedValidator());
   AddThreadsOption(*command, options->threads);
   AddEstimatorOption(*command, options->config);
   command->add_option("--out", options->out,

@@ -35,11 +35,13 @@ void AddCompareCommand(CLI::App& app) {
                       "[deg] alpha grid step over [0, 90) (default 0.5)");
   command->add_option("--phi-step", o->compare.phi_step_deg,
                       "[deg] azimuth grid step (default 0.5)");
-  command->add_option("--seed", o->compare.seed, "Seed of the noise draws (default 1)");
+  command->add_option("--seed", o->compare.seed, "Seed of the noise draws (default 1)")
+      ->check(SeedValidator());
   AddThreadsOption(*command, o->compare.threads);
   command->add_option("--out", o->out, "CSV file to write");
   command->callback([o] {
     const sensor::PyramidSensor sensor(Load(o->config).sensor);
+    if (o->out) CheckOutputFile(*o->out);
     const auto rows = study::CompareEstimators(sensor, {"paper", "model", "wls"}, o->compare);
     std::string csv =
         "estimator,condition,alpha_lo_deg,alpha_hi_deg,points,max_err_deg,p95_err_deg\n";

@@ -33,6 +33,7 @@ struct ReportOptions {
 
 void Run(const ReportOptions& o) {
   const io::Config config = Load(o.config);
+  CheckCases(o.cases.value_or(config.cases));  // before the studies, not after them
   EnsureFolder(o.out);
   const sensor::PyramidSensor sensor(config.sensor);
   const std::string args = RerunSuffix(o.config);

@@ -117,8 +117,10 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option(
       "--case", options->case_index,
       "Run case K of a campaign (its attitude, rate and dispersions) instead of the test turn");
-  command->add_option("--seed", options->seed,
-                      "The campaign's seed, with --case (default: campaign.seed)");
+  command
+      ->add_option("--seed", options->seed,
+                   "The campaign's seed, with --case (default: campaign.seed)")
+      ->check(SeedValidator());
   command->callback([options] { Run(*options); });
 }
 

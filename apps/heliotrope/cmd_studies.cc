@@ -10,6 +10,7 @@
 
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/summaries.h"
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/study_csv.h"
 #include "heliotrope/study/characteristic.h"
@@ -87,6 +88,7 @@ void AddCharacteristicCommand(CLI::App& app) {
   command->add_option("--out", options->out, "CSV file to write (default: stdout)");
   command->callback([options] {
     const sensor::PyramidSensor sensor(Load(options->config).sensor);
+    if (options->out) CheckOutputFile(*options->out);
     const auto rows = study::ComputeCharacteristic(sensor, options->step_deg);
     Emit(options->out, io::CharacteristicCsv(rows),
          CharacteristicSummaryText(sensor, study::SummarizeCharacteristic(rows)));
@@ -111,6 +113,7 @@ void AddErrmapCommand(CLI::App& app) {
   command->callback([options] {
     const io::Config config = Load(options->config);
     const sensor::PyramidSensor sensor(config.sensor);
+    if (options->out) CheckOutputFile(*options->out);
     const ErrmapRun run = RunErrmap(sensor, config.estimator_name, options->grid, options->threads);
     Emit(options->out, io::ErrorMapCsv(run.rows), run.summary);
   });
@@ -131,6 +134,12 @@ void AddStudiesCommand(CLI::App& app) {
   command->callback([options] {
     const io::Config config = Load(options->config);
     const sensor::PyramidSensor sensor(config.sensor);
+    try {  // before anything is written
+      estimation::ValidateEstimatorName(options->estimator);
+    } catch (const ParameterError& error) {
+      throw UsageError(
+          fmt::format("--estimator {} is not allowed: {}", error.value(), error.allowed()));
+    }
     EnsureFolder(options->out);
     const auto& p = config.sensor;
     fmt::print("sensor: beta = {} deg, alpha_M = {} deg, eps_PR = {} deg, I_max = {}\n\n",

@@ -80,6 +80,38 @@ void EnsureFolder(const std::string& path) {
     throw UsageError(fmt::format("--out {}: cannot create the folder: {}", path, error.message()));
 }
 
+void CheckOutputFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (fs::is_directory(path, error)) {
+    throw UsageError(
+        fmt::format("--out {}: is a folder; a file path in an existing folder is needed", path));
+  }
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, error)) {
+    throw UsageError(fmt::format(
+        "--out {}: cannot write: {} is not an existing folder; a file path in an existing "
+        "folder is needed",
+        path, parent.string()));
+  }
+}
+
+CLI::Validator SeedValidator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) return "";
+        return fmt::format("{} is not allowed: an integer >= 0", text);
+      },
+      "INT >= 0");
+}
+
+void CheckCases(long cases) {
+  if (cases < 1 || cases > io::kMaxCases) {
+    throw UsageError(
+        fmt::format("--cases {} is not allowed: an integer 1..{}", cases, io::kMaxCases));
+  }
+}
+
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);

@@ -52,6 +52,16 @@ void AddThreadsOption(CLI::App& command, int& threads);
 /// Creates the folder `path` (given as option --out) if needed; throws UsageError if it cannot.
 void EnsureFolder(const std::string& path);
 
+/// Before any work: throws UsageError unless `path` (option --out) can be a file, i.e. its
+/// folder exists and it is not itself a folder.
+void CheckOutputFile(const std::string& path);
+
+/// The check of a --seed option: an integer >= 0 (CLI11 would wrap -1 to 2^64 - 1).
+CLI::Validator SeedValidator();
+
+/// Throws UsageError unless `cases` (option --cases) is 1..io::kMaxCases.
+void CheckCases(long cases);
+
 /// `heliotrope campaign`'s options, shared with `report`, which runs one.
 struct CampaignOptions {
   ConfigOptions config;

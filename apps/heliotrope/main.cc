@@ -10,6 +10,25 @@
 #include "apps/heliotrope/common.h"
 #include "heliotrope/core/parameter_error.h"
 
+namespace {
+
+// One line, whatever the message holds (a file name or a value with a newline).
+std::string OneLine(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace heliotrope::cli;
   CLI::App app{
@@ -37,7 +56,8 @@ int main(int argc, char** argv) {
       for (const CLI::App* sub : app.get_subcommands({})) {
         names += (names.empty() ? "" : ", ") + sub->get_name();
       }
-      fmt::print(stderr, "heliotrope: error: unknown command '{}'; commands: {}\n", argv[1], names);
+      fmt::print(stderr, "heliotrope: error: unknown command '{}'; commands: {}\n",
+                 OneLine(argv[1]), names);
       return 2;
     }
   }
@@ -50,18 +70,18 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "heliotrope: error: {} (see --help)\n", e.what());
+    fmt::print(stderr, "heliotrope: error: {} (see --help)\n", OneLine(e.what()));
     return 2;
   } catch (const ExitRequest& e) {
     return e.code;
   } catch (const UsageError& e) {
-    fmt::print(stderr, "heliotrope: error: {}\n", e.what());
+    fmt::print(stderr, "heliotrope: error: {}\n", OneLine(e.what()));
     return 2;
   } catch (const heliotrope::ParameterError& e) {
-    fmt::print(stderr, "heliotrope: error: {}\n", e.what());
+    fmt::print(stderr, "heliotrope: error: {}\n", OneLine(e.what()));
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "heliotrope: internal error: {}\n", e.what());
+    fmt::print(stderr, "heliotrope: internal error: {}\n", OneLine(e.what()));
     return 1;
   }
   return 0;

@@ -1,10 +1,13 @@
 #include "heliotrope/campaign/runner.h"
 
+#include <fmt/format.h>
+
 #include <atomic>
 #include <exception>
 #include <mutex>
 #include <thread>
 
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
 
 namespace heliotrope::campaign {
@@ -51,6 +54,15 @@ void RunCases(const sim::Scenario& base, const DispersionParams& dispersion,
         const CaseRecord record = RunCase(base, dispersion, campaign_seed, cases[k]);
         const std::lock_guard<std::mutex> guard(lock);
         done(record);
+      } catch (const ParameterError& error) {
+        // Which case could not run, so that `simulate --case K` reproduces it.
+        const std::lock_guard<std::mutex> guard(lock);
+        if (!failure) {
+          failure = std::make_exception_ptr(ParameterError(
+              fmt::format("case {}: {}", cases[k], error.field()), error.value(), error.allowed()));
+        }
+        next = cases.size();
+        return;
       } catch (...) {
         const std::lock_guard<std::mutex> guard(lock);
         if (!failure) failure = std::current_exception();

@@ -41,7 +41,8 @@ CaseRecord RunCase(const sim::Scenario& base, const DispersionParams& dispersion
 
 /// Runs `cases` on `threads` workers; `done` is called (from the worker, under a lock, so one
 /// call at a time) with each record as its case finishes. `stop` (optional) is polled
-/// between cases: when it returns true no new case starts.
+/// between cases: when it returns true no new case starts. The first failure stops the run
+/// and is rethrown; a ParameterError's field then starts with "case K: ".
 void RunCases(const sim::Scenario& base, const DispersionParams& dispersion,
               std::uint64_t campaign_seed, const std::vector<long>& cases, int threads,
               const std::function<void(const CaseRecord&)>& done,

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "heliotrope/campaign/summary.h"
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/io/cases_csv.h"
 
 namespace heliotrope::campaign {
@@ -19,6 +20,18 @@ std::vector<std::string> Rows(int threads, const std::vector<long>& cases) {
   std::vector<std::string> rows;
   for (const auto& r : records) rows.push_back(io::FormatCaseRow(r));
   return rows;
+}
+
+TEST(RunnerTest, ACaseThatCannotRunIsNamed) {
+  sim::Scenario base;
+  base.step_s = 0.0;
+  try {
+    RunCases(base, DispersionParams{}, 9, {4}, 1, [](const CaseRecord&) {});
+    FAIL() << "a step of 0 ran";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(error.field(), "case 4: step_s");
+    EXPECT_EQ(error.value(), "0");
+  }
 }
 
 TEST(RunnerTest, ResultsDoNotDependOnThreadsAndEachCaseRerunsAlone) {

@@ -1,0 +1,210 @@
+// Bad input to every command that takes --config/--set or writes --out: exit status 2, one
+// line on stderr naming the key, argument or path, and no output left behind that looks
+// complete. (config_keys_test covers every key's values; this covers the commands.)
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+fs::path TempDir() {
+  static const fs::path dir = [] {
+    const fs::path d =
+        fs::temp_directory_path() / ("heliotrope_cli_errors_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+// Runs in its own folder, so that a default output folder (campaign, results, report) would
+// show up there.
+Result RunCli(const std::string& args) {
+  static int counter = 0;
+  const fs::path out = TempDir() / ("out" + std::to_string(counter));
+  const fs::path err = TempDir() / ("err" + std::to_string(counter++));
+  fs::create_directories(TempDir() / "cwd");
+  const std::string command = "cd " + (TempDir() / "cwd").string() + " && " +
+                              std::string(HELIOTROPE_CLI) + " " + args + " >" + out.string() +
+                              " 2>" + err.string() + " </dev/null";
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Slurp(out), Slurp(err)};
+}
+
+int Lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+void ExpectUsageError(const std::string& args, const std::vector<std::string>& mentions) {
+  const Result r = RunCli(args);
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << args << "\n" << r.err;
+  EXPECT_EQ(r.err.rfind("heliotrope: error: ", 0), 0u) << args << "\n" << r.err;
+  for (const std::string& mention : mentions) {
+    EXPECT_NE(r.err.find(mention), std::string::npos)
+        << args << "\n'" << mention << "' not in: " << r.err;
+  }
+}
+
+// Each command with what it needs besides the configuration, its output kept in TempDir.
+std::vector<std::string> Commands() {
+  const std::string t = TempDir().string();
+  return {"config",
+          "simulate --out " + t + "/sim",
+          "campaign --cases 3 --out " + t + "/campaign",
+          "report --cases 3 --out " + t + "/report",
+          "studies --out " + t + "/studies",
+          "errmap --alpha-step 2 --phi-step 2 --out " + t + "/errmap.csv",
+          "characteristic --step 1 --out " + t + "/characteristic.csv",
+          "compare --alpha-step 5 --phi-step 5 --out " + t + "/compare.csv",
+          "recover --currents 0.5,0.1,0.2,0.3",
+          "currents --alpha 10"};
+}
+
+// Nothing written: no output of the commands above, no temporary file, no default folder.
+void ExpectNothingWritten() {
+  for (const char* name : {"sim", "campaign", "report", "studies", "errmap.csv",
+                           "characteristic.csv", "compare.csv"}) {
+    EXPECT_FALSE(fs::exists(TempDir() / name)) << name;
+  }
+  EXPECT_TRUE(fs::is_empty(TempDir() / "cwd"));
+  for (const auto& entry : fs::recursive_directory_iterator(TempDir())) {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
+}
+
+TEST(CliErrorsTest, EveryCommandRefusesBadKeysWithOneLine) {
+  const std::vector<std::pair<std::string, std::string>> sets = {
+      {"sensor.beta_deg=nan", "sensor.beta_deg = nan"},
+      {"sensor.i_max=-inf", "sensor.i_max = -inf"},
+      {"control.period_s=-1", "control.period_s = -1"},
+      {"dispersion.adc_bits_min=25", "dispersion.adc_bits_min = 25"},
+      {"initial.rate_deg_s=[1,nan,0]", "initial.rate_deg_s = [1, nan, 0]"},
+      {"thrusters.custom=[[1,2,3]]", "thrusters.custom = [[1, 2, 3]]"},
+      {"campaign.cases=2.5", "'campaign.cases' must be an integer"},
+      {"sensor.colour=1", "unknown key 'sensor.colour'"},
+      {"colour=1", "unknown key 'colour'"},
+  };
+  for (const std::string& command : Commands()) {
+    for (const auto& [set, mention] : sets) {
+      ExpectUsageError(command + " --set '" + set + "'", {"--set '" + set + "'", mention});
+    }
+  }
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, EveryCommandRefusesAMissingOrUnreadableConfigWithOneLine) {
+  const fs::path folder = TempDir() / "folder.toml";
+  fs::create_directories(folder);
+  const fs::path utf8 = TempDir() / "utf8.toml";
+  std::ofstream(utf8, std::ios::binary) << "[sensor]\nbeta_deg = \xff\xfe\n";
+  const fs::path syntax = TempDir() / "syntax.toml";
+  std::ofstream(syntax) << "[sensor]\n\nbeta_deg = = 60\n";
+  const fs::path unknown = TempDir() / "unknown.toml";
+  std::ofstream(unknown) << "[sensor]\nbeta_deg = 60\ncolour = \"red\"\n";
+  const fs::path range = TempDir() / "range.toml";
+  std::ofstream(range) << "[success]\nangle_deg = 200\n";
+  const std::vector<std::pair<fs::path, std::vector<std::string>>> files = {
+      {TempDir() / "missing.toml", {"missing.toml", "cannot read the file"}},
+      {folder, {folder.string(), "it is a folder"}},
+      {utf8, {utf8.string() + ":2", "not valid TOML"}},
+      {syntax, {syntax.string() + ":3", "not valid TOML"}},
+      {unknown, {unknown.string() + ":3", "unknown key 'sensor.colour'", "beta_deg"}},
+      {range, {range.string() + ":2", "success.angle_deg = 200", "<= 180"}},
+  };
+  for (const std::string& command : Commands()) {
+    for (const auto& [file, mentions] : files) {
+      ExpectUsageError(command + " --config " + file.string(), mentions);
+    }
+  }
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, AnUnwritableOutputFolderIsOneLineNamingThePathAndLeavesNothing) {
+  // As root a read-only folder can still be written: a path beneath a regular file cannot.
+  const fs::path file = TempDir() / "a_file";
+  std::ofstream(file) << "keep me\n";
+  const std::string below = (file / "sub").string();
+  const fs::path folder = TempDir() / "a_folder";
+  fs::create_directories(folder);
+  const std::vector<std::string> commands = {
+      "simulate --out " + below,
+      "campaign --cases 3 --out " + below,
+      "report --cases 3 --out " + below,
+      "studies --out " + below,
+      "errmap --alpha-step 2 --phi-step 2 --out " + below + "/errmap.csv",
+      "characteristic --step 1 --out " + below + "/characteristic.csv",
+      "compare --alpha-step 5 --phi-step 5 --out " + below + "/compare.csv",
+      // A file command pointed at a folder.
+      "errmap --alpha-step 2 --phi-step 2 --out " + folder.string(),
+      "characteristic --step 1 --out " + folder.string(),
+      "compare --alpha-step 5 --phi-step 5 --out " + folder.string(),
+  };
+  for (const std::string& command : commands) {
+    const bool to_folder = command.find(folder.string()) != std::string::npos;
+    ExpectUsageError(command, {"--out", to_folder ? folder.string() : below});
+  }
+  EXPECT_EQ(Slurp(file), "keep me\n");
+  EXPECT_TRUE(fs::is_empty(folder));
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, BadArgumentsAreRefusedBeforeAnythingIsWritten) {
+  const std::string t = TempDir().string();
+  ExpectUsageError("campaign --cases 0 --out " + t + "/campaign", {"--cases 0", "1..100000000"});
+  ExpectUsageError("campaign --cases 1000000000000 --out " + t + "/campaign",
+                   {"--cases 1000000000000", "1..100000000"});
+  ExpectUsageError("campaign --cases 3 --seed -1 --out " + t + "/campaign",
+                   {"--seed", "-1", "an integer >= 0"});
+  ExpectUsageError("simulate --case 3 --seed -1", {"--seed", "-1", "an integer >= 0"});
+  ExpectUsageError("compare --seed -1", {"--seed", "-1", "an integer >= 0"});
+  // report checks --cases before its studies, studies --estimator before its characteristic.
+  ExpectUsageError("report --cases 0 --out " + t + "/report", {"--cases 0"});
+  ExpectUsageError("studies --estimator kalman --out " + t + "/studies",
+                   {"--estimator", "kalman", "one of:"});
+  ExpectUsageError("simulate --set 'estimator.name=\"a\\nb\"'", {"estimator.name", "a\\nb"});
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, AFailedCampaignLeavesNoSummary) {
+  // A campaign that cannot start (its --out holds a finished one and --resume is missing)
+  // leaves the old results as they were.
+  const fs::path dir = TempDir() / "finished";
+  const Result first = RunCli("campaign --cases 3 --threads 1 --out " + dir.string());
+  ASSERT_EQ(first.status, 0) << first.err;
+  const std::string cases = Slurp(dir / "cases.csv"), summary = Slurp(dir / "summary.json");
+  ExpectUsageError("campaign --cases 3 --threads 1 --set sensor.beta_deg=60 --out " + dir.string(),
+                   {"--resume"});
+  ExpectUsageError(
+      "campaign --cases 3 --threads 1 --resume --set sensor.beta_deg=60 --out " + dir.string(),
+      {"differ"});
+  EXPECT_EQ(Slurp(dir / "cases.csv"), cases);
+  EXPECT_EQ(Slurp(dir / "summary.json"), summary);
+}
+
+}  // namespace
