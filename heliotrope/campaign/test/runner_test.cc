@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "heliotrope/campaign/summary.h"
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/io/cases_csv.h"
 #include "heliotrope/math/angles.h"
 
@@ -22,6 +23,17 @@ std::vector<std::string> Rows(int threads, const std::vector<long>& cases) {
   std::vector<std::string> rows;
   for (const auto& r : records) rows.push_back(io::FormatCaseRow(r));
   return rows;
+}
+
+TEST(RunnerTest, ACaseThatCannotRunIsRecordedWithTheReason) {
+  sim::Scenario base;
+  base.step_s = 0.0;
+  std::vector<CaseRecord> records;
+  RunCases(base, DispersionParams{}, 9, {4}, 1, [&](const CaseRecord& r) { records.push_back(r); });
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].case_index, 4);
+  EXPECT_FALSE(records[0].success);
+  EXPECT_NE(records[0].failure.find("step_s"), std::string::npos) << records[0].failure;
 }
 
 TEST(RunnerTest, ResultsDoNotDependOnThreadsAndEachCaseRerunsAlone) {
