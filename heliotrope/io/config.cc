@@ -395,13 +395,21 @@ class Builder {
   std::string Shown(const std::string& path) const { return Show(*merged_.at_path(path).node()); }
 
   // Throws "ORIGIN: key = VALUE is not allowed: ALLOWED".
+  // A float, or an integer as the nearest double: toml++'s value<double>() refuses an
+  // integer that a double cannot hold exactly (4444444444444444220, found by fuzzing).
+  double AsNumber(const toml::node& node, const std::string& path) const {
+    if (const auto* f = node.as_floating_point()) return f->get();
+    if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
+    Fail(path, "a number");
+  }
+
   [[noreturn]] void Fail(const std::string& path, const std::string& allowed) const {
     throw ConfigError(
         fmt::format("{}: {} = {} is not allowed: {}", Origin(path), path, Shown(path), allowed));
   }
 
   double Number(const std::string& path) const {
-    return merged_.at_path(path).value<double>().value();
+    return AsNumber(*merged_.at_path(path).node(), path);
   }
   // A number in [lo, hi] (ends excluded where open); `allowed` is the message.
   double NumberIn(const std::string& path, double lo, double hi, bool lo_open, bool hi_open,
@@ -429,7 +437,7 @@ class Builder {
   std::vector<double> Numbers(const std::string& path, std::size_t count = 0) const {
     std::vector<double> out;
     for (const toml::node& item : *merged_.at_path(path).as_array())
-      out.push_back(item.value<double>().value());
+      out.push_back(AsNumber(item, path));
     if (count > 0 && out.size() != count) {
       Fail(path, fmt::format("an array of {} numbers", count));
     }
@@ -461,7 +469,7 @@ class Builder {
         Fail(path, fmt::format("[] or a list of arrays of {} numbers each", count));
       }
       std::vector<double> values;
-      for (const toml::node& item : *items) values.push_back(item.value<double>().value());
+      for (const toml::node& item : *items) values.push_back(AsNumber(item, path));
       rows.push_back(values);
     }
     return rows;

@@ -294,7 +294,8 @@ TEST(CliTest, CampaignOnTwoMpiRanksEqualsTheThreadedOne) {
       RunCli("campaign --cases 400 --seed 3 --threads 2 --out " + threaded.string() + misaligned)
           .status,
       0);
-  const std::string command = std::string(HELIOTROPE_MPIRUN) +
+  // OpenMPI does not free everything at exit: no leak report for it under ASan.
+  const std::string command = "ASAN_OPTIONS=detect_leaks=0 " + std::string(HELIOTROPE_MPIRUN) +
                               " --allow-run-as-root --oversubscribe -np 2 " + HELIOTROPE_CLI +
                               " campaign --cases 400 --seed 3 --threads 1 --out " + ranks.string() +
                               misaligned + " >" + (TempDir() / "mpi_out").string() + " 2>&1";

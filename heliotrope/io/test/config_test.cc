@@ -146,3 +146,19 @@ TEST(ConfigTest, SmallEpsPrWarns) {
 
 }  // namespace
 }  // namespace heliotrope::io
+
+namespace heliotrope::io {
+namespace {
+
+TEST(ConfigTest, IntegersTooBigForADoubleAreReadAsTheNearestOne) {
+  // Found by fuzzing: toml++ gives no double for an integer that a double cannot hold
+  // exactly, which ended in std::bad_optional_access.
+  const Config c = LoadConfig(std::nullopt, {"thrusters.isp_s=4444444444444444220"});
+  EXPECT_EQ(c.scenario.thrusters.front().isp_s, 4444444444444444220.0);
+  EXPECT_THROW(LoadConfig(std::nullopt, {"thrusters.custom=[[0,0,1, -1,0,0, 5,0.02,"
+                                         "4444444444444444220], [1, 2, 3, 4, 5, 6, 7, 8, 9]]"}),
+               ConfigError);  // well-formed numbers; the layout itself is refused
+}
+
+}  // namespace
+}  // namespace heliotrope::io
