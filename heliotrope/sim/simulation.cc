@@ -102,6 +102,25 @@ void ValidateScenario(const Scenario& s) {
   }
 }
 
+namespace {
+
+// Every component finite: a sum of finite numbers is finite unless it overflows, which a
+// state of that size would soon do anyway.
+bool IsFinite(const dynamics::BodyState& x) {
+  return std::isfinite(x.q_NB.coeffs().sum() + x.w_NB_B.sum());
+}
+
+[[gnu::cold, gnu::noinline]] void StopAsNonFinite(double t_s, const dynamics::BodyState& last,
+                                                  RunResult* result) {
+  result->success = false;
+  result->acquisition_time_s.reset();
+  result->failure =
+      fmt::format("the state became non-finite in the cycle from t = {} s (|w| was {} deg/s)",
+                  t_s, RadToDeg(last.w_NB_B.norm()));
+}
+
+}  // namespace
+
 RunResult RunSimulation(const Scenario& scenario,
                         const std::function<void(const TraceRow&)>& trace) {
   ValidateScenario(scenario);
@@ -241,13 +260,9 @@ RunResult RunSimulation(const Scenario& scenario,
     const dynamics::BodyState next = dynamics::PropagateCycle(
         body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
         cp.period_s, scenario.step_s, scenario.disturbance_B, &tally);
-    if (!next.q_NB.coeffs().allFinite() || !next.w_NB_B.allFinite()) {
+    if (!IsFinite(next)) [[unlikely]] {
       // Overflow (a huge torque or rate): stop with the last finite state, as a failure.
-      result.success = false;
-      result.acquisition_time_s.reset();
-      result.failure =
-          fmt::format("the state became non-finite in the cycle from t = {} s (|w| was {} deg/s)",
-                      t_s, RadToDeg(x.w_NB_B.norm()));
+      StopAsNonFinite(t_s, x, &result);
       break;
     }
     x = next;
