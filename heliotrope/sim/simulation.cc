@@ -110,13 +110,19 @@ bool IsFinite(const dynamics::BodyState& x) {
   return std::isfinite(x.q_NB.coeffs().sum() + x.w_NB_B.sum());
 }
 
-[[gnu::cold, gnu::noinline]] void StopAsNonFinite(double t_s, const dynamics::BodyState& last,
-                                                  RunResult* result) {
+[[gnu::cold, gnu::noinline]] void StopAsDiverged(double t_s, const dynamics::BodyState& last,
+                                                 const dynamics::BodyState& next, double step_s,
+                                                 RunResult* result) {
   result->success = false;
   result->acquisition_time_s.reset();
   result->failure =
-      fmt::format("the state became non-finite in the cycle from t = {} s (|w| was {} deg/s)",
-                  t_s, RadToDeg(last.w_NB_B.norm()));
+      IsFinite(next)
+          ? fmt::format(
+                "the body rate diverged in the cycle from t = {} s: |w| = {} deg/s turns more "
+                "than 1 rad per integration step of {} s, beyond what the step resolves",
+                t_s, RadToDeg(next.w_NB_B.norm()), step_s)
+          : fmt::format("the state became non-finite in the cycle from t = {} s (|w| was {} deg/s)",
+                        t_s, RadToDeg(last.w_NB_B.norm()));
 }
 
 }  // namespace
@@ -171,6 +177,8 @@ RunResult RunSimulation(const Scenario& scenario,
   std::int64_t next_gyro_ns = 0;
   std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
 
+  // Beyond 1 rad per step RK4 no longer follows the motion: the run has diverged.
+  const double max_rate_sq = 1.0 / (scenario.step_s * scenario.step_s);
   std::int64_t t_ns = 0;
   for (;; t_ns += period_ns) {
     const Eigen::Vector3d sun_B = x.q_NB.conjugate() * sun_N;
@@ -260,9 +268,9 @@ RunResult RunSimulation(const Scenario& scenario,
     const dynamics::BodyState next = dynamics::PropagateCycle(
         body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
         cp.period_s, scenario.step_s, scenario.disturbance_B, &tally);
-    if (!IsFinite(next)) [[unlikely]] {
-      // Overflow (a huge torque or rate): stop with the last finite state, as a failure.
-      StopAsNonFinite(t_s, x, &result);
+    if (!IsFinite(next) || next.w_NB_B.squaredNorm() > max_rate_sq) [[unlikely]] {
+      // A huge torque: stop with the last state the step resolves, as a failure.
+      StopAsDiverged(t_s, x, next, scenario.step_s, &result);
       break;
     }
     x = next;

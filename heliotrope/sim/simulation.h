@@ -106,8 +106,9 @@ struct RunResult {
   double final_rate_rad_s = 0.0;             ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
   std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
-  /// Empty, or why the run stopped early as a failure: the state stopped being finite
-  /// (the final figures are those of the last finite state).
+  /// Empty, or why the run stopped early as a failure: the state stopped being finite, or
+  /// the body rate exceeded 1 rad per integration step (a torque far beyond the thrusters':
+  /// RK4 no longer follows it). The final figures are those of the last good state.
   std::string failure;
 };
 

@@ -144,6 +144,14 @@ TEST(EdgeCasesTest, AStateThatOverflowsEndsTheRunAsAFailureWithItsReason) {
     EXPECT_TRUE(std::isfinite(v));
   }
   EXPECT_LT(r.sim_time_s, 1.0);
+  // 300 N·m, thirty times what a couple gives: the rate runs away, and the run stops once
+  // it turns more than 1 rad per step, which RK4 no longer follows.
+  s.disturbance_B = Eigen::Vector3d(300.0, 0.0, 0.0);
+  const sim::RunResult away = sim::RunSimulation(s);
+  EXPECT_FALSE(away.success);
+  EXPECT_NE(away.failure.find("diverged"), std::string::npos) << away.failure;
+  EXPECT_LE(away.final_rate_rad_s, 1.0 / s.step_s);
+  EXPECT_LT(away.sim_time_s, 60.0);
   s.disturbance_B = Eigen::Vector3d(1e-3, 0.0, 0.0);  // a real one leaves no failure
   EXPECT_TRUE(sim::RunSimulation(s).failure.empty());
 }
