@@ -268,7 +268,8 @@ RunResult RunSimulation(const Scenario& scenario,
     const dynamics::BodyState next = dynamics::PropagateCycle(
         body, thrusters, x, std::span(pulses.data(), static_cast<std::size_t>(n_pulses)),
         cp.period_s, scenario.step_s, scenario.disturbance_B, &tally);
-    if (!IsFinite(next) || next.w_NB_B.squaredNorm() > max_rate_sq) [[unlikely]] {
+    // (A NaN rate fails the comparison; a non-finite attitude needs a non-finite rate.)
+    if (!(next.w_NB_B.squaredNorm() <= max_rate_sq) || !std::isfinite(next.q_NB.w())) [[unlikely]] {
       // A huge torque: stop with the last state the step resolves, as a failure.
       StopAsDiverged(t_s, x, next, scenario.step_s, &result);
       break;
