@@ -9,25 +9,7 @@
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/core/parameter_error.h"
-
-namespace {
-
-// One line, whatever the message holds (a file name or a value with a newline).
-std::string OneLine(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
+#include "heliotrope/io/format.h"
 
 int main(int argc, char** argv) {
   using namespace heliotrope::cli;
@@ -57,7 +39,7 @@ int main(int argc, char** argv) {
         names += (names.empty() ? "" : ", ") + sub->get_name();
       }
       fmt::print(stderr, "heliotrope: error: unknown command '{}'; commands: {}\n",
-                 OneLine(argv[1]), names);
+                 heliotrope::io::OneLine(argv[1]), names);
       return 2;
     }
   }
@@ -70,18 +52,18 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "heliotrope: error: {} (see --help)\n", OneLine(e.what()));
+    fmt::print(stderr, "heliotrope: error: {} (see --help)\n", heliotrope::io::OneLine(e.what()));
     return 2;
   } catch (const ExitRequest& e) {
     return e.code;
   } catch (const UsageError& e) {
-    fmt::print(stderr, "heliotrope: error: {}\n", OneLine(e.what()));
+    fmt::print(stderr, "heliotrope: error: {}\n", heliotrope::io::OneLine(e.what()));
     return 2;
   } catch (const heliotrope::ParameterError& e) {
-    fmt::print(stderr, "heliotrope: error: {}\n", OneLine(e.what()));
+    fmt::print(stderr, "heliotrope: error: {}\n", heliotrope::io::OneLine(e.what()));
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "heliotrope: internal error: {}\n", OneLine(e.what()));
+    fmt::print(stderr, "heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what()));
     return 1;
   }
   return 0;

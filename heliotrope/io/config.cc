@@ -19,6 +19,7 @@
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
 #include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/format.h"
 #include "heliotrope/math/angles.h"
 
 namespace heliotrope::io {
@@ -253,21 +254,6 @@ std::string Show(const toml::node& node) {
     node.visit([&](const auto& value) { out << value; });
   }
   return out.str();
-}
-
-// The message on one line, whatever a key or string held.
-std::string OneLine(std::string text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else {
-      out += c;
-    }
-  }
-  return out;
 }
 
 bool Compatible(const toml::node& expected, const toml::node& given) {

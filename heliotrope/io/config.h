@@ -22,8 +22,8 @@ namespace heliotrope::io {
 
 class ConfigError : public std::runtime_error {
  public:
-  /// Every line break in `message` (a --set argument may hold one) becomes a space: errors
-  /// are one line.
+  /// The message through io::OneLine (a --set argument may hold a line break): errors are
+  /// one line.
   explicit ConfigError(const std::string& message);
 };
 

@@ -16,6 +16,10 @@ std::string JsonNumber(double value);
 /// A JSON string literal, quoted and escaped.
 std::string JsonString(std::string_view text);
 
+/// `text` on one line, whatever it holds: each line break written as "\n" or "\r". For error
+/// messages, which quote file names, keys and values.
+std::string OneLine(std::string_view text);
+
 /// Parses "a,b,c" into numbers (spaces around items allowed; "nan" and "inf" accepted, so
 /// that bad readings can be passed on and judged). Returns nothing when an item is not a
 /// number or the count is not `count`.

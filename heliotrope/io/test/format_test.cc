@@ -35,3 +35,14 @@ TEST(FormatTest, NumberListsParseExactlyCountItems) {
 
 }  // namespace
 }  // namespace heliotrope::io
+
+namespace heliotrope::io {
+namespace {
+
+TEST(FormatTest, OneLineEscapesLineBreaks) {
+  EXPECT_EQ(OneLine("a\nb\rc"), "a\\nb\\rc");
+  EXPECT_EQ(OneLine("plain"), "plain");
+}
+
+}  // namespace
+}  // namespace heliotrope::io
