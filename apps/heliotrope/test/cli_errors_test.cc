@@ -3,73 +3,17 @@
 // complete. (config_keys_test covers every key's values; this covers the commands.)
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "apps/heliotrope/test/cli_run.h"
+
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Result {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-fs::path TempDir() {
-  static const fs::path dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / ("heliotrope_cli_errors_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-// Runs in its own folder, so that a default output folder (campaign, results, report) would
-// show up there.
-Result RunCli(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = TempDir() / ("out" + std::to_string(counter));
-  const fs::path err = TempDir() / ("err" + std::to_string(counter++));
-  fs::create_directories(TempDir() / "cwd");
-  const std::string command = "cd " + (TempDir() / "cwd").string() + " && " +
-                              std::string(HELIOTROPE_CLI) + " " + args + " >" + out.string() +
-                              " 2>" + err.string() + " </dev/null";
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Slurp(out), Slurp(err)};
-}
-
-int Lines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n';
-  return n;
-}
-
-void ExpectUsageError(const std::string& args, const std::vector<std::string>& mentions) {
-  const Result r = RunCli(args);
-  EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << args << "\n" << r.err;
-  EXPECT_EQ(r.err.rfind("heliotrope: error: ", 0), 0u) << args << "\n" << r.err;
-  for (const std::string& mention : mentions) {
-    EXPECT_NE(r.err.find(mention), std::string::npos)
-        << args << "\n'" << mention << "' not in: " << r.err;
-  }
-}
+using namespace heliotrope::cli_test;
 
 // Each command with what it needs besides the configuration, its output kept in TempDir.
 std::vector<std::string> Commands() {

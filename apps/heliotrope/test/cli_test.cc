@@ -13,56 +13,17 @@
 #include <string>
 #include <vector>
 
+#include "apps/heliotrope/test/cli_run.h"
 #include "heliotrope/estimation/paper_estimator.h"
 #include "heliotrope/math/angles.h"
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace heliotrope::cli_test;
 
-struct Result {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-fs::path TempDir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("heliotrope_cli_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-Result RunCli(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = TempDir() / ("out" + std::to_string(counter));
-  const fs::path err = TempDir() / ("err" + std::to_string(counter++));
-  const std::string command = std::string(HELIOTROPE_CLI) + " " + args + " >" + out.string() +
-                              " 2>" + err.string() + " </dev/null";
-  const int raw = std::system(command.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Slurp(out), Slurp(err)};
-}
-
-int Lines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n';
-  return n;
-}
-
+// One mention (the shared check takes a list).
 void ExpectUsageError(const std::string& args, const std::string& mention) {
-  const Result r = RunCli(args);
-  EXPECT_EQ(r.status, 2) << args;
-  EXPECT_EQ(Lines(r.err), 1) << args << "\n" << r.err;
-  EXPECT_NE(r.err.find(mention), std::string::npos) << args << "\n" << r.err;
+  heliotrope::cli_test::ExpectUsageError(args, {mention});
 }
 
 TEST(CliTest, CurrentsJsonHasTheDocumentedShape) {
