@@ -234,8 +234,9 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
   p.failures_csv = p.dir / "failures.csv";
   const fs::path stamp = p.dir / "campaign.txt";
   const std::string fingerprint = Fingerprint(config, cases, seed);
-  if (!fs::exists(p.csv)) fs::remove(p.failures_csv);  // a stale one without its cases
-  if (fs::exists(p.csv)) {
+  if (!fs::exists(p.csv)) {
+    fs::remove(p.failures_csv);  // a stale one without its cases
+  } else {
     if (!o.resume) {
       throw UsageError(
           fmt::format("{} exists: add --resume to finish that campaign, or choose another --out",
@@ -248,8 +249,9 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
                       stamp.string()));
     }
     try {
-      io::FinishedCases finished = io::ReadFinishedCases(
-          ReadFile(p.csv), fs::exists(p.failures_csv) ? ReadFile(p.failures_csv) : "", seed, cases);
+      // (A missing failures.csv reads as empty: no case failed internally.)
+      io::FinishedCases finished =
+          io::ReadFinishedCases(ReadFile(p.csv), ReadFile(p.failures_csv), seed, cases);
       CutTo(p.csv, finished.cases_bytes);
       CutTo(p.failures_csv, finished.failures_bytes);
       p.records = std::move(finished.records);
