@@ -104,19 +104,13 @@ void ValidateScenario(const Scenario& s) {
 
 namespace {
 
-// Every component finite: a sum of finite numbers is finite unless it overflows, which a
-// state of that size would soon do anyway.
-bool IsFinite(const dynamics::BodyState& x) {
-  return std::isfinite(x.q_NB.coeffs().sum() + x.w_NB_B.sum());
-}
-
 [[gnu::cold, gnu::noinline]] void StopAsDiverged(double t_s, const dynamics::BodyState& last,
                                                  const dynamics::BodyState& next, double step_s,
                                                  RunResult* result) {
   result->success = false;
   result->acquisition_time_s.reset();
   result->failure =
-      IsFinite(next)
+      next.q_NB.coeffs().allFinite() && next.w_NB_B.allFinite()
           ? fmt::format(
                 "the body rate diverged in the cycle from t = {} s: |w| = {} deg/s turns more "
                 "than 1 rad per integration step of {} s, beyond what the step resolves",
