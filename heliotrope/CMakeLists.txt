@@ -30,6 +30,7 @@ target_link_libraries(heliotrope PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
 # Configuration (TOML) and writers: a layer on top of the core.
 add_library(heliotrope_io
   io/config.cc
+  io/files.cc
   io/format.cc
   io/study_csv.cc
   io/trace_csv.cc
