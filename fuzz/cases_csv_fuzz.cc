@@ -6,8 +6,10 @@
 // Properties: ReadFinishedCases either throws CasesCsvError with a one-line message or
 // returns records that are all well formed — a case below 1,000 at most once, finite
 // numbers, a failure reason only on a failed case — each of which writes back to a row that
-// reads back to the same row (and failure row); the kept byte counts end on a line break.
+// reads back to the same row (and failure row); the kept byte counts end on a line break;
+// the kept failures.csv holds exactly one reason per record with a failure.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -41,6 +43,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_CHECK(finished.failures_bytes <= failures.size() &&
                  (finished.failures_bytes == 0 || failures[finished.failures_bytes - 1] == '\n'),
              "failures.csv kept %zu bytes, not ending on a line break", finished.failures_bytes);
+  long kept_reasons = 0, failed_records = 0;
+  for (std::size_t i = 0; i < finished.failures_bytes; ++i) kept_reasons += failures[i] == '\n';
+  kept_reasons = std::max(0L, kept_reasons - 1);  // the header
+  for (const auto& r : finished.records) failed_records += !r.failure.empty();
+  FUZZ_CHECK(kept_reasons == failed_records, "%ld reasons kept for %ld failed records",
+             kept_reasons, failed_records);
   std::set<long> seen;
   for (const auto& r : finished.records) {
     FUZZ_CHECK(r.case_index >= 0 && r.case_index < 1000 && seen.insert(r.case_index).second,

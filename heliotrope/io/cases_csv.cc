@@ -5,7 +5,6 @@
 #include <charconv>
 #include <cmath>
 #include <map>
-#include <set>
 
 namespace heliotrope::io {
 
@@ -134,9 +133,20 @@ FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view fa
     return CasesCsvError(
         fmt::format("{}:{} has seed {}, this campaign has seed {}", file, number, other, seed));
   };
-  std::map<long, std::string> reasons;
+  const auto beyond = [&](const char* file, std::size_t number, long k) {
+    return CasesCsvError(fmt::format("{}:{}: case {} is beyond this campaign's {} cases (0..{})",
+                                     file, number, k, cases, cases - 1));
+  };
+  struct Reason {
+    std::string text;
+    std::size_t line;   // 1-based line number in failures.csv
+    std::size_t start;  // its first byte
+    bool used = false;
+  };
+  std::map<long, Reason> reasons;
   const std::vector<std::string_view> failure_lines =
       CompleteLines(failures_text, &finished.failures_bytes);
+  long last_reason = -1;
   for (std::size_t i = 0; i < failure_lines.size(); ++i) {
     if (i == 0) {
       if (failure_lines[0] != kFailuresHeader)
@@ -146,10 +156,19 @@ FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view fa
     const auto row = ParseFailureRow(failure_lines[i]);
     if (!row) throw CasesCsvError(fmt::format("failures.csv:{} is not a failures.csv row", i + 1));
     if (row->campaign_seed != seed) throw seed_error("failures.csv", i + 1, row->campaign_seed);
-    reasons.emplace(row->case_index, row->reason);
+    if (row->case_index >= cases) throw beyond("failures.csv", i + 1, row->case_index);
+    const std::size_t start = static_cast<std::size_t>(failure_lines[i].data() - failures_text.data());
+    const auto [it, inserted] =
+        reasons.emplace(row->case_index, Reason{row->reason, i + 1, start});
+    if (!inserted) {
+      throw CasesCsvError(fmt::format("failures.csv:{}: case {} has a second reason (the first is "
+                                      "at line {})",
+                                      i + 1, row->case_index, it->second.line));
+    }
+    last_reason = row->case_index;
   }
   const std::vector<std::string_view> lines = CompleteLines(cases_text, &finished.cases_bytes);
-  std::set<long> seen;
+  std::map<long, std::size_t> seen;  // case -> its line
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (i == 0) {
       if (lines[0] != kCasesHeader) throw CasesCsvError("cases.csv:1 is not the cases.csv header");
@@ -158,16 +177,36 @@ FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view fa
     auto record = ParseCaseRow(lines[i]);
     if (!record) throw CasesCsvError(fmt::format("cases.csv:{} is not a cases.csv row", i + 1));
     if (record->campaign_seed != seed) throw seed_error("cases.csv", i + 1, record->campaign_seed);
-    if (record->case_index >= cases || !seen.insert(record->case_index).second) continue;
+    if (record->case_index >= cases) throw beyond("cases.csv", i + 1, record->case_index);
+    if (const auto [it, inserted] = seen.emplace(record->case_index, i + 1); !inserted) {
+      const bool same = lines[it->second - 1] == lines[i];
+      throw CasesCsvError(fmt::format("cases.csv:{}: case {} has a second row, {} the one at "
+                                      "line {}",
+                                      i + 1, record->case_index,
+                                      same ? "a copy of" : "different from", it->second));
+    }
     if (const auto reason = reasons.find(record->case_index); reason != reasons.end()) {
       if (record->success) {
         throw CasesCsvError(
             fmt::format("cases.csv:{}: case {} succeeded, but failures.csv gives it a failure",
                         i + 1, record->case_index));
       }
-      record->failure = reason->second;
+      record->failure = reason->second.text;
+      reason->second.used = true;
     }
     finished.records.push_back(std::move(*record));
+  }
+  // A reason is written just before its case's row, so a kill between the two leaves the
+  // last reason without a row: that one is cut (the case reruns). Any other is an error.
+  for (const auto& [k, reason] : reasons) {
+    if (reason.used) continue;
+    if (k == last_reason) {
+      finished.failures_bytes = reason.start;
+      continue;
+    }
+    throw CasesCsvError(
+        fmt::format("failures.csv:{}: case {} has a reason but no row in cases.csv", reason.line,
+                    k));
   }
   return finished;
 }

@@ -49,15 +49,20 @@ class CasesCsvError : public std::runtime_error {
 };
 
 struct FinishedCases {
-  std::vector<campaign::CaseRecord> records;  ///< one per case < `cases`, first row wins
+  std::vector<campaign::CaseRecord> records;  ///< one per case, in file order
   std::size_t cases_bytes = 0;     ///< cases.csv up to its last newline (a kill's cut-off)
-  std::size_t failures_bytes = 0;  ///< the same for failures.csv
+  std::size_t failures_bytes = 0;  ///< failures.csv up to the same, less a last reason
+                                   ///< whose row a kill kept from being written
 };
 
 /// The finished cases of an interrupted campaign with `seed` and `cases`, from the texts of
 /// its cases.csv and failures.csv (either may be empty); failure reasons are attached to
-/// their cases. A last line without its newline is left out (and counted out of *_bytes).
-/// Throws CasesCsvError for a wrong header, a malformed row or another seed.
+/// their cases. Only what a kill can leave is repaired: a last line without its newline,
+/// and in failures.csv a last reason whose case has no row (reasons are written first);
+/// both are counted out of *_bytes. Anything else that is wrong throws CasesCsvError naming
+/// the file, the line and what is wrong: a wrong header, a malformed row, another seed, a
+/// case number >= `cases`, a second row (or reason) for a case, a reason for a case that
+/// succeeded, a reason for a case with no row that is not the last.
 FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view failures_text,
                                 std::uint64_t seed, long cases);
 

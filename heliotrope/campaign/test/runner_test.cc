@@ -186,6 +186,57 @@ TEST(RunnerTest, FailureRowsRoundTripAndResumeReadsThemBack) {
   EXPECT_TRUE(io::ReadFinishedCases("", "", 3, 100).records.empty());
 }
 
+// --resume refuses every inconsistency but the two a kill leaves (a cut last line, and a
+// last reason whose row was never written), naming the file and the line.
+TEST(RunnerTest, ResumeRefusesRowsAKillCannotLeave) {
+  CaseRecord a = RunCase(sim::Scenario{}, DispersionParams{}, 3, 1);
+  CaseRecord b = RunCase(sim::Scenario{}, DispersionParams{}, 3, 2);
+  CaseRecord failed = b;
+  failed.case_index = 5;
+  failed.success = false;
+  failed.acquisition_time_s.reset();
+  failed.failure = "thrusters";
+  const std::string header = std::string(io::kCasesHeader) + "\n";
+  const std::string fheader = std::string(io::kFailuresHeader) + "\n";
+  const auto expect_error = [](const std::string& cases, const std::string& failures,
+                               const std::string& mention) {
+    try {
+      io::ReadFinishedCases(cases, failures, 3, 100);
+      ADD_FAILURE() << "accepted; expected: " << mention;
+    } catch (const io::CasesCsvError& e) {
+      EXPECT_NE(std::string(e.what()).find(mention), std::string::npos) << e.what();
+    }
+  };
+  const std::string ra = io::FormatCaseRow(a), rb = io::FormatCaseRow(b);
+  expect_error(header + ra + rb + ra, "", "cases.csv:4: case 1 has a second row, a copy of the one at line 2");
+  CaseRecord conflicting = a;
+  conflicting.fuel_kg += 1.0;
+  expect_error(header + ra + io::FormatCaseRow(conflicting), "",
+               "cases.csv:3: case 1 has a second row, different from the one at line 2");
+  CaseRecord beyond = failed;
+  beyond.case_index = 100;
+  expect_error(header + ra + io::FormatCaseRow(beyond), "",
+               "cases.csv:3: case 100 is beyond this campaign's 100 cases");
+  const std::string reason = io::FormatFailureRow(failed);
+  CaseRecord other = failed;
+  other.case_index = 7;
+  expect_error(header + io::FormatCaseRow(failed), fheader + reason + reason,
+               "failures.csv:3: case 5 has a second reason");
+  expect_error(header + io::FormatCaseRow(failed), fheader + io::FormatFailureRow(other) + reason,
+               "failures.csv:2: case 7 has a reason but no row");
+  expect_error(header + ra, fheader + io::FormatFailureRow(beyond),
+               "failures.csv:2: case 100 is beyond");
+
+  // A kill between a reason and its row: the reason is cut, every row kept.
+  const std::string cases = header + ra + io::FormatCaseRow(failed);
+  const std::string failures = fheader + reason + io::FormatFailureRow(other);
+  const io::FinishedCases f = io::ReadFinishedCases(cases, failures, 3, 100);
+  ASSERT_EQ(f.records.size(), 2u);
+  EXPECT_EQ(f.records[1].failure, "thrusters");
+  EXPECT_EQ(f.cases_bytes, cases.size());
+  EXPECT_EQ(f.failures_bytes, fheader.size() + reason.size());
+}
+
 TEST(RunnerTest, SummaryIsIndependentOfOrderAndPutsFailuresFirst) {
   std::vector<CaseRecord> records;
   for (long k = 0; k < 6; ++k) {
