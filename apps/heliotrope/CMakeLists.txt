@@ -1,6 +1,8 @@
 add_executable(heliotrope_cli
   main.cc
   common.cc
+  process.cc
+  folder_lock.cc
   summaries.cc
   cmd_config.cc
   cmd_currents.cc

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <thread>
 
+#include "apps/heliotrope/process.h"
+
 namespace heliotrope::cli {
 
 void AddConfigOptions(CLI::App& command, ConfigOptions& options) {
@@ -35,8 +37,10 @@ io::Config Load(const ConfigOptions& options) {
   } catch (const io::ConfigError& error) {
     throw UsageError(error.what());
   }
-  for (const std::string& warning : config.warnings) {
-    fmt::print(stderr, "heliotrope: warning: {}\n", warning);
+  if (!IsSecondaryMpiRank()) {  // every rank of an mpirun loads it alike: rank 0 says
+    for (const std::string& warning : config.warnings) {
+      Note(fmt::format("heliotrope: warning: {}\n", warning));
+    }
   }
   return config;
 }

@@ -3,16 +3,28 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
+#include <string_view>
+#include <system_error>
 
 #include "apps/heliotrope/common.h"
+#include "apps/heliotrope/process.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/io/format.h"
 
 int main(int argc, char** argv) {
   using namespace heliotrope::cli;
+  InstallSignalHandlers();  // before anything else: no moment where a signal kills silently
+  // Errors in the options or the configuration are the same on every MPI rank: rank 0 says.
+  const bool quiet = IsSecondaryMpiRank();
+  const auto usage_error = [quiet](const std::string& line) {
+    if (!quiet) Note("heliotrope: error: " + heliotrope::io::OneLine(line) + "\n");
+    return 2;
+  };
   CLI::App app{
       "heliotrope: a four-cell pyramid sun sensor, its Sun recovery and the studies of "
       "Zhukov & Yaroshevsky (2019), Luna-Glob.",
@@ -38,9 +50,7 @@ int main(int argc, char** argv) {
       for (const CLI::App* sub : app.get_subcommands({})) {
         names += (names.empty() ? "" : ", ") + sub->get_name();
       }
-      fmt::print(stderr, "heliotrope: error: unknown command '{}'; commands: {}\n",
-                 heliotrope::io::OneLine(argv[1]), names);
-      return 2;
+      return usage_error(fmt::format("unknown command '{}'; commands: {}", argv[1], names));
     }
   }
   try {
@@ -52,19 +62,29 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "heliotrope: error: {} (see --help)\n", heliotrope::io::OneLine(e.what()));
-    return 2;
+    return usage_error(std::string(e.what()) + " (see --help)");
   } catch (const ExitRequest& e) {
     return e.code;
   } catch (const UsageError& e) {
-    fmt::print(stderr, "heliotrope: error: {}\n", heliotrope::io::OneLine(e.what()));
-    return 2;
+    return usage_error(e.what());
   } catch (const heliotrope::ParameterError& e) {
-    fmt::print(stderr, "heliotrope: error: {}\n", heliotrope::io::OneLine(e.what()));
-    return 2;
+    return usage_error(e.what());
+  } catch (const std::system_error& e) {
+    // stdout or stderr closed early (a pipe into `head`): the files are written; end as a
+    // process killed by SIGPIPE would, 128 + 13.
+    if (e.code() == std::errc::broken_pipe) return 141;
+    if (std::string_view(e.what()).starts_with("cannot write to file"))  // fmt, on stdout
+      return usage_error(fmt::format("cannot write the output: {}", e.code().message()));
+    Note(fmt::format("heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what())));
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what()));
     return 1;
+  }
+  // What is still buffered for stdout: a pipe closed early, or a full disk, is not success.
+  if (std::fflush(stdout) != 0) {
+    if (errno == EPIPE) return 141;
+    return usage_error(fmt::format("cannot write the output: {}", std::strerror(errno)));
   }
   return 0;
 }
