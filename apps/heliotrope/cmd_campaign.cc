@@ -11,36 +11,37 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "apps/heliotrope/campaign_report.h"
 #include "apps/heliotrope/common.h"
+#include "apps/heliotrope/folder_lock.h"
+#include "apps/heliotrope/process.h"
 #include "heliotrope/campaign/runner.h"
 #include "heliotrope/campaign/summary.h"
 #include "heliotrope/io/cases_csv.h"
+#include "heliotrope/io/files.h"
+#include "heliotrope/io/format.h"
 
 namespace heliotrope::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void OnSignal(int) { g_interrupted = true; }
-
+// The content of a campaign's regular file (a missing one reads as empty).
 std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  if (!fs::exists(path)) return "";
+  try {
+    return io::ReadRegularFile(path.string());
+  } catch (const io::FileError& error) {
+    throw UsageError(fmt::format("--resume: {}", error.what()));
+  }
 }
 
 // What the campaign's results depend on; a resumed run must match it line for line.
@@ -122,11 +123,7 @@ class Progress {
                     std::string(static_cast<std::size_t>(width - filled), '-'), done, total_,
                     100.0 * static_cast<double>(done) / static_cast<double>(std::max(1L, total_)),
                     rate, eta, successes_.load() + already_successes_);
-    if (tty_) {
-      fmt::print(stderr, "\r{}{}", line, final ? "\n" : "");
-    } else {
-      fmt::print(stderr, "{}\n", line);
-    }
+    Note(tty_ ? fmt::format("\r{}{}", line, final ? "\n" : "") : line + "\n");
   }
 
  public:
@@ -217,6 +214,7 @@ class World {
 // Rank 0's preparation: folder, fingerprint, finished cases (on --resume), the open
 // cases.csv and the cases still to run.
 struct Prepared {
+  std::optional<FolderLock> lock;  // held by rank 0 from before it reads until the summary
   fs::path dir, csv, failures_csv;
   int fd = -1;
   int failures_fd = -1;  // opened at the first internal failure
@@ -233,6 +231,16 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
   p.csv = p.dir / "cases.csv";
   p.failures_csv = p.dir / "failures.csv";
   const fs::path stamp = p.dir / "campaign.txt";
+  p.lock.emplace(o.out, "campaign.lock");  // before anything in the folder is read
+  TestHook("campaign-locked");
+  for (const fs::path& file : {p.csv, p.failures_csv, stamp, p.dir / "summary.json"}) {
+    try {
+      io::RequireRegularOrMissing(file.string());
+    } catch (const io::FileError& error) {
+      throw UsageError(fmt::format("--out {}: {}; remove it or choose another --out",
+                                   io::OneLine(o.out), error.what()));
+    }
+  }
   const std::string fingerprint = Fingerprint(config, cases, seed);
   if (!fs::exists(p.csv)) {
     fs::remove(p.failures_csv);  // a stale one without its cases
@@ -240,13 +248,19 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
     if (!o.resume) {
       throw UsageError(
           fmt::format("{} exists: add --resume to finish that campaign, or choose another --out",
-                      p.csv.string()));
+                      io::OneLine(p.csv.string())));
     }
-    if (fs::exists(stamp) && ReadFile(stamp) != fingerprint) {
+    if (!fs::exists(stamp)) {
+      throw UsageError(fmt::format(
+          "--resume: {} is missing, so what made {} cannot be checked; rerun the campaign into "
+          "another --out",
+          io::OneLine(stamp.string()), io::OneLine(p.csv.string())));
+    }
+    if (ReadFile(stamp) != fingerprint) {
       throw UsageError(
           fmt::format("--resume: the configuration, cases or seed differ from those in {}; resume "
                       "with the same options",
-                      stamp.string()));
+                      io::OneLine(stamp.string())));
     }
     try {
       // (A missing failures.csv reads as empty: no case failed internally.)
@@ -256,7 +270,8 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
       CutTo(p.failures_csv, finished.failures_bytes);
       p.records = std::move(finished.records);
     } catch (const io::CasesCsvError& error) {
-      throw UsageError(fmt::format("--resume: {}/{}", p.dir.string(), error.what()));
+      throw UsageError(fmt::format("--resume: {}/{}; nothing was changed", io::OneLine(p.dir.string()),
+                                   error.what()));
     }
   }
   WriteFileAtomically(stamp.string(), fingerprint);
@@ -270,7 +285,7 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
     if (!done.count(k)) p.todo.push_back(k);
   }
   if (!p.records.empty()) {
-    fmt::print(stderr, "resuming: {} cases done, {} to run\n", p.records.size(), p.todo.size());
+    Note(fmt::format("resuming: {} cases done, {} to run\n", p.records.size(), p.todo.size()));
   }
   return p;
 }
@@ -286,6 +301,8 @@ std::string RerunSuffix(const ConfigOptions& config) {
 }
 
 void RunCampaign(const CampaignOptions& o) {
+  const WatchInterrupts watch;  // from the start: a signal now still ends the run cleanly
+  TestHook("campaign-start");
   const std::string rerun_suffix = RerunSuffix(o.config);
   const World world;
   const io::Config config = Load(o.config);
@@ -316,10 +333,7 @@ void RunCampaign(const CampaignOptions& o) {
       mine.push_back(p.todo[i]);
   }
 
-  g_interrupted = false;
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const auto stop = [] { return g_interrupted.load(); };
+  const auto stop = [] { return Interrupted(); };
   if (world.rank() != 0) {
     campaign::RunCases(
         config.scenario, config.dispersion, seed, mine, o.threads,
@@ -343,9 +357,11 @@ void RunCampaign(const CampaignOptions& o) {
         // The reason first: a case in cases.csv then always has its reason on --resume.
         if (p.failures_fd < 0) p.failures_fd = OpenForAppend(p.failures_csv, io::kFailuresHeader);
         WriteAll(p.failures_fd, io::FormatFailureRow(r), p.failures_csv);
+        TestHook("campaign-reason-written");
       }
       WriteAll(p.fd, io::FormatCaseRow(r),
                p.csv);  // one write per row: a kill loses at most this row
+      TestHook("campaign-row-written");
       p.records.push_back(r);
       simulated_s += r.sim_time_s;
       progress.Count(r.success);
@@ -375,13 +391,11 @@ void RunCampaign(const CampaignOptions& o) {
   }
   ::close(p.fd);
   if (p.failures_fd >= 0) ::close(p.failures_fd);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (g_interrupted) {
-    fmt::print(stderr, "interrupted: {} of {} cases are in {}; rerun with --resume to finish\n",
-               p.records.size(), cases, p.csv.string());
+  if (Interrupted() && static_cast<long>(p.records.size()) < cases) {
+    Note(fmt::format("interrupted: {} of {} cases are in {}; rerun with --resume to finish\n",
+                     p.records.size(), cases, io::OneLine(p.csv.string())));
     throw ExitRequest{130};
   }
   const campaign::CampaignSummary summary = campaign::Summarize(p.records);

@@ -7,3 +7,11 @@ endif()
 heliotrope_test(cli_errors_test cli_errors_test.cc)
 target_compile_definitions(cli_errors_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
 add_dependencies(cli_errors_test heliotrope_cli)
+heliotrope_test(cli_campaign_folder_test cli_campaign_folder_test.cc)
+target_compile_definitions(cli_campaign_folder_test PRIVATE
+                           HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
+add_dependencies(cli_campaign_folder_test heliotrope_cli)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(cli_campaign_folder_test PRIVATE
+                             HELIOTROPE_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()

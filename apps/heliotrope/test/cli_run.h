@@ -44,13 +44,14 @@ inline fs::path TempDir() {
 }
 
 /// Runs `heliotrope ARGS` with no input, in TempDir()/cwd, so that a default output folder
-/// (campaign, results, report) would show up there.
-inline Result RunCli(const std::string& args) {
+/// (campaign, results, report) would show up there. `prefix` goes before the program in the
+/// shell command (environment settings, `timeout 20`).
+inline Result RunCli(const std::string& args, const std::string& prefix = "") {
   static int counter = 0;
   const fs::path out = TempDir() / ("out" + std::to_string(counter));
   const fs::path err = TempDir() / ("err" + std::to_string(counter++));
   fs::create_directories(TempDir() / "cwd");
-  const std::string command = "cd " + (TempDir() / "cwd").string() + " && " +
+  const std::string command = "cd " + (TempDir() / "cwd").string() + " && " + prefix +
                               std::string(HELIOTROPE_CLI) + " " + args + " >" + out.string() +
                               " 2>" + err.string() + " </dev/null";
   const int raw = std::system(command.c_str());

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -314,21 +315,54 @@ TEST(CliTest, CampaignRecordsCasesThatFailInternallyAndGoesOn) {
             std::string::npos);
   EXPECT_NE(r.out.find("internal failures"), std::string::npos) << r.out;
 
-  // Cut both files as a kill would (mid-row), resume: the same files and summary.
+  // Cut both files as a kill after some rows would: cases.csv mid-row, failures.csv with
+  // the reasons of the rows kept and half of the next one. Resume: the same files, summary.
   fs::create_directories(dir);
-  for (const char* name : {"cases.csv", "failures.csv", "campaign.txt"}) {
-    fs::copy_file(whole / name, dir / name);
+  fs::copy_file(whole / "campaign.txt", dir / "campaign.txt");
+  const std::string cases_text = Slurp(whole / "cases.csv");
+  const std::size_t cut = cases_text.size() / 3;
+  const std::size_t kept_end = cases_text.rfind('\n', cut) + 1;
+  std::set<std::string> kept_cases;
+  for (std::size_t at = cases_text.find('\n') + 1; at < kept_end;) {
+    const std::size_t end = cases_text.find('\n', at);
+    kept_cases.insert(cases_text.substr(at, cases_text.find(',', at) - at));
+    at = end + 1;
   }
-  fs::resize_file(dir / "cases.csv", Slurp(whole / "cases.csv").size() / 3);
-  fs::resize_file(dir / "failures.csv", Slurp(whole / "failures.csv").size() / 2);
+  std::ofstream(dir / "cases.csv", std::ios::binary) << cases_text.substr(0, cut);
+  std::string failures_text = "case,seed,reason\n";
+  std::string next_reason;
+  std::istringstream whole_failures(Slurp(whole / "failures.csv"));
+  for (std::string f; std::getline(whole_failures, f);) {
+    if (f.rfind("case,", 0) == 0) continue;  // the header
+    if (kept_cases.count(f.substr(0, f.find(','))) != 0) {
+      failures_text += f + "\n";
+    } else if (next_reason.empty()) {
+      next_reason = f;
+    }
+  }
+  std::ofstream(dir / "failures.csv", std::ios::binary)
+      << failures_text + next_reason.substr(0, next_reason.size() / 2);
   const Result resumed = RunCli(options + "--resume --out " + dir.string());
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(SortedRows(dir / "cases.csv"), rows);
-  auto resumed_failures = SortedRows(dir / "failures.csv");
-  resumed_failures.erase(std::unique(resumed_failures.begin(), resumed_failures.end()),
-                         resumed_failures.end());  // a case cut from cases.csv only is rerun
-  EXPECT_EQ(resumed_failures, failures);
+  EXPECT_EQ(SortedRows(dir / "failures.csv"), failures);
   EXPECT_EQ(Untimed(dir / "summary.json"), Untimed(whole / "summary.json"));
+
+  // Killed between a failure's reason and its row, at the first, second and fifth failure:
+  // after --resume, exactly one reason per failed row.
+  for (const char* n : {"1", "2", "5"}) {
+    const fs::path killed = TempDir() / ("internal_killed_" + std::string(n));
+    const Result k = RunCli(options + "--threads 1 --out " + killed.string(),
+                            std::string("HELIOTROPE_TEST_SIGNAL_AT=campaign-reason-written:KILL:") +
+                                n + " ");
+    EXPECT_NE(k.status, 0) << n;  // killed
+    ASSERT_LT(SortedRows(killed / "cases.csv").size(), 60u) << n;
+    const Result again = RunCli(options + "--resume --out " + killed.string());
+    ASSERT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(SortedRows(killed / "cases.csv"), rows) << n;
+    EXPECT_EQ(SortedRows(killed / "failures.csv"), failures) << n;
+    EXPECT_EQ(Untimed(killed / "summary.json"), Untimed(whole / "summary.json")) << n;
+  }
 
   // A state that overflows: every case fails with that reason, and the campaign ends.
   const fs::path blown = TempDir() / "blown";
