@@ -58,6 +58,7 @@ Hook ParseHook() {
 
 void InstallSignalHandlers() {
   std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a write error (EFBIG), like a full disk
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
 }

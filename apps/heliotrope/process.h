@@ -5,8 +5,9 @@
 // SIGINT and SIGTERM: main installs the handler before anything else. A command that can
 // stop cleanly (the campaign) watches for them with WatchInterrupts and polls Interrupted();
 // any other command, or a campaign still starting, is ended by the signal as usual, after
-// one line on stderr. SIGPIPE is ignored, so that a closed stdout or stderr is a write
-// error and not a silent death before the results are written.
+// one line on stderr. SIGPIPE and SIGXFSZ are ignored, so that a closed stdout or stderr,
+// or a file-size limit, is a write error and not a silent death before the results are
+// written.
 
 #include <atomic>
 #include <string>

@@ -286,6 +286,31 @@ TEST(CampaignFolderTest, AClosedOutputPipeStillLeavesTheSummary) {
   }
 }
 
+// A full disk, as a file-size limit (ulimit -f: writes fail with EFBIG): the campaign stops
+// with one line naming the file and the reason, and --resume with room finishes it.
+TEST(CampaignFolderTest, AFullDiskStopsTheRunWithOneLineAndResumeFinishesIt) {
+  const fs::path whole = TempDir() / "full_whole", dir = TempDir() / "full";
+  const std::string options = "campaign --cases 200 --threads 2 ";
+  ASSERT_EQ(RunCli(options + "--out " + whole.string()).status, 0);
+  const Result r = RunCli(options + "--out " + dir.string(), "ulimit -f 16; ");  // 8 KiB
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find((dir / "cases.csv").string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  ASSERT_LT(Slurp(dir / "cases.csv").size(), Slurp(whole / "cases.csv").size());
+  const Result resumed = RunCli(options + "--resume --out " + dir.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  std::vector<std::string> a = Split(Slurp(dir / "cases.csv")),
+                           b = Split(Slurp(whole / "cases.csv"));
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(Untimed(dir / "summary.json"), Untimed(whole / "summary.json"));
+  // And a full stdout: an error, not a success.
+  const int full = std::system((std::string(HELIOTROPE_CLI) + " config >/dev/full 2>/dev/null").c_str());
+  EXPECT_TRUE(WIFEXITED(full) && WEXITSTATUS(full) == 2) << full;
+}
+
 #ifdef HELIOTROPE_MPIRUN
 TEST(CampaignFolderTest, UnderMpiAnErrorIsPrintedOnce) {
   for (const std::string& bad :
