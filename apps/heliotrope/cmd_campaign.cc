@@ -270,8 +270,8 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
       CutTo(p.failures_csv, finished.failures_bytes);
       p.records = std::move(finished.records);
     } catch (const io::CasesCsvError& error) {
-      throw UsageError(fmt::format("--resume: {}/{}; nothing was changed", io::OneLine(p.dir.string()),
-                                   error.what()));
+      throw UsageError(fmt::format("--resume: {}/{}; nothing was changed",
+                                   io::OneLine(p.dir.string()), error.what()));
     }
   }
   WriteFileAtomically(stamp.string(), fingerprint);

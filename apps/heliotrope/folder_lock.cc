@@ -22,12 +22,11 @@ FolderLock::FolderLock(const std::string& folder, const std::string& name) {
     throw UsageError(fmt::format("--out {}: {} is {}, not a regular file; remove it",
                                  io::OneLine(folder), io::OneLine(path), kind));
   }
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY,
-               0644);
+  fd_ =
+      ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY, 0644);
   if (fd_ < 0) {
-    throw UsageError(
-        fmt::format("--out {}: cannot open its lock {}: {}", io::OneLine(folder),
-                    io::OneLine(path), std::strerror(errno)));
+    throw UsageError(fmt::format("--out {}: cannot open its lock {}: {}", io::OneLine(folder),
+                                 io::OneLine(path), std::strerror(errno)));
   }
   struct stat st {};
   if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
@@ -42,8 +41,8 @@ FolderLock::FolderLock(const std::string& folder, const std::string& name) {
   if (::fcntl(fd_, F_SETLK, &whole) != 0) {
     const int error = errno;
     struct flock holder = whole;
-    const bool known = ::fcntl(fd_, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK &&
-                       holder.l_pid > 0;
+    const bool known =
+        ::fcntl(fd_, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK && holder.l_pid > 0;
     ::close(fd_);
     fd_ = -1;
     if (error == EACCES || error == EAGAIN) {

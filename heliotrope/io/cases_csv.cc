@@ -157,13 +157,14 @@ FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view fa
     if (!row) throw CasesCsvError(fmt::format("failures.csv:{} is not a failures.csv row", i + 1));
     if (row->campaign_seed != seed) throw seed_error("failures.csv", i + 1, row->campaign_seed);
     if (row->case_index >= cases) throw beyond("failures.csv", i + 1, row->case_index);
-    const std::size_t start = static_cast<std::size_t>(failure_lines[i].data() - failures_text.data());
-    const auto [it, inserted] =
-        reasons.emplace(row->case_index, Reason{row->reason, i + 1, start});
+    const std::size_t start =
+        static_cast<std::size_t>(failure_lines[i].data() - failures_text.data());
+    const auto [it, inserted] = reasons.emplace(row->case_index, Reason{row->reason, i + 1, start});
     if (!inserted) {
-      throw CasesCsvError(fmt::format("failures.csv:{}: case {} has a second reason (the first is "
-                                      "at line {})",
-                                      i + 1, row->case_index, it->second.line));
+      throw CasesCsvError(
+          fmt::format("failures.csv:{}: case {} has a second reason (the first is "
+                      "at line {})",
+                      i + 1, row->case_index, it->second.line));
     }
     last_reason = row->case_index;
   }
@@ -180,10 +181,10 @@ FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view fa
     if (record->case_index >= cases) throw beyond("cases.csv", i + 1, record->case_index);
     if (const auto [it, inserted] = seen.emplace(record->case_index, i + 1); !inserted) {
       const bool same = lines[it->second - 1] == lines[i];
-      throw CasesCsvError(fmt::format("cases.csv:{}: case {} has a second row, {} the one at "
-                                      "line {}",
-                                      i + 1, record->case_index,
-                                      same ? "a copy of" : "different from", it->second));
+      throw CasesCsvError(fmt::format(
+          "cases.csv:{}: case {} has a second row, {} the one at "
+          "line {}",
+          i + 1, record->case_index, same ? "a copy of" : "different from", it->second));
     }
     if (const auto reason = reasons.find(record->case_index); reason != reasons.end()) {
       if (record->success) {
@@ -204,9 +205,8 @@ FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view fa
       finished.failures_bytes = reason.start;
       continue;
     }
-    throw CasesCsvError(
-        fmt::format("failures.csv:{}: case {} has a reason but no row in cases.csv", reason.line,
-                    k));
+    throw CasesCsvError(fmt::format("failures.csv:{}: case {} has a reason but no row in cases.csv",
+                                    reason.line, k));
   }
   return finished;
 }

@@ -28,8 +28,7 @@ using namespace heliotrope::cli_test;
 // Starts `heliotrope ARGS…` directly (no shell, so the pid is the program's) in TempDir(),
 // with `hook` as HELIOTROPE_TEST_SIGNAL_AT (unless empty) and stdout/stderr on the given
 // descriptors.
-pid_t Start(const std::vector<std::string>& args, const std::string& hook, int out_fd,
-            int err_fd) {
+pid_t Start(const std::vector<std::string>& args, const std::string& hook, int out_fd, int err_fd) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (::chdir(TempDir().c_str()) != 0) ::_exit(126);
@@ -96,9 +95,9 @@ const std::string kCases = "--cases 300 --seed 7";
 TEST(CampaignFolderTest, ASecondRunOnAFolderInUseIsRefusedAtOnceAndTheFirstIsUnaffected) {
   const fs::path dir = TempDir() / "locked";
   const int out = OpenFile(TempDir() / "locked_out"), err = OpenFile(TempDir() / "locked_err");
-  const pid_t first = Start({"campaign", "--cases", "300", "--seed", "7", "--threads", "2",
-                             "--out", dir.string()},
-                            "campaign-locked:STOP", out, err);
+  const pid_t first =
+      Start({"campaign", "--cases", "300", "--seed", "7", "--threads", "2", "--out", dir.string()},
+            "campaign-locked:STOP", out, err);
   int raw = 0;
   ASSERT_EQ(::waitpid(first, &raw, WUNTRACED), first);
   ASSERT_TRUE(WIFSTOPPED(raw)) << "the first run should have stopped holding the folder";
@@ -116,7 +115,8 @@ TEST(CampaignFolderTest, ASecondRunOnAFolderInUseIsRefusedAtOnceAndTheFirstIsUna
     EXPECT_NE(std::system(command.c_str()), 0);
     const std::string mpi_err = Slurp(TempDir() / "locked_mpi");
     int errors = 0;
-    for (const std::string& line : Split(mpi_err)) errors += line.rfind("heliotrope: error:", 0) == 0;
+    for (const std::string& line : Split(mpi_err))
+      errors += line.rfind("heliotrope: error:", 0) == 0;
     EXPECT_EQ(errors, 1) << mpi_err;
     EXPECT_NE(mpi_err.find("in use by process " + std::to_string(first)), std::string::npos)
         << mpi_err;
@@ -307,15 +307,15 @@ TEST(CampaignFolderTest, AFullDiskStopsTheRunWithOneLineAndResumeFinishesIt) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(Untimed(dir / "summary.json"), Untimed(whole / "summary.json"));
   // And a full stdout: an error, not a success.
-  const int full = std::system((std::string(HELIOTROPE_CLI) + " config >/dev/full 2>/dev/null").c_str());
+  const int full =
+      std::system((std::string(HELIOTROPE_CLI) + " config >/dev/full 2>/dev/null").c_str());
   EXPECT_TRUE(WIFEXITED(full) && WEXITSTATUS(full) == 2) << full;
 }
 
 #ifdef HELIOTROPE_MPIRUN
 TEST(CampaignFolderTest, UnderMpiAnErrorIsPrintedOnce) {
-  for (const std::string& bad :
-       {std::string("--set sensor.beta_deg=100"), std::string("--cases abc"),
-        std::string("--cases 0")}) {
+  for (const std::string& bad : {std::string("--set sensor.beta_deg=100"),
+                                 std::string("--cases abc"), std::string("--cases 0")}) {
     const std::string command = "ASAN_OPTIONS=detect_leaks=0 " + std::string(HELIOTROPE_MPIRUN) +
                                 " --allow-run-as-root --oversubscribe -np 2 " + HELIOTROPE_CLI +
                                 " campaign " + bad + " --out " + (TempDir() / "mpi_bad").string() +

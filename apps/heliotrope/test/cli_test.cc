@@ -352,9 +352,9 @@ TEST(CliTest, CampaignRecordsCasesThatFailInternallyAndGoesOn) {
   // after --resume, exactly one reason per failed row.
   for (const char* n : {"1", "2", "5"}) {
     const fs::path killed = TempDir() / ("internal_killed_" + std::string(n));
-    const Result k = RunCli(options + "--threads 1 --out " + killed.string(),
-                            std::string("HELIOTROPE_TEST_SIGNAL_AT=campaign-reason-written:KILL:") +
-                                n + " ");
+    const Result k =
+        RunCli(options + "--threads 1 --out " + killed.string(),
+               std::string("HELIOTROPE_TEST_SIGNAL_AT=campaign-reason-written:KILL:") + n + " ");
     EXPECT_NE(k.status, 0) << n;  // killed
     ASSERT_LT(SortedRows(killed / "cases.csv").size(), 60u) << n;
     const Result again = RunCli(options + "--resume --out " + killed.string());

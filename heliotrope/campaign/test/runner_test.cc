@@ -208,7 +208,8 @@ TEST(RunnerTest, ResumeRefusesRowsAKillCannotLeave) {
     }
   };
   const std::string ra = io::FormatCaseRow(a), rb = io::FormatCaseRow(b);
-  expect_error(header + ra + rb + ra, "", "cases.csv:4: case 1 has a second row, a copy of the one at line 2");
+  expect_error(header + ra + rb + ra, "",
+               "cases.csv:4: case 1 has a second row, a copy of the one at line 2");
   CaseRecord conflicting = a;
   conflicting.fuel_kg += 1.0;
   expect_error(header + ra + io::FormatCaseRow(conflicting), "",
