@@ -56,6 +56,7 @@ void Run(const SimulateOptions& options) {
                                      ? campaign::MakeCase(config.scenario, config.dispersion,
                                                           campaign_seed, *options.case_index)
                                      : config.scenario;
+  sim::ValidateScenario(scenario);  // a scenario that cannot run makes no folder
   std::string trace_text;
   if (options.out) {
     EnsureFolder(*options.out);

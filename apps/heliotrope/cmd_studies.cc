@@ -140,6 +140,7 @@ void AddStudiesCommand(CLI::App& app) {
       throw UsageError(
           fmt::format("--estimator {} is not allowed: {}", error.value(), error.allowed()));
     }
+    CountNewFilesAsOutputs();  // a failed run leaves no characteristic.csv without errmap.csv
     EnsureFolder(options->out);
     const auto& p = config.sensor;
     fmt::print("sensor: beta = {} deg, alpha_M = {} deg, eps_PR = {} deg, I_max = {}\n\n",

@@ -1,11 +1,19 @@
 #include "apps/heliotrope/common.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <mutex>
 #include <thread>
+#include <utility>
+
+#include "heliotrope/io/format.h"
 
 namespace heliotrope::cli {
 
@@ -41,31 +49,86 @@ io::Config Load(const ConfigOptions& options) {
   return config;
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// What this command created, oldest first: folders (removed with all they hold) and files.
+std::mutex g_created_lock;
+std::vector<std::string> g_created;
+bool g_count_new_files = false;  // CountNewFilesAsOutputs
+
+void NoteCreated(const std::string& path) {
+  const std::lock_guard<std::mutex> guard(g_created_lock);
+  g_created.push_back(path);
+}
+
+}  // namespace
+
+std::string ShownPath(const std::string& path) {
+  constexpr std::size_t kHead = 120, kTail = 60;
+  const std::string line = io::OneLine(path);
+  if (line.size() <= kHead + kTail + 3) return line;
+  return line.substr(0, kHead) + "..." + line.substr(line.size() - kTail);
+}
+
+std::string FileErrorMessage(std::string_view what, const std::string& path, int errno_value) {
+  return fmt::format("cannot {} '{}': {}", what, ShownPath(path), std::strerror(errno_value));
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), temporary_(path_ + ".partial") {
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw UsageError(FileErrorMessage("write", path_, errno));
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+void AtomicFile::Write(std::string_view text) {
+  while (!text.empty()) {
+    const ssize_t n = ::write(fd_, text.data(), text.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw UsageError(FileErrorMessage("write", path_, errno));
+    text.remove_prefix(static_cast<std::size_t>(n));
+  }
+}
+
+void AtomicFile::Commit() {
+  const int fd = std::exchange(fd_, -1);
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(temporary_.c_str());
+    throw UsageError(FileErrorMessage("write", path_, error));
+  }
+  struct stat before {};
+  const bool existed = ::lstat(path_.c_str(), &before) == 0;
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temporary_.c_str());
+    throw UsageError(FileErrorMessage("write", path_, error));
+  }
+  if (!existed && g_count_new_files) NoteCreated(path_);
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path temporary = fs::path(path + ".partial");
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw UsageError(
-          fmt::format("cannot write '{}': the folder does not exist or is not writable", path));
-    }
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      throw UsageError(fmt::format("cannot write '{}': the write failed (disk full?)", path));
-    }
-  }
-  std::error_code error;
-  fs::rename(temporary, target, error);
-  if (error) {
+  AtomicFile file(path);
+  file.Write(text);
+  file.Commit();
+}
+
+void CountNewFilesAsOutputs() { g_count_new_files = true; }
+
+void RemoveCreatedOutputs() {
+  const std::lock_guard<std::mutex> guard(g_created_lock);
+  for (auto it = g_created.rbegin(); it != g_created.rend(); ++it) {
     std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw UsageError(fmt::format("cannot write '{}': {}", path, error.message()));
+    fs::remove_all(*it, ignored);
   }
+  g_created.clear();
 }
 
 void AddThreadsOption(CLI::App& command, int& threads) {
@@ -74,26 +137,53 @@ void AddThreadsOption(CLI::App& command, int& threads) {
 }
 
 void EnsureFolder(const std::string& path) {
+  // One level at a time, so that what is created is known (RemoveCreatedOutputs).
+  fs::path prefix;
+  for (const fs::path& part : fs::path(path)) {
+    prefix /= part;
+    std::error_code error;
+    if (fs::exists(prefix, error)) continue;
+    if (fs::create_directory(prefix, error)) {
+      NoteCreated(prefix.string());
+    } else if (error) {
+      throw UsageError(
+          fmt::format("--out {}: cannot create the folder: {}", ShownPath(path), error.message()));
+    }
+  }
   std::error_code error;
-  std::filesystem::create_directories(path, error);
-  if (error)
-    throw UsageError(fmt::format("--out {}: cannot create the folder: {}", path, error.message()));
+  const fs::file_status status = fs::status(path, error);
+  if (!fs::is_directory(status)) {
+    throw UsageError(fmt::format("--out {}: cannot create the folder: {}", ShownPath(path),
+                                 fs::exists(status) ? "a file has that name"
+                                 : error            ? error.message()
+                                                    : std::strerror(ENOENT)));
+  }
 }
 
 void CheckOutputFile(const std::string& path) {
-  namespace fs = std::filesystem;
   std::error_code error;
   if (fs::is_directory(path, error)) {
-    throw UsageError(
-        fmt::format("--out {}: is a folder; a file path in an existing folder is needed", path));
-  }
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, error)) {
     throw UsageError(fmt::format(
-        "--out {}: cannot write: {} is not an existing folder; a file path in an existing "
-        "folder is needed",
-        path, parent.string()));
+        "--out {}: is a folder; a file path in an existing folder is needed", ShownPath(path)));
   }
+  // A file made and removed at once: what the write at the end would meet (a missing
+  // folder, a name too long, a folder where nobody may write).
+  const std::string probe = path + ".partial";
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int reason = errno;
+    const fs::path parent = fs::path(path).parent_path();
+    if ((reason == ENOENT || reason == ENOTDIR) && !parent.empty()) {
+      throw UsageError(fmt::format(
+          "--out {}: cannot write: {} is not an existing folder; a file path in an existing "
+          "folder is needed",
+          ShownPath(path), ShownPath(parent.string())));
+    }
+    throw UsageError(
+        fmt::format("--out {}: cannot write: {}", ShownPath(path), std::strerror(reason)));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 CLI::Validator SeedValidator() {

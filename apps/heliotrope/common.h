@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "heliotrope/io/config.h"
@@ -39,9 +40,43 @@ void AddEstimatorOption(CLI::App& command, ConfigOptions& options);
 /// Loads the configuration; prints its warnings to stderr.
 io::Config Load(const ConfigOptions& options);
 
-/// Writes `text` to `path` through a temporary file renamed into place, so that a reader
-/// never sees a partial file. Throws UsageError when the file cannot be written.
+/// `path` as an error message shows it: on one line, and a long one cut in its middle.
+std::string ShownPath(const std::string& path);
+
+/// "cannot <what> '<path>': <the OS's reason for errno_value>", for a UsageError.
+std::string FileErrorMessage(std::string_view what, const std::string& path, int errno_value);
+
+/// A file written under a temporary name (path + ".partial") and renamed into place by
+/// Commit(), so that a reader never sees a partial file; destroyed before Commit() (an error,
+/// an interruption) it removes the temporary. Throws UsageError naming the path and the OS's
+/// reason when the file cannot be opened or written.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();
+  void Write(std::string_view text);
+  void Commit();
+
+ private:
+  std::string path_, temporary_;
+  int fd_ = -1;
+};
+
+/// Writes `text` to `path` through an AtomicFile.
 void WriteFileAtomically(const std::string& path, const std::string& text);
+
+/// Removes what this command created: the folders EnsureFolder made (with all they hold)
+/// and, after CountNewFilesAsOutputs, the files AtomicFile made anew — never anything that
+/// was there before. main calls it when a command fails, so that it leaves nothing behind.
+void RemoveCreatedOutputs();
+
+/// From now on a file that AtomicFile creates (where none was) is an output of the command,
+/// which RemoveCreatedOutputs removes: for commands that write several files into a folder
+/// that may exist already (report, studies). Not the campaign's: its campaign.txt must stay
+/// beside the cases.csv it describes, which --resume finishes.
+void CountNewFilesAsOutputs();
 
 /// The hardware's thread count, at least 1.
 int DefaultThreads();
@@ -49,11 +84,13 @@ int DefaultThreads();
 /// Adds --threads N (1..1024, default all cores) to `command`.
 void AddThreadsOption(CLI::App& command, int& threads);
 
-/// Creates the folder `path` (given as option --out) if needed; throws UsageError if it cannot.
+/// Creates the folder `path` (given as option --out) and its missing parents; throws
+/// UsageError (naming the path and the OS's reason) if it cannot. The folders it makes are
+/// the command's outputs (RemoveCreatedOutputs).
 void EnsureFolder(const std::string& path);
 
-/// Before any work: throws UsageError unless `path` (option --out) can be a file, i.e. its
-/// folder exists and it is not itself a folder.
+/// Before any work: throws UsageError unless `path` (option --out) can be written as a file:
+/// its folder exists, it is not itself a folder, and a file can be created there.
 void CheckOutputFile(const std::string& path);
 
 /// The check of a --seed option: an integer >= 0 (CLI11 would wrap -1 to 2^64 - 1).

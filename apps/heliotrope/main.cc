@@ -5,11 +5,34 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/io/format.h"
+
+namespace {
+
+// "cannot remove '<path>': File name too long" from libstdc++'s "filesystem error: cannot
+// remove: File name too long [<path>]".
+std::string FilesystemErrorMessage(const std::filesystem::filesystem_error& e) {
+  const std::string what = e.what();
+  const std::string prefix = "filesystem error: ";
+  std::string operation = "cannot use";
+  const std::size_t end = what.find(": ", prefix.size());
+  if (what.rfind(prefix + "cannot ", 0) == 0 && end != std::string::npos) {
+    operation = what.substr(prefix.size(), end - prefix.size());
+  }
+  std::string message = fmt::format(
+      "{} '{}': {}", operation, heliotrope::cli::ShownPath(e.path1().string()), e.code().message());
+  if (!e.path2().empty()) {
+    message += fmt::format(" (and '{}')", heliotrope::cli::ShownPath(e.path2().string()));
+  }
+  return message;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace heliotrope::cli;
@@ -57,12 +80,20 @@ int main(int argc, char** argv) {
   } catch (const ExitRequest& e) {
     return e.code;
   } catch (const UsageError& e) {
+    RemoveCreatedOutputs();
     fmt::print(stderr, "heliotrope: error: {}\n", heliotrope::io::OneLine(e.what()));
     return 2;
   } catch (const heliotrope::ParameterError& e) {
+    RemoveCreatedOutputs();
     fmt::print(stderr, "heliotrope: error: {}\n", heliotrope::io::OneLine(e.what()));
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The OS refused (a name too long, an immutable file, a full disk): the user's to fix.
+    RemoveCreatedOutputs();
+    fmt::print(stderr, "heliotrope: error: {}\n", FilesystemErrorMessage(e));
+    return 2;
   } catch (const std::exception& e) {
+    RemoveCreatedOutputs();
     fmt::print(stderr, "heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what()));
     return 1;
   }

@@ -3,9 +3,13 @@
 // complete. (config_keys_test covers every key's values; this covers the commands.)
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -40,6 +44,19 @@ void ExpectNothingWritten() {
   for (const auto& entry : fs::recursive_directory_iterator(TempDir())) {
     EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
   }
+}
+
+// `command` split at its spaces, then --out and `out` (which may hold any character).
+std::vector<std::string> Split(const std::string& command, const std::string& out) {
+  std::vector<std::string> args;
+  for (std::size_t start = 0; start < command.size();) {
+    const std::size_t end = std::min(command.find(' ', start), command.size());
+    args.push_back(command.substr(start, end - start));
+    start = end + 1;
+  }
+  args.push_back("--out");
+  args.push_back(out);
+  return args;
 }
 
 TEST(CliErrorsTest, EveryCommandRefusesBadKeysWithOneLine) {
@@ -115,6 +132,109 @@ TEST(CliErrorsTest, AnUnwritableOutputFolderIsOneLineNamingThePathAndLeavesNothi
   }
   EXPECT_EQ(Slurp(file), "keep me\n");
   EXPECT_TRUE(fs::is_empty(folder));
+  ExpectNothingWritten();
+}
+
+// The commands that write a folder, and those that write one file, with small work each.
+const std::vector<std::string> kFolderCommands = {"simulate", "campaign --cases 3",
+                                                  "report --cases 3", "studies"};
+const std::vector<std::string> kFileCommands = {"characteristic --step 1",
+                                                "errmap --alpha-step 2 --phi-step 2",
+                                                "compare --alpha-step 5 --phi-step 5"};
+
+// Every --out command given `out` (a folder, or for the file commands out + ".csv"): exit 2,
+// one line naming the path (its first 60 characters: a long one may be cut) and `reason`.
+void ExpectEveryOutCommandRefuses(const std::string& folder, const std::string& file,
+                                  const std::string& reason) {
+  for (const std::string& command : kFolderCommands) {
+    const Result r = RunCliArgs(Split(command, folder));
+    ExpectErrorLine(r, command + " --out " + folder.substr(0, 80), {folder.substr(0, 60), reason});
+  }
+  for (const std::string& command : kFileCommands) {
+    const Result r = RunCliArgs(Split(command, file));
+    ExpectErrorLine(r, command + " --out " + file.substr(0, 80), {file.substr(0, 60), reason});
+  }
+}
+
+TEST(CliErrorsTest, FilesystemErrorsAreOneLineWithThePathAndTheReasonAndLeaveNothing) {
+  // Limits that root cannot bypass. NAME_MAX is 255 and PATH_MAX 4096 (with the final NUL):
+  // a name of 300 characters; a folder of 4,085 characters, which can be created but whose
+  // files' names pass PATH_MAX; and a path of more than 4,096.
+  const fs::path base = TempDir() / "limits";
+  fs::create_directories(base);
+  std::string deep = base.string();
+  while (4085 - deep.size() > 202) deep += "/" + std::string(200, 'd');
+  deep += "/" + std::string(4085 - deep.size() - 1, 'e');
+  ASSERT_EQ(deep.size(), 4085u);
+  const std::string longer = deep + "/" + std::string(200, 'f');
+  const std::string name = (base / std::string(300, 'n')).string();
+  for (const std::string& out : {deep, longer, name}) {
+    // The file commands need an existing folder: the deep one exists for them (made here).
+    const std::string file = out == deep ? deep + "/x.csv" : out + ".csv";
+    if (out == deep) {
+      for (const std::string& command : kFolderCommands) {
+        ExpectErrorLine(RunCliArgs(Split(command, out)), command + " --out <deep>",
+                        {out.substr(0, 60), "File name too long"});
+        EXPECT_TRUE(fs::is_empty(base)) << command << " left folders behind";
+      }
+      fs::create_directories(deep);
+      for (const std::string& command : kFileCommands) {
+        ExpectErrorLine(RunCliArgs(Split(command, file)), command + " --out <deep>/x.csv",
+                        {file.substr(0, 60), "File name too long"});
+      }
+      EXPECT_TRUE(fs::is_empty(deep));
+      fs::remove_all(base / std::string(200, 'd'));
+    } else {
+      ExpectEveryOutCommandRefuses(out, file, "File name too long");
+    }
+    EXPECT_TRUE(fs::is_empty(base));
+  }
+  // A folder of the kernel's, where nobody may create anything.
+  if (fs::is_directory("/sys") && ::mkdir("/sys/heliotrope_test", 0755) != 0) {
+    ExpectEveryOutCommandRefuses("/sys/heliotrope_test", "/sys/heliotrope_test.csv", "/sys");
+    EXPECT_FALSE(fs::exists("/sys/heliotrope_test.csv"));
+  }
+  // An immutable folder (chattr +i binds root too; a container may not allow setting it).
+  const fs::path frozen = TempDir() / "frozen";
+  fs::create_directories(frozen);
+  const std::string chattr = "chattr +i " + frozen.string() + " 2>/dev/null";
+  if (std::system(chattr.c_str()) == 0) {
+    ExpectEveryOutCommandRefuses((frozen / "sub").string(), (frozen / "x.csv").string(),
+                                 "Operation not permitted");
+    ExpectEveryOutCommandRefuses(frozen.string(), (frozen / "y.csv").string(),
+                                 "Operation not permitted");
+    EXPECT_TRUE(fs::is_empty(frozen));
+    EXPECT_EQ(std::system(("chattr -i " + frozen.string()).c_str()), 0);
+  }
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, AFailedCommandRemovesTheFoldersItMadeAndNoOthers) {
+  // Case 4 of seed 1 with 15 deg thruster misalignment has no thruster for one axis: the run
+  // refuses it after --out was made (the folder and its new parents go; older ones stay).
+  const fs::path kept = TempDir() / "kept";
+  fs::create_directories(kept);
+  std::ofstream(kept / "mine.txt") << "mine\n";
+  const std::string misaligned = "--set dispersion.thruster_misalignment_sigma_deg=15";
+  for (const fs::path& out : {TempDir() / "new" / "a" / "b", kept / "x" / "y", kept}) {
+    ExpectUsageError("simulate --case 4 " + misaligned + " --out " + out.string(),
+                     {"thrusters", "+Z"});
+  }
+  EXPECT_FALSE(fs::exists(TempDir() / "new"));
+  EXPECT_FALSE(fs::exists(kept / "x"));
+  EXPECT_EQ(Slurp(kept / "mine.txt"), "mine\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(kept), fs::directory_iterator()), 1);
+
+  // studies into an older folder, where errmap.csv cannot be written (a folder holds the
+  // name of its temporary): the characteristic.csv it wrote goes too.
+  const fs::path older = TempDir() / "older";
+  fs::create_directories(older / "errmap.csv.partial");
+  ExpectUsageError("studies --out " + older.string(),
+                   {(older / "errmap.csv").string(), "Is a directory"});
+  EXPECT_EQ(std::distance(fs::directory_iterator(older), fs::directory_iterator()), 1);
+  fs::remove(older / "errmap.csv.partial");
+  fs::remove(older);
+
   ExpectNothingWritten();
 }
 
