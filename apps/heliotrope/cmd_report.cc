@@ -12,7 +12,6 @@
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/study_csv.h"
-#include "heliotrope/io/trace_csv.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
@@ -67,10 +66,9 @@ void Run(const ReportOptions& o) {
   for (const char* name : {"paper", "tracking"}) {
     sim::Scenario s = config.scenario;
     s.estimator_name = name;
-    std::string trace = std::string(io::kTraceHeader) + "\n";
-    sim::RunSimulation(s, [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace); });
-    EnsureFolder(fmt::format("{}/turn_{}", o.out, name));
-    WriteFileAtomically(fmt::format("{}/turn_{}/trace.csv", o.out, name), trace);
+    const std::string folder = fmt::format("{}/turn_{}", o.out, name);
+    EnsureFolder(folder);
+    RunTraced(s, folder + "/trace.csv");
   }
   const std::string turns =
       "heliotrope simulate --estimator E --out turn_E for E = paper, tracking" + args;

@@ -11,7 +11,6 @@
 #include "heliotrope/campaign/runner.h"
 #include "heliotrope/io/cases_csv.h"
 #include "heliotrope/io/format.h"
-#include "heliotrope/io/trace_csv.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sim/simulation.h"
 
@@ -57,20 +56,12 @@ void Run(const SimulateOptions& options) {
                                                           campaign_seed, *options.case_index)
                                      : config.scenario;
   sim::ValidateScenario(scenario);  // a scenario that cannot run makes no folder
-  std::string trace_text;
-  if (options.out) {
-    EnsureFolder(*options.out);
-    trace_text = std::string(io::kTraceHeader) + "\n";
-  }
+  if (options.out) EnsureFolder(*options.out);
   const auto start = std::chrono::steady_clock::now();
   const sim::RunResult result =
-      options.out
-          ? sim::RunSimulation(
-                scenario, [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace_text); })
-          : sim::RunSimulation(scenario);
+      options.out ? RunTraced(scenario, *options.out + "/trace.csv") : sim::RunSimulation(scenario);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (options.out) WriteFileAtomically(*options.out + "/trace.csv", trace_text);
   if (options.json) {
     fmt::print("{}", SummaryJson(result));
     return;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <utility>
 
 #include "heliotrope/io/format.h"
+#include "heliotrope/io/trace_csv.h"
 
 namespace heliotrope::cli {
 
@@ -62,6 +64,38 @@ void NoteCreated(const std::string& path) {
   const std::lock_guard<std::mutex> guard(g_created_lock);
   g_created.push_back(path);
 }
+
+// Set by SIGINT and SIGTERM while RunTraced runs.
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void OnStopSignal(int) { g_stop = 1; }
+
+// RunTraced's handlers for SIGINT and SIGTERM, the previous ones restored at the end.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    g_stop = 0;
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &old_int_);
+    ::sigaction(SIGTERM, &action, &old_term_);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  ~StopOnSignal() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+struct Interrupted {};
+
+// [bytes] The trace is written in pieces of about this size.
+constexpr std::size_t kTraceChunkBytes = 1 << 18;
 
 }  // namespace
 
@@ -129,6 +163,30 @@ void RemoveCreatedOutputs() {
     fs::remove_all(*it, ignored);
   }
   g_created.clear();
+}
+
+sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path) {
+  const StopOnSignal stop;  // before the file exists: an interruption then removes it
+  try {
+    AtomicFile file(path);
+    std::string chunk = std::string(io::kTraceHeader) + "\n";
+    chunk.reserve(kTraceChunkBytes + 4096);
+    const sim::RunResult result = sim::RunSimulation(scenario, [&](const sim::TraceRow& row) {
+      if (g_stop) throw Interrupted{};
+      io::AppendTraceRow(row, &chunk);
+      if (chunk.size() >= kTraceChunkBytes) {
+        file.Write(chunk);
+        chunk.clear();
+      }
+    });
+    if (g_stop) throw Interrupted{};
+    file.Write(chunk);
+    file.Commit();
+    return result;
+  } catch (const Interrupted&) {
+    fmt::print(stderr, "interrupted: {} was not written\n", ShownPath(path));
+    throw ExitRequest{130, true};
+  }
 }
 
 void AddThreadsOption(CLI::App& command, int& threads) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "heliotrope/io/config.h"
+#include "heliotrope/sim/simulation.h"
 
 namespace heliotrope::cli {
 
@@ -21,8 +22,11 @@ class UsageError : public std::runtime_error {
 };
 
 /// Ends the program with `code` after what was printed (e.g. 130 after an interruption).
+/// What the command created stays (an interrupted campaign is resumed from it) unless
+/// `remove_outputs` asks main to remove it (RemoveCreatedOutputs).
 struct ExitRequest {
   int code;
+  bool remove_outputs = false;
 };
 
 struct ConfigOptions {
@@ -92,6 +96,11 @@ void EnsureFolder(const std::string& path);
 /// Before any work: throws UsageError unless `path` (option --out) can be written as a file:
 /// its folder exists, it is not itself a folder, and a file can be created there.
 void CheckOutputFile(const std::string& path);
+
+/// Runs `scenario`, writing its trace to the file `path` as the run goes (in constant
+/// memory, through an AtomicFile). SIGINT or SIGTERM stops it: the partial file and what
+/// the command created are removed and the program ends with status 130.
+sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path);
 
 /// The check of a --seed option: an integer >= 0 (CLI11 would wrap -1 to 2^64 - 1).
 CLI::Validator SeedValidator();

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "heliotrope: error: {} (see --help)\n", heliotrope::io::OneLine(e.what()));
     return 2;
   } catch (const ExitRequest& e) {
+    if (e.remove_outputs) RemoveCreatedOutputs();
     return e.code;
   } catch (const UsageError& e) {
     RemoveCreatedOutputs();

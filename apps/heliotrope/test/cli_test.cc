@@ -5,12 +5,14 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/heliotrope/test/cli_run.h"
@@ -188,6 +190,54 @@ TEST(CliTest, SimulateRejectsBadKeys) {
   ExpectUsageError("simulate --set thrusters.custom=[[0,1,0,0,0,1,5,0.02,220]]",
                    "thrusters.custom");
   ExpectUsageError("simulate --set thrusters.custom=[[1,2,3]]", "arrays of 9 numbers");
+}
+
+// The names in `dir`, sorted.
+std::vector<std::string> Entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(CliTest, SimulateStreamsItsTraceInConstantMemory) {
+  // 50,000 control cycles of a torque-free body: a trace of about 14 MB, which held in memory
+  // would add at least its size to the peak resident memory of the run without --out.
+  const std::vector<std::string> run = {"simulate", "--set", "control.enabled=false", "--set",
+                                        "sim.time_limit_s=5000"};
+  const Result bare = RunCliArgs(run);
+  ASSERT_EQ(bare.status, 0) << bare.err;
+  const fs::path dir = TempDir() / "long_trace";
+  std::vector<std::string> traced = run;
+  traced.insert(traced.end(), {"--out", dir.string()});
+  const Result r = RunCliArgs(traced);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string trace = Slurp(dir / "trace.csv");
+  EXPECT_EQ(Lines(trace), 50002);  // the header, then t = 0, 0.1, ..., 5000 s
+  EXPECT_EQ(trace.substr(trace.rfind('\n', trace.size() - 2) + 1, 5), "5000,");
+  ASSERT_GT(trace.size(), 10'000'000u);
+  EXPECT_LT(r.max_rss_kb - bare.max_rss_kb, static_cast<long>(trace.size() / 1024 / 4))
+      << "peak " << r.max_rss_kb << " kB with the trace, " << bare.max_rss_kb << " kB without";
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"trace.csv"});
+}
+
+TEST(CliTest, AnInterruptedSimulateLeavesNoTraceAndNoFolder) {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const fs::path dir = TempDir() / "interrupted" / "turn";
+    const fs::path out = TempDir() / "interrupted_out", err = TempDir() / "interrupted_err";
+    // A run of 10^8 cycles, interrupted once its trace is being written.
+    const pid_t pid = StartCli({"simulate", "--set", "control.enabled=false", "--set",
+                                "sim.time_limit_s=10000000", "--out", dir.string()},
+                               {}, out, err);
+    for (int k = 0; k < 6000 && !fs::exists(dir / "trace.csv.partial"); ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(pid, signal);
+    const Result r = WaitCli(pid, out, err, 120);
+    EXPECT_EQ(r.status, 130) << signal << ": " << r.err;
+    EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(TempDir() / "interrupted")) << signal;
+  }
 }
 
 // cases.csv without its header, rows sorted by case.
