@@ -7,6 +7,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/estimation/registry.h"
@@ -30,10 +32,41 @@ struct ReportOptions {
   int threads = DefaultThreads();
 };
 
+// The plotting program's command line as messages show it: each argument in quotes.
+std::string Shown(const std::vector<std::string>& command) {
+  std::string text;
+  for (const std::string& arg : command) text += (text.empty() ? "'" : " '") + ShownPath(arg) + "'";
+  return text;
+}
+
+// Runs the plotting program with `arg`; if it fails, the report ends with its status.
+void Plot(std::vector<std::string> command, const std::string& arg) {
+  command.push_back(arg);
+  int status = 0;
+  try {
+    status = RunProgram(command);
+  } catch (const UsageError& error) {
+    throw UsageError(fmt::format("{} (the plotting program: HELIOTROPE_PYTHON or /usr/bin/python3)",
+                                 error.what()));
+  }
+  if (status != 0) {
+    fmt::print(stderr,
+               "heliotrope: error: drawing the figures failed: {} exited with status {} "
+               "(python3-matplotlib from Debian is needed; tools/deps.sh installs it)\n",
+               Shown(command), status);
+    throw ExitRequest{status, true};
+  }
+}
+
 void Run(const ReportOptions& o) {
   const io::Config config = Load(o.config);
   CheckCases(o.cases.value_or(config.cases));  // before the studies, not after them
   EnsureFolder(o.out);
+  // The plotting program runs with an argument vector: no shell sees the folder's name.
+  const char* python = std::getenv("HELIOTROPE_PYTHON");
+  const std::vector<std::string> plot = {python ? python : "/usr/bin/python3",
+                                         HELIOTROPE_PLOT_SCRIPT};
+  Plot(plot, "--check");  // matplotlib is there, before the work
   const sensor::PyramidSensor sensor(config.sensor);
   const std::string args = RerunSuffix(o.config);
   std::string manifest = "{\"figures\":{";
@@ -101,16 +134,8 @@ void Run(const ReportOptions& o) {
                                                      o.out, o.cases.value_or(config.cases), args)));
   WriteFileAtomically(o.out + "/manifest.json", manifest);
 
-  const char* python = std::getenv("HELIOTROPE_PYTHON");
-  const std::string command = fmt::format(
-      "\"{}\" \"{}\" \"{}\"", python ? python : "/usr/bin/python3", HELIOTROPE_PLOT_SCRIPT, o.out);
-  fmt::print("report: drawing the figures ({})\n", command);
-  if (std::system(command.c_str()) != 0) {
-    throw UsageError(
-        fmt::format("drawing the figures failed: {} (python3-matplotlib from Debian is needed; "
-                    "tools/deps.sh installs it)",
-                    command));
-  }
+  fmt::print("report: drawing the figures ({})\n", Shown({plot[0], plot[1], o.out}));
+  Plot(plot, o.out);
   fmt::print("report: {}/report.html\n", o.out);
 }
 

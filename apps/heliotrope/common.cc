@@ -2,7 +2,9 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <spawn.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -16,6 +18,8 @@
 
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/trace_csv.h"
+
+extern char** environ;  // the program's environment, passed on to what it runs
 
 namespace heliotrope::cli {
 
@@ -187,6 +191,29 @@ sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path)
     fmt::print(stderr, "interrupted: {} was not written\n", ShownPath(path));
     throw ExitRequest{130, true};
   }
+}
+
+int RunProgram(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& arg : argv) args.push_back(const_cast<char*>(arg.c_str()));
+  args.push_back(nullptr);
+  std::fflush(stdout);  // what was printed comes before what the program prints
+  pid_t pid = 0;
+  const int error = ::posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ);
+  if (error != 0) {
+    throw UsageError(
+        fmt::format("cannot start '{}': {}", ShownPath(argv[0]), std::strerror(error)));
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      throw UsageError(
+          fmt::format("cannot wait for '{}': {}", ShownPath(argv[0]), std::strerror(errno)));
+    }
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
 }
 
 void AddThreadsOption(CLI::App& command, int& threads) {

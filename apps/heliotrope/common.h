@@ -102,6 +102,11 @@ void CheckOutputFile(const std::string& path);
 /// the command created are removed and the program ends with status 130.
 sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path);
 
+/// Runs the program argv[0] (searched in PATH when it holds no '/') with exactly the
+/// arguments `argv` — no shell sees them — and waits for it. Returns its exit status, or
+/// 128 + N if signal N ended it; throws UsageError if it cannot be started.
+int RunProgram(const std::vector<std::string>& argv);
+
 /// The check of a --seed option: an integer >= 0 (CLI11 would wrap -1 to 2^64 - 1).
 CLI::Validator SeedValidator();
 

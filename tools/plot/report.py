@@ -2,6 +2,8 @@
 """Draws the heliotrope report from what `heliotrope report` wrote into a folder.
 
 Usage: report.py DIR
+       report.py --check     exits 0 once matplotlib is loaded (heliotrope report runs this
+                             before its work, so that a missing matplotlib stops it early)
 
 Reads only the CSV and JSON files the C++ wrote (characteristic.csv, errmap_*.csv,
 turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, manifest.json); computes no
@@ -198,7 +200,9 @@ def report(out, summary):
 
 def main():
     if len(sys.argv) != 2:
-        sys.exit("usage: report.py DIR")
+        sys.exit("usage: report.py DIR | --check")
+    if sys.argv[1] == "--check":
+        return  # matplotlib is loaded: the imports above passed
     out = sys.argv[1]
     characteristic(out)
     error_maps(out)

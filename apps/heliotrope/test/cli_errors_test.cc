@@ -235,6 +235,16 @@ TEST(CliErrorsTest, AFailedCommandRemovesTheFoldersItMadeAndNoOthers) {
   fs::remove(older / "errmap.csv.partial");
   fs::remove(older);
 
+  // A report whose plotting program fails its check (before the work) exits with that
+  // program's status and leaves nothing.
+  const fs::path fake = TempDir() / "failing_plotter.sh";
+  std::ofstream(fake) << "#!/bin/sh\nexit 3\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  const fs::path report = TempDir() / "report_unplotted";
+  const Result r = RunCliArgs({"report", "--cases", "3", "--out", report.string()},
+                              {{"HELIOTROPE_PYTHON", fake.string()}});
+  ExpectErrorLine(r, "report with a failing plotter", {fake.string(), "--check", "status 3"}, 3);
+  EXPECT_FALSE(fs::exists(report));
   ExpectNothingWritten();
 }
 

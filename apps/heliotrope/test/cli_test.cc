@@ -391,12 +391,62 @@ TEST(CliTest, CampaignRecordsCasesThatFailInternallyAndGoesOn) {
   EXPECT_EQ(Slurp(blown / "cases.csv").find("nan"), std::string::npos);
 }
 
+// A stand-in for the plotting program (HELIOTROPE_PYTHON), far quicker than matplotlib: it
+// passes the up-front check (report.py --check), then records its arguments in `name`.args
+// (each ended by a NUL), writes DIR/report.html and exits with `status`.
+fs::path FakePlotter(const std::string& name, int status = 0) {
+  const fs::path script = TempDir() / (name + ".sh");
+  std::ofstream(script) << "#!/bin/sh\n[ \"$2\" = --check ] && exit 0\nprintf '%s\\0' \"$@\" > '"
+                        << (TempDir() / (name + ".args")).string()
+                        << "'\necho fake > \"$2/report.html\"\nexit " << status << "\n";
+  fs::permissions(script, fs::perms::owner_all);
+  return script;
+}
+
+std::vector<std::string> RecordedArgs(const std::string& name) {
+  const std::string text = Slurp(TempDir() / (name + ".args"));
+  std::vector<std::string> args;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = text.find('\0', start);
+    args.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return args;
+}
+
+TEST(CliTest, AReportFolderMayHaveAnyNameAndNoShellSeesIt) {
+  // Each character a shell would act on: expansions, quotes, backslashes, spaces, a newline.
+  const fs::path parent = TempDir() / "names";
+  fs::create_directories(parent);
+  const std::string name =
+      "rep $(touch PWNED) `touch PWNED2` ${HOME} 'single' \"double\" back\\slash\nnew line";
+  const fs::path dir = parent / name;
+  const Result r = RunCliArgs({"report", "--cases", "2", "--threads", "2", "--out", dir.string()},
+                              {{"HELIOTROPE_PYTHON", FakePlotter("names").string()}});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<std::string> args = RecordedArgs("names");
+  ASSERT_EQ(args.size(), 2u);
+  EXPECT_TRUE(args[0].ends_with("tools/plot/report.py")) << args[0];
+  EXPECT_EQ(args[1], dir.string());
+  // The report is in exactly that folder, and nothing was made anywhere else.
+  EXPECT_EQ(Entries(parent), std::vector<std::string>{name});
+  for (const char* file : {"characteristic.csv", "errmap_wls.csv", "turn_tracking/trace.csv",
+                           "campaign/summary.json", "manifest.json", "report.html"}) {
+    EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
+  }
+  EXPECT_TRUE(fs::is_empty(TempDir() / "cwd"));
+  for (const auto& entry : fs::recursive_directory_iterator(TempDir())) {
+    const std::string file = entry.path().filename();
+    EXPECT_TRUE(file != "PWNED" && file != "PWNED2") << entry.path();
+  }
+}
+
 TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Debian's python3-matplotlib is not installed (tools/deps.sh installs it)";
   }
-  const fs::path dir = TempDir() / "report";
-  const Result r = RunCli("report --cases 80 --threads 2 --out " + dir.string());
+  const fs::path dir = TempDir() / "the report of $USER";  // the name reaches no shell
+  const Result r = RunCliArgs({"report", "--cases", "80", "--threads", "2", "--out", dir.string()});
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   for (const char* name :
        {"fig4", "fig5", "fig6", "fig7", "fig9", "fig10", "fig11", "campaign_time", "campaign_fuel",
