@@ -285,6 +285,10 @@ std::string RerunSuffix(const ConfigOptions& config) {
   return suffix;
 }
 
+std::string CampaignFingerprint(const io::Config& config, long cases, std::uint64_t seed) {
+  return Fingerprint(config, cases, seed);
+}
+
 void RunCampaign(const CampaignOptions& o) {
   const std::string rerun_suffix = RerunSuffix(o.config);
   const World world;

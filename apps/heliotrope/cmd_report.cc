@@ -7,6 +7,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,28 @@ struct ReportOptions {
   std::optional<long> cases;
   int threads = DefaultThreads();
 };
+
+namespace fs = std::filesystem;
+
+// A report rerun into its folder with the same configuration rewrites the same files and
+// reuses (or finishes) its campaign; one of another configuration would leave a mix of the
+// two, so it is refused before anything is written. report.txt (written first) and the
+// campaign's campaign.txt hold what the report depends on.
+void CheckReportFolder(const std::string& out, const std::string& fingerprint) {
+  for (const char* stamp : {"report.txt", "campaign/campaign.txt"}) {
+    const fs::path path = fs::path(out) / stamp;
+    std::error_code error;
+    if (!fs::exists(path, error)) continue;
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str() == fingerprint) continue;
+    throw UsageError(fmt::format(
+        "--out {} holds a report made with another configuration, --cases or seed (its {} "
+        "differs): choose another --out, or delete that folder to replace its report",
+        ShownPath(out), stamp));
+  }
+}
 
 // The plotting program's command line as messages show it: each argument in quotes.
 std::string Shown(const std::vector<std::string>& command) {
@@ -60,8 +84,13 @@ void Plot(std::vector<std::string> command, const std::string& arg) {
 
 void Run(const ReportOptions& o) {
   const io::Config config = Load(o.config);
-  CheckCases(o.cases.value_or(config.cases));  // before the studies, not after them
+  const long cases = o.cases.value_or(config.cases);
+  CheckCases(cases);  // before the studies, not after them
+  const std::string fingerprint = CampaignFingerprint(config, cases, config.campaign_seed);
+  CheckReportFolder(o.out, fingerprint);
+  CountNewFilesAsOutputs();  // a failed report leaves none of its files in an older folder
   EnsureFolder(o.out);
+  WriteFileAtomically(o.out + "/report.txt", fingerprint);
   // The plotting program runs with an argument vector: no shell sees the folder's name.
   const char* python = std::getenv("HELIOTROPE_PYTHON");
   const std::vector<std::string> plot = {python ? python : "/usr/bin/python3",
@@ -117,8 +146,8 @@ void Run(const ReportOptions& o) {
   c.resume = true;  // a report rerun into the same folder finishes or reuses its campaign
   fmt::print("report: the campaign\n");
   RunCampaign(c);
-  const std::string campaign = fmt::format("heliotrope campaign --cases {} --out campaign{}",
-                                           o.cases.value_or(config.cases), args);
+  const std::string campaign =
+      fmt::format("heliotrope campaign --cases {} --out campaign{}", cases, args);
   for (const char* name :
        {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
     figure(name, campaign);
@@ -129,9 +158,9 @@ void Run(const ReportOptions& o) {
     manifest += fmt::format("{}[{},{},{}]", k == 0 ? "" : ",", io::JsonString(key.key),
                             io::JsonString(key.value), io::JsonString(key.origin));
   }
-  manifest += fmt::format("],\"command\":{}}}\n",
-                          io::JsonString(fmt::format("heliotrope report --out {} --cases {}{}",
-                                                     o.out, o.cases.value_or(config.cases), args)));
+  manifest += fmt::format(
+      "],\"command\":{}}}\n",
+      io::JsonString(fmt::format("heliotrope report --out {} --cases {}{}", o.out, cases, args)));
   WriteFileAtomically(o.out + "/manifest.json", manifest);
 
   fmt::print("report: drawing the figures ({})\n", Shown({plot[0], plot[1], o.out}));

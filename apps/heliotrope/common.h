@@ -129,6 +129,10 @@ void RunCampaign(const CampaignOptions& options);
 /// The --config/--set/--estimator arguments that a rerun command must repeat.
 std::string RerunSuffix(const ConfigOptions& config);
 
+/// What a campaign's results depend on (configuration, cases, seed), as its campaign.txt
+/// holds it; a campaign resumes only into a folder whose campaign.txt matches.
+std::string CampaignFingerprint(const io::Config& config, long cases, std::uint64_t seed);
+
 // Each subcommand registers itself on the application.
 void AddConfigCommand(CLI::App& app);
 void AddCurrentsCommand(CLI::App& app);

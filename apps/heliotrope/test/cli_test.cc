@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -414,6 +415,15 @@ std::vector<std::string> RecordedArgs(const std::string& name) {
   return args;
 }
 
+// Every file under `dir` with its contents.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) files[entry.path().lexically_relative(dir)] = Slurp(entry.path());
+  }
+  return files;
+}
+
 TEST(CliTest, AReportFolderMayHaveAnyNameAndNoShellSeesIt) {
   // Each character a shell would act on: expansions, quotes, backslashes, spaces, a newline.
   const fs::path parent = TempDir() / "names";
@@ -430,8 +440,9 @@ TEST(CliTest, AReportFolderMayHaveAnyNameAndNoShellSeesIt) {
   EXPECT_EQ(args[1], dir.string());
   // The report is in exactly that folder, and nothing was made anywhere else.
   EXPECT_EQ(Entries(parent), std::vector<std::string>{name});
-  for (const char* file : {"characteristic.csv", "errmap_wls.csv", "turn_tracking/trace.csv",
-                           "campaign/summary.json", "manifest.json", "report.html"}) {
+  for (const char* file :
+       {"report.txt", "characteristic.csv", "errmap_wls.csv", "turn_tracking/trace.csv",
+        "campaign/summary.json", "manifest.json", "report.html"}) {
     EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
   }
   EXPECT_TRUE(fs::is_empty(TempDir() / "cwd"));
@@ -439,6 +450,46 @@ TEST(CliTest, AReportFolderMayHaveAnyNameAndNoShellSeesIt) {
     const std::string file = entry.path().filename();
     EXPECT_TRUE(file != "PWNED" && file != "PWNED2") << entry.path();
   }
+}
+
+TEST(CliTest, AReportFolderOfAnotherConfigurationIsRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = TempDir() / "report_config";
+  const std::vector<std::pair<std::string, std::string>> env = {
+      {"HELIOTROPE_PYTHON", FakePlotter("config").string()}};
+  const std::vector<std::string> report = {"report", "--threads", "2", "--out", dir.string()};
+  const auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), report.begin(), report.end());
+    return more;
+  };
+  ASSERT_EQ(RunCliArgs(with({"--cases", "2"}), env).status, 0);
+  const auto before = Snapshot(dir);
+  for (const std::vector<std::string>& other :
+       {std::vector<std::string>{"--cases", "2", "--set", "sensor.beta_deg=60"},
+        {"--cases", "3"},
+        {"--cases", "2", "--set", "campaign.seed=2"}}) {
+    const Result r = RunCliArgs(with(other), env);
+    ExpectErrorLine(r, other[other.size() - 1],
+                    {"--out " + dir.string(), "another configuration", "choose another --out"});
+    EXPECT_EQ(r.err.find("--resume"), std::string::npos) << r.err;
+    EXPECT_EQ(Snapshot(dir), before) << other[other.size() - 1];
+  }
+  // The same configuration reuses the finished campaign; a plotting program that fails then
+  // passes on its status and leaves the earlier report as it was.
+  const Result again = RunCliArgs(with({"--cases", "2"}),
+                                  {{"HELIOTROPE_PYTHON", FakePlotter("config_fails", 5).string()}});
+  EXPECT_EQ(again.status, 5) << again.err;
+  EXPECT_NE(again.err.find("resuming: 2 cases done, 0 to run"), std::string::npos) << again.err;
+  const std::string last = again.err.substr(again.err.rfind('\n', again.err.size() - 2) + 1);
+  EXPECT_EQ(last.rfind("heliotrope: error: ", 0), 0u) << again.err;
+  EXPECT_NE(last.find("status 5"), std::string::npos) << again.err;
+  auto after = Snapshot(dir);
+  EXPECT_EQ(Untimed(dir / "campaign" / "summary.json"),
+            before.at("campaign/summary.json")
+                .substr(0, before.at("campaign/summary.json").find("\"timing\"")));
+  after.erase("campaign/summary.json");
+  auto untimed_before = before;
+  untimed_before.erase("campaign/summary.json");
+  EXPECT_EQ(after, untimed_before);
 }
 
 TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
