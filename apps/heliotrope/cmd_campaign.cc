@@ -275,6 +275,7 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
     }
   }
   WriteFileAtomically(stamp.string(), fingerprint);
+  KeepCreatedOutputs();  // from here on the folder holds a campaign that --resume finishes
   p.fd = OpenForAppend(p.csv, io::kCasesHeader);
   std::set<long> done;
   for (const auto& r : p.records) {
@@ -298,6 +299,10 @@ std::string RerunSuffix(const ConfigOptions& config) {
   for (const std::string& set : config.sets) suffix += fmt::format(" --set '{}'", set);
   if (config.estimator) suffix += fmt::format(" --estimator {}", *config.estimator);
   return suffix;
+}
+
+std::string CampaignFingerprint(const io::Config& config, long cases, std::uint64_t seed) {
+  return Fingerprint(config, cases, seed);
 }
 
 void RunCampaign(const CampaignOptions& o) {

@@ -7,12 +7,15 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/study_csv.h"
-#include "heliotrope/io/trace_csv.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
@@ -31,10 +34,68 @@ struct ReportOptions {
   int threads = DefaultThreads();
 };
 
+namespace fs = std::filesystem;
+
+// A report rerun into its folder with the same configuration rewrites the same files and
+// reuses (or finishes) its campaign; one of another configuration would leave a mix of the
+// two, so it is refused before anything is written. report.txt (written first) and the
+// campaign's campaign.txt hold what the report depends on.
+void CheckReportFolder(const std::string& out, const std::string& fingerprint) {
+  for (const char* stamp : {"report.txt", "campaign/campaign.txt"}) {
+    const fs::path path = fs::path(out) / stamp;
+    std::error_code error;
+    if (!fs::exists(path, error)) continue;
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str() == fingerprint) continue;
+    throw UsageError(fmt::format(
+        "--out {} holds a report made with another configuration, --cases or seed (its {} "
+        "differs): choose another --out, or delete that folder to replace its report",
+        ShownPath(out), stamp));
+  }
+}
+
+// The plotting program's command line as messages show it: each argument in quotes.
+std::string Shown(const std::vector<std::string>& command) {
+  std::string text;
+  for (const std::string& arg : command) text += (text.empty() ? "'" : " '") + ShownPath(arg) + "'";
+  return text;
+}
+
+// Runs the plotting program with `arg`; if it fails, the report ends with its status.
+void Plot(std::vector<std::string> command, const std::string& arg) {
+  command.push_back(arg);
+  int status = 0;
+  try {
+    status = RunProgram(command);
+  } catch (const UsageError& error) {
+    throw UsageError(fmt::format("{} (the plotting program: HELIOTROPE_PYTHON or /usr/bin/python3)",
+                                 error.what()));
+  }
+  if (status != 0) {
+    fmt::print(stderr,
+               "heliotrope: error: drawing the figures failed: {} exited with status {} "
+               "(python3-matplotlib from Debian is needed; tools/deps.sh installs it)\n",
+               Shown(command), status);
+    throw ExitRequest{status, true};
+  }
+}
+
 void Run(const ReportOptions& o) {
   const io::Config config = Load(o.config);
-  CheckCases(o.cases.value_or(config.cases));  // before the studies, not after them
+  const long cases = o.cases.value_or(config.cases);
+  CheckCases(cases);  // before the studies, not after them
+  const std::string fingerprint = CampaignFingerprint(config, cases, config.campaign_seed);
+  CheckReportFolder(o.out, fingerprint);
+  CountNewFilesAsOutputs();  // a failed report leaves none of its files in an older folder
   EnsureFolder(o.out);
+  WriteFileAtomically(o.out + "/report.txt", fingerprint);
+  // The plotting program runs with an argument vector: no shell sees the folder's name.
+  const char* python = std::getenv("HELIOTROPE_PYTHON");
+  const std::vector<std::string> plot = {python ? python : "/usr/bin/python3",
+                                         HELIOTROPE_PLOT_SCRIPT};
+  Plot(plot, "--check");  // matplotlib is there, before the work
   const sensor::PyramidSensor sensor(config.sensor);
   const std::string args = RerunSuffix(o.config);
   std::string manifest = "{\"figures\":{";
@@ -67,10 +128,9 @@ void Run(const ReportOptions& o) {
   for (const char* name : {"paper", "tracking"}) {
     sim::Scenario s = config.scenario;
     s.estimator_name = name;
-    std::string trace = std::string(io::kTraceHeader) + "\n";
-    sim::RunSimulation(s, [&](const sim::TraceRow& row) { io::AppendTraceRow(row, &trace); });
-    EnsureFolder(fmt::format("{}/turn_{}", o.out, name));
-    WriteFileAtomically(fmt::format("{}/turn_{}/trace.csv", o.out, name), trace);
+    const std::string folder = fmt::format("{}/turn_{}", o.out, name);
+    EnsureFolder(folder);
+    RunTraced(s, folder + "/trace.csv");
   }
   const std::string turns =
       "heliotrope simulate --estimator E --out turn_E for E = paper, tracking" + args;
@@ -86,8 +146,8 @@ void Run(const ReportOptions& o) {
   c.resume = true;  // a report rerun into the same folder finishes or reuses its campaign
   fmt::print("report: the campaign\n");
   RunCampaign(c);
-  const std::string campaign = fmt::format("heliotrope campaign --cases {} --out campaign{}",
-                                           o.cases.value_or(config.cases), args);
+  const std::string campaign =
+      fmt::format("heliotrope campaign --cases {} --out campaign{}", cases, args);
   for (const char* name :
        {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
     figure(name, campaign);
@@ -98,21 +158,13 @@ void Run(const ReportOptions& o) {
     manifest += fmt::format("{}[{},{},{}]", k == 0 ? "" : ",", io::JsonString(key.key),
                             io::JsonString(key.value), io::JsonString(key.origin));
   }
-  manifest += fmt::format("],\"command\":{}}}\n",
-                          io::JsonString(fmt::format("heliotrope report --out {} --cases {}{}",
-                                                     o.out, o.cases.value_or(config.cases), args)));
+  manifest += fmt::format(
+      "],\"command\":{}}}\n",
+      io::JsonString(fmt::format("heliotrope report --out {} --cases {}{}", o.out, cases, args)));
   WriteFileAtomically(o.out + "/manifest.json", manifest);
 
-  const char* python = std::getenv("HELIOTROPE_PYTHON");
-  const std::string command = fmt::format(
-      "\"{}\" \"{}\" \"{}\"", python ? python : "/usr/bin/python3", HELIOTROPE_PLOT_SCRIPT, o.out);
-  fmt::print("report: drawing the figures ({})\n", command);
-  if (std::system(command.c_str()) != 0) {
-    throw UsageError(
-        fmt::format("drawing the figures failed: {} (python3-matplotlib from Debian is needed; "
-                    "tools/deps.sh installs it)",
-                    command));
-  }
+  fmt::print("report: drawing the figures ({})\n", Shown({plot[0], plot[1], o.out}));
+  Plot(plot, o.out);
   fmt::print("report: {}/report.html\n", o.out);
 }
 

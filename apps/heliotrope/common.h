@@ -7,9 +7,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "heliotrope/io/config.h"
+#include "heliotrope/sim/simulation.h"
 
 namespace heliotrope::cli {
 
@@ -20,8 +22,11 @@ class UsageError : public std::runtime_error {
 };
 
 /// Ends the program with `code` after what was printed (e.g. 130 after an interruption).
+/// What the command created stays (an interrupted campaign is resumed from it) unless
+/// `remove_outputs` asks main to remove it (RemoveCreatedOutputs).
 struct ExitRequest {
   int code;
+  bool remove_outputs = false;
 };
 
 struct ConfigOptions {
@@ -39,9 +44,47 @@ void AddEstimatorOption(CLI::App& command, ConfigOptions& options);
 /// Loads the configuration; prints its warnings to stderr.
 io::Config Load(const ConfigOptions& options);
 
-/// Writes `text` to `path` through a temporary file renamed into place, so that a reader
-/// never sees a partial file. Throws UsageError when the file cannot be written.
+/// `path` as an error message shows it: on one line, and a long one cut in its middle.
+std::string ShownPath(const std::string& path);
+
+/// "cannot <what> '<path>': <the OS's reason for errno_value>", for a UsageError.
+std::string FileErrorMessage(std::string_view what, const std::string& path, int errno_value);
+
+/// A file written under a temporary name (path + ".partial") and renamed into place by
+/// Commit(), so that a reader never sees a partial file; destroyed before Commit() (an error,
+/// an interruption) it removes the temporary. Throws UsageError naming the path and the OS's
+/// reason when the file cannot be opened or written.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();
+  void Write(std::string_view text);
+  void Commit();
+
+ private:
+  std::string path_, temporary_;
+  int fd_ = -1;
+};
+
+/// Writes `text` to `path` through an AtomicFile.
 void WriteFileAtomically(const std::string& path, const std::string& text);
+
+/// Removes what this command created: the folders EnsureFolder made (with all they hold)
+/// and, after CountNewFilesAsOutputs, the files AtomicFile made anew — never anything that
+/// was there before. main calls it when a command fails, so that it leaves nothing behind.
+void RemoveCreatedOutputs();
+
+/// What this command created so far stays, even if it then fails: for a campaign folder
+/// once it holds a campaign (--resume finishes it), or one another process is using.
+void KeepCreatedOutputs();
+
+/// From now on a file that AtomicFile creates (where none was) is an output of the command,
+/// which RemoveCreatedOutputs removes: for commands that write several files into a folder
+/// that may exist already (report, studies). Not the campaign's: its campaign.txt must stay
+/// beside the cases.csv it describes, which --resume finishes.
+void CountNewFilesAsOutputs();
 
 /// The hardware's thread count, at least 1.
 int DefaultThreads();
@@ -49,12 +92,24 @@ int DefaultThreads();
 /// Adds --threads N (1..1024, default all cores) to `command`.
 void AddThreadsOption(CLI::App& command, int& threads);
 
-/// Creates the folder `path` (given as option --out) if needed; throws UsageError if it cannot.
+/// Creates the folder `path` (given as option --out) and its missing parents; throws
+/// UsageError (naming the path and the OS's reason) if it cannot. The folders it makes are
+/// the command's outputs (RemoveCreatedOutputs).
 void EnsureFolder(const std::string& path);
 
-/// Before any work: throws UsageError unless `path` (option --out) can be a file, i.e. its
-/// folder exists and it is not itself a folder.
+/// Before any work: throws UsageError unless `path` (option --out) can be written as a file:
+/// its folder exists, it is not itself a folder, and a file can be created there.
 void CheckOutputFile(const std::string& path);
+
+/// Runs `scenario`, writing its trace to the file `path` as the run goes (in constant
+/// memory, through an AtomicFile). SIGINT or SIGTERM stops it: the partial file and what
+/// the command created are removed and the program ends with status 130.
+sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path);
+
+/// Runs the program argv[0] (searched in PATH when it holds no '/') with exactly the
+/// arguments `argv` — no shell sees them — and waits for it. Returns its exit status, or
+/// 128 + N if signal N ended it; throws UsageError if it cannot be started.
+int RunProgram(const std::vector<std::string>& argv);
 
 /// The check of a --seed option: an integer >= 0 (CLI11 would wrap -1 to 2^64 - 1).
 CLI::Validator SeedValidator();
@@ -77,6 +132,10 @@ void RunCampaign(const CampaignOptions& options);
 
 /// The --config/--set/--estimator arguments that a rerun command must repeat.
 std::string RerunSuffix(const ConfigOptions& config);
+
+/// What a campaign's results depend on (configuration, cases, seed), as its campaign.txt
+/// holds it; a campaign resumes only into a folder whose campaign.txt matches.
+std::string CampaignFingerprint(const io::Config& config, long cases, std::uint64_t seed);
 
 // Each subcommand registers itself on the application.
 void AddConfigCommand(CLI::App& app);

@@ -46,6 +46,7 @@ FolderLock::FolderLock(const std::string& folder, const std::string& name) {
     ::close(fd_);
     fd_ = -1;
     if (error == EACCES || error == EAGAIN) {
+      KeepCreatedOutputs();  // the folder is the other process's, even if this one made it
       throw UsageError(fmt::format(
           "--out {}: the folder is in use by {} (it holds {}); wait for it to end or stop it",
           io::OneLine(folder),
@@ -54,11 +55,6 @@ FolderLock::FolderLock(const std::string& folder, const std::string& name) {
     }
     throw UsageError(fmt::format("--out {}: cannot lock {}: {}", io::OneLine(folder),
                                  io::OneLine(path), std::strerror(error)));
-  }
-  // For a person looking at the folder: who holds it (the lock itself is what counts).
-  const std::string pid = fmt::format("{}\n", ::getpid());
-  if (::ftruncate(fd_, 0) == 0) {
-    [[maybe_unused]] const ssize_t n = ::pwrite(fd_, pid.data(), pid.size(), 0);
   }
 }
 

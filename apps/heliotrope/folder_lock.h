@@ -9,7 +9,7 @@ namespace heliotrope::cli {
 
 class FolderLock {
  public:
-  /// Locks `folder`/`name` (created if missing; it keeps the holder's process id as text).
+  /// Locks `folder`/`name` (an empty file, created if missing).
   /// Throws UsageError at once, naming the folder and the process that holds it, when
   /// another process does, or when `name` is there but not a regular file.
   FolderLock(const std::string& folder, const std::string& name);

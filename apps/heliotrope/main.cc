@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -15,6 +16,28 @@
 #include "apps/heliotrope/process.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/io/format.h"
+
+namespace {
+
+// "cannot remove '<path>': File name too long" from libstdc++'s "filesystem error: cannot
+// remove: File name too long [<path>]".
+std::string FilesystemErrorMessage(const std::filesystem::filesystem_error& e) {
+  const std::string what = e.what();
+  const std::string prefix = "filesystem error: ";
+  std::string operation = "cannot use";
+  const std::size_t end = what.find(": ", prefix.size());
+  if (what.rfind(prefix + "cannot ", 0) == 0 && end != std::string::npos) {
+    operation = what.substr(prefix.size(), end - prefix.size());
+  }
+  std::string message = fmt::format(
+      "{} '{}': {}", operation, heliotrope::cli::ShownPath(e.path1().string()), e.code().message());
+  if (!e.path2().empty()) {
+    message += fmt::format(" (and '{}')", heliotrope::cli::ShownPath(e.path2().string()));
+  }
+  return message;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace heliotrope::cli;
@@ -64,20 +87,29 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return usage_error(std::string(e.what()) + " (see --help)");
   } catch (const ExitRequest& e) {
+    if (e.remove_outputs) RemoveCreatedOutputs();
     return e.code;
   } catch (const UsageError& e) {
+    RemoveCreatedOutputs();
     return usage_error(e.what());
   } catch (const heliotrope::ParameterError& e) {
+    RemoveCreatedOutputs();
     return usage_error(e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The OS refused (a name too long, an immutable file, a full disk): the user's to fix.
+    RemoveCreatedOutputs();
+    return usage_error(FilesystemErrorMessage(e));
   } catch (const std::system_error& e) {
     // stdout or stderr closed early (a pipe into `head`): the files are written; end as a
     // process killed by SIGPIPE would, 128 + 13.
     if (e.code() == std::errc::broken_pipe) return 141;
+    RemoveCreatedOutputs();
     if (std::string_view(e.what()).starts_with("cannot write to file"))  // fmt, on stdout
       return usage_error(fmt::format("cannot write the output: {}", e.code().message()));
     Note(fmt::format("heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what())));
     return 1;
   } catch (const std::exception& e) {
+    RemoveCreatedOutputs();
     fmt::print(stderr, "heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what()));
     return 1;
   }

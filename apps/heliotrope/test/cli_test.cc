@@ -5,13 +5,16 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/heliotrope/test/cli_run.h"
@@ -189,6 +192,54 @@ TEST(CliTest, SimulateRejectsBadKeys) {
   ExpectUsageError("simulate --set thrusters.custom=[[0,1,0,0,0,1,5,0.02,220]]",
                    "thrusters.custom");
   ExpectUsageError("simulate --set thrusters.custom=[[1,2,3]]", "arrays of 9 numbers");
+}
+
+// The names in `dir`, sorted.
+std::vector<std::string> Entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(CliTest, SimulateStreamsItsTraceInConstantMemory) {
+  // 50,000 control cycles of a torque-free body: a trace of about 14 MB, which held in memory
+  // would add at least its size to the peak resident memory of the run without --out.
+  const std::vector<std::string> run = {"simulate", "--set", "control.enabled=false", "--set",
+                                        "sim.time_limit_s=5000"};
+  const Result bare = RunCliArgs(run);
+  ASSERT_EQ(bare.status, 0) << bare.err;
+  const fs::path dir = TempDir() / "long_trace";
+  std::vector<std::string> traced = run;
+  traced.insert(traced.end(), {"--out", dir.string()});
+  const Result r = RunCliArgs(traced);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string trace = Slurp(dir / "trace.csv");
+  EXPECT_EQ(Lines(trace), 50002);  // the header, then t = 0, 0.1, ..., 5000 s
+  EXPECT_EQ(trace.substr(trace.rfind('\n', trace.size() - 2) + 1, 5), "5000,");
+  ASSERT_GT(trace.size(), 10'000'000u);
+  EXPECT_LT(r.max_rss_kb - bare.max_rss_kb, static_cast<long>(trace.size() / 1024 / 4))
+      << "peak " << r.max_rss_kb << " kB with the trace, " << bare.max_rss_kb << " kB without";
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"trace.csv"});
+}
+
+TEST(CliTest, AnInterruptedSimulateLeavesNoTraceAndNoFolder) {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const fs::path dir = TempDir() / "interrupted" / "turn";
+    const fs::path out = TempDir() / "interrupted_out", err = TempDir() / "interrupted_err";
+    // A run of 10^8 cycles, interrupted once its trace is being written.
+    const pid_t pid = StartCli({"simulate", "--set", "control.enabled=false", "--set",
+                                "sim.time_limit_s=10000000", "--out", dir.string()},
+                               {}, out, err);
+    for (int k = 0; k < 6000 && !fs::exists(dir / "trace.csv.partial"); ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(pid, signal);
+    const Result r = WaitCli(pid, out, err, 120);
+    EXPECT_EQ(r.status, 130) << signal << ": " << r.err;
+    EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(TempDir() / "interrupted")) << signal;
+  }
 }
 
 // cases.csv without its header, rows sorted by case.
@@ -375,12 +426,112 @@ TEST(CliTest, CampaignRecordsCasesThatFailInternallyAndGoesOn) {
   EXPECT_EQ(Slurp(blown / "cases.csv").find("nan"), std::string::npos);
 }
 
+// A stand-in for the plotting program (HELIOTROPE_PYTHON), far quicker than matplotlib: it
+// passes the up-front check (report.py --check), then records its arguments in `name`.args
+// (each ended by a NUL), writes DIR/report.html and exits with `status`.
+fs::path FakePlotter(const std::string& name, int status = 0) {
+  const fs::path script = TempDir() / (name + ".sh");
+  std::ofstream(script) << "#!/bin/sh\n[ \"$2\" = --check ] && exit 0\nprintf '%s\\0' \"$@\" > '"
+                        << (TempDir() / (name + ".args")).string()
+                        << "'\necho fake > \"$2/report.html\"\nexit " << status << "\n";
+  fs::permissions(script, fs::perms::owner_all);
+  return script;
+}
+
+std::vector<std::string> RecordedArgs(const std::string& name) {
+  const std::string text = Slurp(TempDir() / (name + ".args"));
+  std::vector<std::string> args;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = text.find('\0', start);
+    args.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return args;
+}
+
+// Every file under `dir` with its contents.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) files[entry.path().lexically_relative(dir)] = Slurp(entry.path());
+  }
+  return files;
+}
+
+TEST(CliTest, AReportFolderMayHaveAnyNameAndNoShellSeesIt) {
+  // Each character a shell would act on: expansions, quotes, backslashes, spaces, a newline.
+  const fs::path parent = TempDir() / "names";
+  fs::create_directories(parent);
+  const std::string name =
+      "rep $(touch PWNED) `touch PWNED2` ${HOME} 'single' \"double\" back\\slash\nnew line";
+  const fs::path dir = parent / name;
+  const Result r = RunCliArgs({"report", "--cases", "2", "--threads", "2", "--out", dir.string()},
+                              {{"HELIOTROPE_PYTHON", FakePlotter("names").string()}});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<std::string> args = RecordedArgs("names");
+  ASSERT_EQ(args.size(), 2u);
+  EXPECT_TRUE(args[0].ends_with("tools/plot/report.py")) << args[0];
+  EXPECT_EQ(args[1], dir.string());
+  // The report is in exactly that folder, and nothing was made anywhere else.
+  EXPECT_EQ(Entries(parent), std::vector<std::string>{name});
+  for (const char* file :
+       {"report.txt", "characteristic.csv", "errmap_wls.csv", "turn_tracking/trace.csv",
+        "campaign/summary.json", "manifest.json", "report.html"}) {
+    EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
+  }
+  EXPECT_TRUE(fs::is_empty(TempDir() / "cwd"));
+  for (const auto& entry : fs::recursive_directory_iterator(TempDir())) {
+    const std::string file = entry.path().filename();
+    EXPECT_TRUE(file != "PWNED" && file != "PWNED2") << entry.path();
+  }
+}
+
+TEST(CliTest, AReportFolderOfAnotherConfigurationIsRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = TempDir() / "report_config";
+  const std::vector<std::pair<std::string, std::string>> env = {
+      {"HELIOTROPE_PYTHON", FakePlotter("config").string()}};
+  const std::vector<std::string> report = {"report", "--threads", "2", "--out", dir.string()};
+  const auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), report.begin(), report.end());
+    return more;
+  };
+  ASSERT_EQ(RunCliArgs(with({"--cases", "2"}), env).status, 0);
+  const auto before = Snapshot(dir);
+  for (const std::vector<std::string>& other :
+       {std::vector<std::string>{"--cases", "2", "--set", "sensor.beta_deg=60"},
+        {"--cases", "3"},
+        {"--cases", "2", "--set", "campaign.seed=2"}}) {
+    const Result r = RunCliArgs(with(other), env);
+    ExpectErrorLine(r, other[other.size() - 1],
+                    {"--out " + dir.string(), "another configuration", "choose another --out"});
+    EXPECT_EQ(r.err.find("--resume"), std::string::npos) << r.err;
+    EXPECT_EQ(Snapshot(dir), before) << other[other.size() - 1];
+  }
+  // The same configuration reuses the finished campaign; a plotting program that fails then
+  // passes on its status and leaves the earlier report as it was.
+  const Result again = RunCliArgs(with({"--cases", "2"}),
+                                  {{"HELIOTROPE_PYTHON", FakePlotter("config_fails", 5).string()}});
+  EXPECT_EQ(again.status, 5) << again.err;
+  EXPECT_NE(again.err.find("resuming: 2 cases done, 0 to run"), std::string::npos) << again.err;
+  const std::string last = again.err.substr(again.err.rfind('\n', again.err.size() - 2) + 1);
+  EXPECT_EQ(last.rfind("heliotrope: error: ", 0), 0u) << again.err;
+  EXPECT_NE(last.find("status 5"), std::string::npos) << again.err;
+  auto after = Snapshot(dir);
+  EXPECT_EQ(Untimed(dir / "campaign" / "summary.json"),
+            before.at("campaign/summary.json")
+                .substr(0, before.at("campaign/summary.json").find("\"timing\"")));
+  after.erase("campaign/summary.json");
+  auto untimed_before = before;
+  untimed_before.erase("campaign/summary.json");
+  EXPECT_EQ(after, untimed_before);
+}
+
 TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Debian's python3-matplotlib is not installed (tools/deps.sh installs it)";
   }
-  const fs::path dir = TempDir() / "report";
-  const Result r = RunCli("report --cases 80 --threads 2 --out " + dir.string());
+  const fs::path dir = TempDir() / "the report of $USER";  // the name reaches no shell
+  const Result r = RunCliArgs({"report", "--cases", "80", "--threads", "2", "--out", dir.string()});
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   for (const char* name :
        {"fig4", "fig5", "fig6", "fig7", "fig9", "fig10", "fig11", "campaign_time", "campaign_fuel",
