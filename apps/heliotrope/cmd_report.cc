@@ -7,13 +7,13 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "apps/heliotrope/common.h"
+#include "apps/heliotrope/folder_lock.h"
 #include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/files.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/study_csv.h"
 #include "heliotrope/sim/simulation.h"
@@ -45,10 +45,13 @@ void CheckReportFolder(const std::string& out, const std::string& fingerprint) {
     const fs::path path = fs::path(out) / stamp;
     std::error_code error;
     if (!fs::exists(path, error)) continue;
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (text.str() == fingerprint) continue;
+    std::string text;
+    try {
+      text = io::ReadRegularFile(path.string());
+    } catch (const io::FileError& e) {
+      throw UsageError(fmt::format("--out {}: {}", ShownPath(out), e.what()));
+    }
+    if (text == fingerprint) continue;
     throw UsageError(fmt::format(
         "--out {} holds a report made with another configuration, --cases or seed (its {} "
         "differs): choose another --out, or delete that folder to replace its report",
@@ -59,7 +62,12 @@ void CheckReportFolder(const std::string& out, const std::string& fingerprint) {
 // The plotting program's command line as messages show it: each argument in quotes.
 std::string Shown(const std::vector<std::string>& command) {
   std::string text;
-  for (const std::string& arg : command) text += (text.empty() ? "'" : " '") + ShownPath(arg) + "'";
+  for (const std::string& arg : command) {
+    if (!text.empty()) text += ' ';
+    text += '\'';
+    text += ShownPath(arg);
+    text += '\'';
+  }
   return text;
 }
 
@@ -87,9 +95,10 @@ void Run(const ReportOptions& o) {
   const long cases = o.cases.value_or(config.cases);
   CheckCases(cases);  // before the studies, not after them
   const std::string fingerprint = CampaignFingerprint(config, cases, config.campaign_seed);
+  EnsureFolder(o.out);
+  const FolderLock lock(o.out, "report.lock");  // one report per folder at a time
   CheckReportFolder(o.out, fingerprint);
   CountNewFilesAsOutputs();  // a failed report leaves none of its files in an older folder
-  EnsureFolder(o.out);
   WriteFileAtomically(o.out + "/report.txt", fingerprint);
   // The plotting program runs with an argument vector: no shell sees the folder's name.
   const char* python = std::getenv("HELIOTROPE_PYTHON");

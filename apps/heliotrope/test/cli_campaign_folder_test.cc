@@ -136,6 +136,26 @@ TEST(CampaignFolderTest, ASecondRunOnAFolderInUseIsRefusedAtOnceAndTheFirstIsUna
   EXPECT_EQ(again.status, 0) << again.err;
 }
 
+TEST(CampaignFolderTest, ASecondReportOnAFolderInUseIsRefusedAtOnce) {
+  const fs::path dir = TempDir() / "report_locked";
+  ::setenv("HELIOTROPE_PYTHON", "/bin/true", 1);  // no figures: the folders are the point
+  const int null = ::open("/dev/null", O_WRONLY);
+  const pid_t first = Start({"report", "--cases", "3", "--threads", "2", "--out", dir.string()},
+                            "campaign-locked:STOP", null, null);
+  int raw = 0;
+  ASSERT_EQ(::waitpid(first, &raw, WUNTRACED), first);
+  ASSERT_TRUE(WIFSTOPPED(raw));
+  const auto before = Contents(dir);
+  ExpectUsageError("report --cases 3 --threads 2 --out " + dir.string(),
+                   {"in use by process " + std::to_string(first), "report.lock"});
+  EXPECT_EQ(Contents(dir), before);
+  ::kill(first, SIGCONT);
+  EXPECT_EQ(Wait(first), 0);
+  ::close(null);
+  EXPECT_EQ(CaseNumbers(dir / "campaign" / "cases.csv").size(), 3u);
+  ::unsetenv("HELIOTROPE_PYTHON");
+}
+
 TEST(CampaignFolderTest, AKilledRunLeavesNoStaleLock) {
   const fs::path dir = TempDir() / "killed_lock";
   const int null = ::open("/dev/null", O_WRONLY);
