@@ -20,6 +20,14 @@ std::string JsonString(std::string_view text);
 /// messages, which quote file names, keys and values.
 std::string OneLine(std::string_view text);
 
+/// How much of a value error messages echo.
+inline constexpr std::size_t kEchoBytes = 80;
+
+/// `text` as an error message echoes what the user gave, which may be megabytes: whole when
+/// at most `max_bytes` long, otherwise its first `max_bytes` (cut before a UTF-8 character,
+/// never inside one) followed by "… (N bytes)", N the whole length.
+std::string Shorten(std::string_view text, std::size_t max_bytes = kEchoBytes);
+
 /// Parses "a,b,c" into numbers (spaces around items allowed; "nan" and "inf" accepted, so
 /// that bad readings can be passed on and judged). Returns nothing when an item is not a
 /// number or the count is not `count`.

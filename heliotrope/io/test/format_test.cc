@@ -46,3 +46,20 @@ TEST(FormatTest, OneLineEscapesLineBreaks) {
 
 }  // namespace
 }  // namespace heliotrope::io
+
+namespace heliotrope::io {
+namespace {
+
+TEST(FormatTest, ShortenCutsLongTextAndSaysHowLongItWas) {
+  EXPECT_EQ(Shorten("short"), "short");
+  EXPECT_EQ(Shorten(std::string(kEchoBytes, 'x')), std::string(kEchoBytes, 'x'));
+  EXPECT_EQ(Shorten(std::string(10000000, 'x')),
+            std::string(kEchoBytes, 'x') + "\u2026 (10000000 bytes)");
+  EXPECT_EQ(Shorten("abcdef", 3), "abc\u2026 (6 bytes)");
+  // A cut never splits a character: "\u00e9" is two bytes.
+  EXPECT_EQ(Shorten("ab\u00e9cd", 3), "ab\u2026 (6 bytes)");
+  EXPECT_EQ(Shorten("\u00e9\u00e9\u00e9", 4), "\u00e9\u00e9\u2026 (6 bytes)");
+}
+
+}  // namespace
+}  // namespace heliotrope::io
