@@ -1,9 +1,16 @@
 #include "heliotrope/io/config.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <toml++/toml.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -194,6 +201,222 @@ rate_deg_s = 0.05
 window_s = 100.0
 )";
 
+// ---- What the parser is never given ------------------------------------------------------
+// One pass over the text, before toml++ sees it: keys of more than kMaxKeyParts parts and
+// arrays or inline tables nested more than kMaxNesting deep are refused (toml++ recurses on
+// them: a key of 50,000 parts ran off the end of the stack), and so are numbers that no
+// double or 64-bit integer holds (toml++ says only "could not be interpreted"). The pass
+// knows TOML's comments and its four kinds of string, whose dots and brackets do not count.
+
+struct TextProblem {
+  int line = 0;      ///< 1-based line of the text
+  std::string key;   ///< the key the problem is in, as written ("" for a limit)
+  std::string what;  ///< "... is not allowed: ..."
+};
+
+std::string TooBig(std::string_view what, std::size_t bytes) {
+  return fmt::format("{} is {} bytes; a configuration may have at most {} bytes (4 MiB)", what,
+                     bytes, kMaxConfigBytes);
+}
+
+// Where the string opening at `i` ends (one past its closing quote, or its line's end for a
+// one-line string left open: TOML ends it there too); counts the lines it spans.
+std::size_t SkipString(std::string_view t, std::size_t i, int* line) {
+  const char quote = t[i];
+  const bool basic = quote == '"';
+  if (t.substr(i, 3) == std::string_view(basic ? R"(""")" : "'''")) {
+    for (i += 3; i < t.size(); ++i) {
+      if (basic && t[i] == '\\') {
+        if (i + 1 < t.size() && t[i + 1] == '\n') ++*line;
+        ++i;
+      } else if (t[i] == '\n') {
+        ++*line;
+      } else if (t[i] == quote && t.substr(i, 3) == std::string_view(basic ? R"(""")" : "'''")) {
+        // The closing delimiter is the last three quotes of the run ("""a"""" is 'a"').
+        while (i < t.size() && t[i] == quote) ++i;
+        return i;
+      }
+    }
+    return t.size();
+  }
+  for (++i; i < t.size() && t[i] != '\n'; ++i) {
+    if (t[i] == quote) return i + 1;
+    if (basic && t[i] == '\\' && i + 1 < t.size() && t[i + 1] != '\n') ++i;
+  }
+  return i;
+}
+
+// Why the value token `token` (a number as TOML writes it, or anything else) cannot be
+// read, or "" when it can or is not a number.
+std::string OutOfRange(std::string_view token) {
+  std::string s;
+  for (char c : token) {
+    if (c != '_') s += c;
+  }
+  if (!s.empty() && s.front() == '+') s.erase(s.begin());
+  const char* begin = s.data();
+  const char* end = s.data() + s.size();
+  const std::size_t sign = !s.empty() && s.front() == '-' ? 1 : 0;
+  if (s.size() > sign && s.find_first_not_of("0123456789", sign) == std::string::npos) {
+    std::int64_t integer = 0;
+    if (std::from_chars(begin, end, integer).ec != std::errc::result_out_of_range) return "";
+    return fmt::format(
+        "{} is not allowed: out of range; integers are {}..{} (write a larger number as a "
+        "float, 1e20)",
+        Shorten(token), std::numeric_limits<std::int64_t>::min(),
+        std::numeric_limits<std::int64_t>::max());
+  }
+  double number = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, number);
+  if (ptr != end || ec != std::errc::result_out_of_range) return "";
+  // Out of range is too large or too small (which TOML reads as 0): the decimal exponent of
+  // the leading digit tells which.
+  const std::size_t e = std::min(s.find_first_of("eE"), s.size());
+  const std::string_view mantissa = std::string_view(s).substr(sign, e - sign);
+  const std::size_t point = std::min(mantissa.find('.'), mantissa.size());
+  const std::size_t first = mantissa.find_first_of("123456789");
+  if (first == std::string_view::npos) return "";
+  long order = first < point ? static_cast<long>(point - first) : -static_cast<long>(first - point);
+  if (e < s.size()) {
+    std::string_view exponent = std::string_view(s).substr(e + 1);
+    if (!exponent.empty() && exponent.front() == '+') exponent.remove_prefix(1);
+    constexpr long kHuge = 1L << 40;  // beyond any double's exponent, far from overflow
+    long value = 0;
+    if (std::from_chars(exponent.data(), exponent.data() + exponent.size(), value).ec ==
+        std::errc::result_out_of_range) {
+      value = exponent.front() == '-' ? -kHuge : kHuge;
+    }
+    order += std::clamp(value, -kHuge, kHuge);
+  }
+  if (order <= 0) return "";
+  return fmt::format("{} is not allowed: out of range; a number is at most {} in magnitude",
+                     Shorten(token), std::numeric_limits<double>::max());
+}
+
+// The first problem of the TOML text `t`, if any.
+std::optional<TextProblem> ScreenToml(std::string_view t) {
+  int line = 1;
+  std::array<char, kMaxNesting> brackets{};  // the open arrays '[' and inline tables '{'
+  int depth = 0;
+  bool line_start = true;   // nothing but blanks yet on this line
+  bool expect_key = false;  // just after an inline table's '{' or ','
+  bool in_key = false, in_header = false;
+  int parts = 0;
+  std::size_t key_begin = 0;
+  std::string table, key;  // the last [table] and top-level key, as written
+  const auto name = [&] { return table.empty() || key.empty() ? key : table + "." + key; };
+  const auto trimmed = [&](std::size_t begin, std::size_t end) {
+    std::string_view s = t.substr(begin, end - begin);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return Shorten(s);
+  };
+  std::size_t i = 0;
+  while (i < t.size()) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+      if (depth == 0) {
+        line_start = true;
+        in_key = in_header = false;
+      }
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      ++i;
+      continue;
+    }
+    if (c == '#') {
+      while (i < t.size() && t[i] != '\n') ++i;
+      continue;
+    }
+    if (!in_key && depth == 0 && line_start && c == '[') {  // [table] or [[array of tables]]
+      i += t.substr(i, 2) == "[[" ? 2 : 1;
+      in_key = in_header = true;
+      parts = 1;
+      key_begin = i;
+      line_start = false;
+      continue;
+    }
+    const bool key_char = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
+                          c == '"' || c == '\'';
+    if (!in_key && key_char && ((depth == 0 && line_start) || (depth > 0 && expect_key))) {
+      in_key = true;  // a key starts here: bare, quoted or dotted
+      parts = 1;
+      key_begin = i;
+    }
+    line_start = expect_key = false;
+    if (c == '"' || c == '\'') {
+      i = SkipString(t, i, &line);
+      continue;
+    }
+    if (in_key) {
+      if (c == '.' && ++parts > kMaxKeyParts) {
+        return TextProblem{line, "",
+                           fmt::format("a key or table name of more than {} dotted parts is not "
+                                       "allowed: at most {} (the configuration's keys have two: "
+                                       "table.key)",
+                                       kMaxKeyParts, kMaxKeyParts)};
+      }
+      if ((c == '=' && !in_header) || (c == ']' && in_header)) {
+        if (in_header) {
+          table = trimmed(key_begin, i);
+          key.clear();
+          i += t.substr(i, 2) == "]]" ? 2 : 1;
+        } else {
+          if (depth == 0) key = trimmed(key_begin, i);
+          ++i;
+        }
+        in_key = in_header = false;
+        continue;
+      }
+      ++i;
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      if (depth == kMaxNesting) {
+        return TextProblem{line, "",
+                           fmt::format("arrays and inline tables nested more than {} deep are "
+                                       "not allowed: at most {} (the configuration's deepest, "
+                                       "thrusters.custom, is two deep)",
+                                       kMaxNesting, kMaxNesting)};
+      }
+      brackets[static_cast<std::size_t>(depth++)] = c;
+      expect_key = c == '{';
+      ++i;
+      continue;
+    }
+    if (c == ']' || c == '}') {
+      depth = std::max(depth - 1, 0);
+      ++i;
+      continue;
+    }
+    if (c == ',') {
+      expect_key = depth > 0 && brackets[static_cast<std::size_t>(depth - 1)] == '{';
+      ++i;
+      continue;
+    }
+    // A value: a number, boolean, date or time (or a mistake), up to its delimiter.
+    const std::size_t end = std::min(t.find_first_of(" \t\r\n,[]{}#=\"'", i), t.size());
+    if (std::string why = OutOfRange(t.substr(i, end - i)); !why.empty()) {
+      return TextProblem{line, name(), why};
+    }
+    i = std::max(end, i + 1);
+  }
+  return std::nullopt;
+}
+
+// Throws, for the first problem of `text`, "WHERE: KEY: WHAT" (WHERE = `where(line)`, KEY
+// `key` if given, else the problem's key if any).
+template <typename Where>
+void CheckText(std::string_view text, Where where, const std::string& key = "") {
+  if (const auto problem = ScreenToml(text)) {
+    const std::string& named = key.empty() || problem->key.empty() ? problem->key : key;
+    throw ConfigError(fmt::format("{}: {}{}", where(problem->line),
+                                  named.empty() ? "" : named + ": ", problem->what));
+  }
+}
+
 // What the items of an array whose default is empty must look like (the default document
 // alone cannot say).
 const toml::array* ElementSchema(const std::string& path) {
@@ -255,6 +478,9 @@ std::string Show(const toml::node& node) {
   }
   return out.str();
 }
+
+// A value as error messages echo it: cut by Shorten (a --set value may be megabytes).
+std::string Echo(const toml::node& node) { return Shorten(Show(node)); }
 
 bool Compatible(const toml::node& expected, const toml::node& given) {
   if (expected.is_floating_point()) return given.is_floating_point() || given.is_integer();
@@ -326,7 +552,7 @@ std::string KnownNear(const std::string& path) {
 class Builder {
  public:
   Builder() : merged_(DefaultTable()) {
-    for (const std::string& key : LeafKeys(merged_)) origin_[key] = "default";
+    for (const std::string& key : LeafKeys(merged_)) origin_[key] = where_[key] = "default";
   }
 
   // Applies the leaves of `overlay` below `prefix`; `fallback` names the source when a node
@@ -340,45 +566,52 @@ class Builder {
         Apply(*sub, fallback, path);
         continue;
       }
-      Set(path, node, Where(node, fallback));
+      const std::string where = Where(node, fallback);
+      Set(path, node, where, where);
     }
   }
 
-  void Set(const std::string& path, const toml::node& node, const std::string& where) {
+  // Sets `path` from `origin` ("FILE:LINE", "--set 'key=value'"), which messages show as
+  // `where` (a --set argument cut by Shorten).
+  void Set(const std::string& path, const toml::node& node, const std::string& origin,
+           const std::string& where) {
     const toml::node* expected = DefaultTable().at_path(path).node();
     if (expected != nullptr && expected->is_table() && !path.empty()) {
       throw ConfigError(fmt::format(
           "{}: '{}' (= {}) is a table, not a key: set one of its keys, {}.{}", where, path,
-          Show(node), path, fmt::join(Names(*expected->as_table()), ", " + path + ".")));
+          Echo(node), path, fmt::join(Names(*expected->as_table()), ", " + path + ".")));
     }
     if (expected == nullptr || origin_.count(path) == 0) {
       if (node.is_table()) {
-        throw ConfigError(
-            fmt::format("{}: unknown key '{}' (a table); {}", where, path, KnownNear(path)));
+        throw ConfigError(fmt::format("{}: unknown key '{}' (a table); {}", where, Shorten(path),
+                                      KnownNear(path)));
       }
-      throw ConfigError(
-          fmt::format("{}: unknown key '{}' (= {}); {}", where, path, Show(node), KnownNear(path)));
+      throw ConfigError(fmt::format("{}: unknown key '{}' (= {}); {}", where, Shorten(path),
+                                    Echo(node), KnownNear(path)));
     }
     const toml::node& schema = Schema(path, *expected);
     if (!Compatible(schema, node)) {
       throw ConfigError(fmt::format("{}: key '{}' must be {}, got {} ({})", where, path,
-                                    Describe(schema), Describe(node, false, false), Show(node)));
+                                    Describe(schema), Describe(node, false, false), Echo(node)));
     }
     const std::size_t dot = path.rfind('.');
     toml::table* parent =
         dot == std::string::npos ? &merged_ : merged_.at_path(path.substr(0, dot)).as_table();
     Store(*parent, dot == std::string::npos ? path : path.substr(dot + 1), schema, node);
-    origin_[path] = where;
+    origin_[path] = origin;
+    where_[path] = where;
   }
 
   bool Has(const std::string& path) const { return origin_.count(path) > 0; }
-  // Where the key's value came from; "configuration" for a name that is not a key.
+  // Where the key's value came from, as messages show it; "configuration" for a name that is
+  // not a key.
   std::string Origin(const std::string& path) const {
-    const auto it = origin_.find(path);
-    return it == origin_.end() ? std::string("configuration") : it->second;
+    const auto it = where_.find(path);
+    return it == where_.end() ? std::string("configuration") : it->second;
   }
-  // The key's value as written in messages.
+  // The key's value as `heliotrope config` prints it, and as error messages echo it.
   std::string Shown(const std::string& path) const { return Show(*merged_.at_path(path).node()); }
+  std::string Echoed(const std::string& path) const { return Echo(*merged_.at_path(path).node()); }
 
   // Throws "ORIGIN: key = VALUE is not allowed: ALLOWED".
   // A float, or an integer as the nearest double: toml++'s value<double>() refuses an
@@ -391,7 +624,7 @@ class Builder {
 
   [[noreturn]] void Fail(const std::string& path, const std::string& allowed) const {
     throw ConfigError(
-        fmt::format("{}: {} = {} is not allowed: {}", Origin(path), path, Shown(path), allowed));
+        fmt::format("{}: {} = {} is not allowed: {}", Origin(path), path, Echoed(path), allowed));
   }
 
   double Number(const std::string& path) const {
@@ -476,28 +709,51 @@ class Builder {
   }
 
   toml::table merged_;
-  std::map<std::string, std::string> origin_;
+  std::map<std::string, std::string> origin_;  // every key's origin, whole
+  std::map<std::string, std::string> where_;   // ... as messages show it
 };
 
-// "key=value" → the value as TOML, or as a string when it is not valid TOML.
+// A --set value that is not valid TOML is a string when it is a bare word (or empty); one
+// that starts like a number, array, inline table or quoted string was meant as TOML.
+bool IsBareWord(std::string_view value) {
+  while (!value.empty() && value.front() == ' ') value.remove_prefix(1);
+  return value.empty() ||
+         std::string_view("[{\"'+-.0123456789").find(value.front()) == std::string_view::npos;
+}
+
+// "key=value" → the value as TOML, or as a string when it is a bare word.
 void ApplySet(Builder& builder, const std::string& setting) {
   const std::size_t eq = setting.find('=');
-  const std::string where = fmt::format("--set '{}'", setting);
+  const std::string origin = fmt::format("--set '{}'", setting);
+  const std::string where = fmt::format("--set '{}'", Shorten(setting));
   std::string key = eq == std::string::npos ? setting : setting.substr(0, eq);
   while (!key.empty() && key.back() == ' ') key.pop_back();
   while (!key.empty() && key.front() == ' ') key.erase(key.begin());
   if (eq == std::string::npos || key.empty()) {
     throw ConfigError(fmt::format("{}: expected key=value, e.g. --set sensor.beta_deg=60", where));
   }
-  std::string value = setting.substr(eq + 1);
+  const std::string value = setting.substr(eq + 1);
+  if (value.size() > kMaxConfigBytes) {
+    throw ConfigError(fmt::format("{}: {}", where, TooBig("the value", value.size())));
+  }
+  const auto where_line = [&](int line) {
+    return line > 1 ? fmt::format("{} (line {} of the value)", where, line) : where;
+  };
+  const std::string text = "v = " + value;  // the same lines as the value
+  CheckText(text, where_line, Shorten(key));
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
+    parsed = toml::parse(text);
+  } catch (const toml::parse_error& error) {
+    if (!IsBareWord(value)) {
+      throw ConfigError(fmt::format("{}: not valid TOML: {}",
+                                    where_line(static_cast<int>(error.source().begin.line)),
+                                    Shorten(error.description(), 4 * kEchoBytes)));
+    }
     parsed = toml::table{{"v", value}};  // a bare word: a string
   }
   if (parsed.size() != 1 || !parsed.contains("v")) parsed = toml::table{{"v", value}};
-  builder.Set(key, *parsed.get("v"), where);
+  builder.Set(key, *parsed.get("v"), origin, where);
 }
 
 // Runs `fn`; a ParameterError it throws becomes a ConfigError naming the key (`section`.field,
@@ -511,7 +767,7 @@ void WithOrigin(const Builder& builder, const std::string& section, Fn&& fn,
     const auto mapped = keys.find(error.field());
     const std::string key = mapped != keys.end() ? mapped->second : section + "." + error.field();
     throw ConfigError(fmt::format("{}: {} = {} is not allowed: {}", builder.Origin(key), key,
-                                  builder.Has(key) ? builder.Shown(key) : error.value(),
+                                  builder.Has(key) ? builder.Echoed(key) : Shorten(error.value()),
                                   error.allowed()));
   }
 }
@@ -652,13 +908,17 @@ Config Build(const std::optional<std::string_view>& text, std::string_view sourc
              const std::vector<std::string>& sets) {
   Builder builder;
   if (text) {
-    const std::string name(source);
+    const std::string name = Shorten(source, 4 * kEchoBytes);
+    if (text->size() > kMaxConfigBytes) {
+      throw ConfigError(fmt::format("{}: {}", name, TooBig("the document", text->size())));
+    }
+    CheckText(*text, [&](int line) { return fmt::format("{}:{}", name, line); });
     toml::table table;
     try {
       table = toml::parse(*text, name);
     } catch (const toml::parse_error& error) {
       throw ConfigError(fmt::format("{}:{}: not valid TOML: {}", name, error.source().begin.line,
-                                    error.description()));
+                                    Shorten(error.description(), 4 * kEchoBytes)));
     }
     builder.Apply(table, name);
   }
@@ -689,6 +949,59 @@ Config Build(const std::optional<std::string_view>& text, std::string_view sourc
   return config;
 }
 
+// What the file type `mode` is called in messages.
+std::string FileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// The text of the --config file `path`: a regular file (never a device such as /dev/zero, a
+// FIFO or a socket, which need not end) of at most kMaxConfigBytes.
+std::string ReadConfigFile(const std::string& path) {
+  const std::string shown = Shorten(path, 4 * kEchoBytes);
+  const auto refuse = [&](const std::string& why, const char* needed) {
+    throw ConfigError(
+        fmt::format("--config {}: cannot read the file: {}; {} is needed", shown, why, needed));
+  };
+  // stat first: opening a FIFO would wait for a writer and a socket cannot be opened. The
+  // open does not wait either (O_NONBLOCK), and fstat judges what was opened.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode)) {
+    refuse("it is " + FileKind(info.st_mode), "a regular TOML file");
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) refuse(std::strerror(errno), "a readable TOML file");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  if (::fstat(fd, &info) != 0) refuse(std::strerror(errno), "a readable TOML file");
+  if (!S_ISREG(info.st_mode)) refuse("it is " + FileKind(info.st_mode), "a regular TOML file");
+  const auto too_big = [&](std::size_t bytes) {
+    throw ConfigError(fmt::format("--config {}: {}", shown, TooBig("the file", bytes)));
+  };
+  if (static_cast<std::uintmax_t>(info.st_size) > kMaxConfigBytes) {
+    too_big(static_cast<std::size_t>(info.st_size));
+  }
+  // One byte more than the limit is asked for, so that a file grown since fstat is caught.
+  std::string text(kMaxConfigBytes + 1, '\0');
+  std::size_t size = 0;
+  while (size < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + size, text.size() - size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) refuse(std::strerror(errno), "a readable TOML file");
+    if (n == 0) break;
+    size += static_cast<std::size_t>(n);
+  }
+  if (size > kMaxConfigBytes) too_big(size);
+  text.resize(size);
+  return text;
+}
+
 }  // namespace
 
 std::string_view DefaultConfigToml() { return kDefaultToml; }
@@ -697,20 +1010,7 @@ ConfigError::ConfigError(const std::string& message) : std::runtime_error(OneLin
 
 Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets) {
   if (!path) return Build(std::nullopt, "", sets);
-  std::error_code ec;
-  if (std::filesystem::is_directory(*path, ec)) {
-    throw ConfigError(fmt::format(
-        "--config {}: cannot read the file: it is a folder; a TOML file is needed", *path));
-  }
-  std::ifstream file(*path, std::ios::binary);
-  std::stringstream text;
-  if (file) text << file.rdbuf();
-  if (!file || file.bad()) {
-    throw ConfigError(
-        fmt::format("--config {}: cannot read the file: {}; a readable TOML file is needed", *path,
-                    std::strerror(errno)));
-  }
-  return Build(text.str(), *path, sets);
+  return Build(ReadConfigFile(*path), *path, sets);
 }
 
 Config ParseConfig(const std::optional<std::string_view>& text, std::string_view source,

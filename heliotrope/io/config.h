@@ -7,6 +7,7 @@
 /// error names where the value came from (file and line, or the --set argument), the key,
 /// the value and what is allowed.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -37,6 +38,14 @@ struct ResolvedKey {
 
 /// The most cases a campaign may have (campaign.cases, campaign --cases).
 inline constexpr long kMaxCases = 100000000;
+
+/// What is read of a configuration, far beyond any real one (the default document is 8 KB,
+/// its keys have two parts, table.key, and its deepest array, thrusters.custom, is two deep):
+/// the text is checked against these before the TOML parser sees it, whose recursion a
+/// hostile document could otherwise drive past the end of the stack.
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{4} << 20;  ///< a file or --set value
+inline constexpr int kMaxKeyParts = 16;  ///< dotted parts of one key or table name
+inline constexpr int kMaxNesting = 16;   ///< arrays and inline tables inside one another
 
 struct Config {
   sensor::PyramidSensorParams sensor;     ///< [sensor] table, converted to radians

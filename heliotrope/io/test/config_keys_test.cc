@@ -159,8 +159,23 @@ std::string Array(std::size_t n, const std::string& first) {
 
 // The values every key of this type must refuse, besides its row's.
 std::vector<std::string> TypeErrors(const toml::node& def, const KeyRow& row) {
-  if (def.is_floating_point()) return {"nan", "inf", "-inf", "\"text\"", "true", "[1]"};
-  if (def.is_integer()) return {"1.5", "nan", "inf", "-inf", "\"text\"", "true", "[1]"};
+  // Beyond a double or a 64-bit integer: out of range, not "a string".
+  if (def.is_floating_point()) {
+    return {
+        "nan", "inf", "-inf", "\"text\"", "true", "[1]", "1e400", "-1e400", "99999999999999999999"};
+  }
+  if (def.is_integer()) {
+    return {"1.5",
+            "nan",
+            "inf",
+            "-inf",
+            "\"text\"",
+            "true",
+            "[1]",
+            "99999999999999999999",
+            "-9223372036854775809",
+            "1e400"};
+  }
   if (def.is_boolean()) return {"1", "\"true\"", "[]"};
   if (def.is_string()) return {"3", "true", "[\"paper\"]"};
   const toml::array& array = *def.as_array();

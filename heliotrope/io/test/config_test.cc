@@ -1,8 +1,14 @@
 #include "heliotrope/io/config.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -158,6 +164,264 @@ TEST(ConfigTest, IntegersTooBigForADoubleAreReadAsTheNearestOne) {
   EXPECT_THROW(LoadConfig(std::nullopt, {"thrusters.custom=[[0,0,1, -1,0,0, 5,0.02,"
                                          "4444444444444444220], [1, 2, 3, 4, 5, 6, 7, 8, 9]]"}),
                ConfigError);  // well-formed numbers; the layout itself is refused
+}
+
+}  // namespace
+}  // namespace heliotrope::io
+
+// Input that is not a configuration at all: shapes that would exhaust the parser's stack,
+// files that never end, numbers no double or 64-bit integer holds, megabytes echoed back.
+namespace heliotrope::io {
+namespace {
+
+std::string Repeat(const std::string& text, std::size_t n) {
+  std::string out;
+  out.reserve(text.size() * n);
+  for (std::size_t k = 0; k < n; ++k) out += text;
+  return out;
+}
+
+// The error of ParseConfig on `text` (named "doc.toml") and `sets`, or "it loaded".
+std::string ParseErrorOf(const std::optional<std::string>& text,
+                         const std::vector<std::string>& sets = {}) {
+  try {
+    if (text) {
+      ParseConfig(std::string_view(*text), "doc.toml", sets);
+    } else {
+      ParseConfig(std::nullopt, "doc.toml", sets);
+    }
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "it loaded";
+}
+
+TEST(ConfigLimitsTest, DeepKeysAndNestingAreRefusedNamingTheLimitAndTheLine) {
+  const std::string parts = fmt::format("more than {} dotted parts", kMaxKeyParts);
+  const std::string nested = fmt::format("nested more than {} deep", kMaxNesting);
+  struct Case {
+    std::string text;
+    int line;
+    std::string part;
+  };
+  const std::vector<Case> cases = {
+      // A key of 50,000 parts ran off the end of the parser's stack.
+      {Repeat("a.", 49999) + "a = 1\n", 1, parts},
+      {"# x\n[" + Repeat("a.", 49999) + "a]\n", 2, parts},
+      {"\n\n[[" + Repeat("a.", 49999) + "a]]\n", 3, parts},
+      {"[sensor]\nx = {" + Repeat("b.", 99) + "b = 1}\n", 2, parts},
+      {"a = " + Repeat("[", 100000) + Repeat("]", 100000) + "\n", 1, nested},
+      {"a = " + Repeat("{b=", 100000) + "1" + Repeat("}", 100000) + "\n", 1, nested},
+      {"a = [\n" + Repeat("[\n", 100) + Repeat("]\n", 100) + "]\n", kMaxNesting + 1, nested},
+      {"a = [{b = [{c = " + Repeat("[", 100) + Repeat("]", 100) + "}]}]\n", 1, nested},
+      // Empty inline tables and arrays close what they open.
+      {"a = [" + Repeat("{}, [], ", 100) + "]\n" + Repeat("b.", 99) + "b = 1\n", 2, parts},
+  };
+  for (const Case& c : cases) {
+    const std::string error = ParseErrorOf(c.text);
+    EXPECT_EQ(error.rfind(fmt::format("doc.toml:{}: ", c.line), 0), 0u) << error;
+    ExpectContains(error, c.part);
+    EXPECT_LT(error.size(), 300u) << error;
+  }
+  // The same shapes in --set values.
+  const std::vector<std::pair<std::string, std::string>> sets = {
+      {"sensor.beta_deg=" + Repeat("[", 100000) + Repeat("]", 100000), nested},
+      {"sensor.beta_deg=" + Repeat("{a=", 100000) + "1" + Repeat("}", 100000), nested},
+      {"sensor.beta_deg={" + Repeat("a.", 50000) + "a=1}", parts},
+      {"sensor.beta_deg=1\n" + Repeat("a.", 50000) + "a=1", parts},
+  };
+  for (const auto& [set, part] : sets) {
+    const std::string error = ParseErrorOf(std::nullopt, {set});
+    EXPECT_EQ(error.rfind("--set 'sensor.beta_deg=", 0), 0u) << error.substr(0, 300);
+    ExpectContains(error, part);
+    EXPECT_LT(error.size(), 300u) << error.substr(0, 300);
+  }
+}
+
+TEST(ConfigLimitsTest, TheDefaultDocumentAndAResolvedListingPassTheCheck) {
+  // What `heliotrope config` prints, and what it prints for every key (key = value  # origin),
+  // read back as files give the same configuration.
+  std::string custom = "thrusters.custom=[";  // the default couples, written out
+  for (const auto& t : LoadConfig(std::nullopt, {}).scenario.thrusters) {
+    custom +=
+        fmt::format("[{}, {}, {}, {}, {}, {}, 5, 0.02, 220],", t.position_B.x(), t.position_B.y(),
+                    t.position_B.z(), t.direction_B.x(), t.direction_B.y(), t.direction_B.z());
+  }
+  custom.back() = ']';
+  const std::vector<std::string> sets = {"initial.attitude=[1, 0, 0, 0]", "estimator.name=paper",
+                                         custom};
+  const Config expected = LoadConfig(std::nullopt, sets);
+  std::string listing;
+  for (const ResolvedKey& key : expected.resolved) {
+    listing += key.key + " = " + key.value + "  # " + key.origin + "\n";
+  }
+  for (const std::string& text : {std::string(DefaultConfigToml()), listing}) {
+    const Config read =
+        ParseConfig(text, "doc.toml", text == listing ? std::vector<std::string>{} : sets);
+    ASSERT_EQ(read.resolved.size(), expected.resolved.size());
+    for (std::size_t k = 0; k < read.resolved.size(); ++k) {
+      EXPECT_EQ(read.resolved[k].value, expected.resolved[k].value) << read.resolved[k].key;
+    }
+  }
+}
+
+TEST(ConfigLimitsTest, ShapesAtTheLimitsReachTheSchema) {
+  // A key of kMaxKeyParts parts and arrays kMaxNesting deep are read, and then refused by
+  // the schema (no key has more than two parts, no array is nested more than two deep).
+  const std::string key = Repeat("a.", kMaxKeyParts - 1) + "a";
+  ExpectContains(ParseErrorOf(key + " = 1\n"), "unknown key 'a'");
+  ExpectContains(ParseErrorOf("[" + key + "]\n"), "unknown key");
+  const std::string deep = Repeat("[", kMaxNesting) + Repeat("]", kMaxNesting);
+  ExpectContains(ParseErrorOf("[sensor]\nbeta_deg = " + deep + "\n"), "must be a number");
+  ExpectContains(ParseErrorOf(std::nullopt, {"sensor.beta_deg=" + deep}), "must be a number");
+}
+
+TEST(ConfigLimitsTest, StringsAndCommentsDoNotCount) {
+  const std::string brackets = Repeat("[{", 1000);
+  const std::string dots = Repeat("a.", 1000);
+  const std::vector<std::string> texts = {
+      "# " + brackets + dots + "\n[estimator]\nname = \"" + brackets + dots + "\"\n",
+      "[estimator]\nname = '" + brackets + "' # " + dots + "\n",
+      "[estimator]\nname = \"\"\"\n" + brackets + "\n" + dots + " = 1\n\"\"\"\n",
+      "[estimator]\nname = '''" + brackets + "\n''" + dots + "'''\n",
+      "[estimator]\nname = \"\\\"" + brackets + "\\\\\\\"\"  # " + dots + "\n",
+      "[estimator]\nname = \"\"\"a\\\"\"\"" + brackets + "\"\"\"\"\n",
+      "[\"estimator\"]\n\"name\" = \"" + dots + "\"\n",
+  };
+  for (const std::string& text : texts) {
+    const std::string error = ParseErrorOf(text);
+    SCOPED_TRACE(text.substr(0, 200));
+    ExpectContains(error, "doc.toml:");
+    ExpectContains(error, "estimator.name");
+    ExpectContains(error, "one of: paper");
+  }
+  // A string stops at the end of its line, as in TOML: what follows counts.
+  ExpectContains(ParseErrorOf("a = \"open\n" + Repeat("a.", 100) + "a = 1\n"), "doc.toml:2: ");
+  // After a multi-line string closes with extra quotes, the rest counts again.
+  ExpectContains(ParseErrorOf("a = \"\"\"x\"\"\"\"\"\nb = " + Repeat("[", 100) + "\n"),
+                 "doc.toml:2: ");
+}
+
+TEST(ConfigLimitsTest, DocumentsAndSetValuesOverTheSizeLimitAreRefused) {
+  const std::string limit = fmt::format("at most {} bytes", kMaxConfigBytes);
+  const std::string big = Repeat("# comment\n", kMaxConfigBytes / 10 + 1);
+  ASSERT_GT(big.size(), kMaxConfigBytes);
+  const std::string error = ParseErrorOf(big);
+  ExpectContains(error, "doc.toml: ");
+  ExpectContains(error, limit);
+  const std::string file = WriteTemp("big.toml", big);
+  ExpectContains(ErrorOf(file, {}), "--config " + file + ": ");
+  ExpectContains(ErrorOf(file, {}), limit);
+  const std::string set_error =
+      ParseErrorOf(std::nullopt, {"estimator.name=" + std::string(kMaxConfigBytes + 1, 'x')});
+  ExpectContains(set_error, limit);
+  EXPECT_LT(set_error.size(), 300u);
+  // Just below the limit is read.
+  const std::string fits = big.substr(0, kMaxConfigBytes - 100) + "\n[sensor]\nbeta_deg = 60\n";
+  EXPECT_EQ(ParseErrorOf(fits), "it loaded");
+}
+
+TEST(ConfigLimitsTest, OnlyRegularFilesAreRead) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("heliotrope_config_limits_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "fifo.toml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string socket_path = (dir / "socket.toml").string();
+  const int sock = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  ASSERT_GE(sock, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  ASSERT_LT(socket_path.size(), sizeof(address.sun_path));
+  std::memcpy(address.sun_path, socket_path.c_str(), socket_path.size() + 1);
+  ASSERT_EQ(::bind(sock, reinterpret_cast<const sockaddr*>(&address), sizeof(address)), 0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"/dev/zero", "it is a character device"},
+      {"/dev/urandom", "it is a character device"},
+      {"/dev/null", "it is a character device"},
+      {fifo, "it is a FIFO"},  // and the open does not wait for a writer
+      {socket_path, "it is a socket"},
+      {dir.string(), "it is a folder"},
+  };
+  for (const auto& [path, part] : cases) {
+    const std::string error = ErrorOf(path, {});
+    ExpectContains(error, "--config " + path + ": cannot read the file: " + part);
+    ExpectContains(error, "a regular TOML file is needed");
+  }
+  ::close(sock);
+  fs::remove_all(dir);
+}
+
+TEST(ConfigLimitsTest, NumbersBeyondADoubleOrA64BitIntegerAreOutOfRange) {
+  const std::vector<std::pair<std::string, std::string>> sets = {
+      {"sensor.beta_deg=1e400", "1e400"},
+      {"sensor.beta_deg=-1e400", "-1e400"},
+      {"sensor.beta_deg=+1_0e4_00", "+1_0e4_00"},
+      {"initial.rate_deg_s=[0, 1e400, 0]", "1e400"},
+      {"thrusters.custom=[[0,1,0, 0,0,1, 5,0.02,1.5e309]]", "1.5e309"},
+      {"campaign.cases=99999999999999999999", "99999999999999999999"},
+      {"campaign.seed=9223372036854775808", "9223372036854775808"},
+      {"campaign.seed=-9223372036854775809", "-9223372036854775809"},
+  };
+  for (const auto& [set, token] : sets) {
+    const std::string error = ParseErrorOf(std::nullopt, {set});
+    ExpectContains(error, "--set '" + set + "': ");
+    ExpectContains(error, token + " is not allowed: out of range");
+    EXPECT_EQ(error.find("string"), std::string::npos) << error;
+  }
+  ExpectContains(ParseErrorOf("[sensor]\n\nbeta_deg = 1e400\n"),
+                 "doc.toml:3: sensor.beta_deg: 1e400 is not allowed: out of range");
+  ExpectContains(ParseErrorOf("[campaign]\ncases = 99999999999999999999\n"),
+                 "doc.toml:2: campaign.cases: 99999999999999999999 is not allowed: out of range");
+  ExpectContains(ParseErrorOf("initial.rate_deg_s = [\n0,\n0,\n-1e999]\n"),
+                 "doc.toml:4: initial.rate_deg_s: -1e999 is not allowed: out of range");
+  // The largest of each still reads; a number too small for a double reads as 0.
+  EXPECT_EQ(ParseConfig(std::nullopt, "", {"campaign.seed=9223372036854775807"}).campaign_seed,
+            9223372036854775807u);
+  ExpectContains(ParseErrorOf(std::nullopt, {"sensor.beta_deg=1.7976931348623157e308"}),
+                 "sensor.beta_deg = 1.7976931348623157e+308 is not allowed");
+  ExpectContains(ParseErrorOf(std::nullopt, {"sensor.beta_deg=1e-400"}),
+                 "sensor.beta_deg = 0 is not allowed");
+}
+
+TEST(ConfigLimitsTest, ASetValueThatIsNotValidTomlSaysSoInsteadOfCallingItAString) {
+  const std::vector<std::pair<std::string, std::string>> sets = {
+      {"campaign.cases=010", "leading zero"},       {"initial.rate_deg_s=[1,2", "not valid TOML"},
+      {"estimator.name=\"paper", "not valid TOML"}, {"sensor.beta_deg=5.", "not valid TOML"},
+      {"sensor.beta_deg=-x", "not valid TOML"},
+  };
+  for (const auto& [set, part] : sets) {
+    const std::string error = ParseErrorOf(std::nullopt, {set});
+    ExpectContains(error, "--set '" + set + "': ");
+    ExpectContains(error, part);
+    EXPECT_EQ(error.find("a string"), std::string::npos) << error;
+  }
+  // A bare word is still a string.
+  ExpectContains(ParseErrorOf(std::nullopt, {"sensor.beta_deg=steep"}), "got a string");
+  EXPECT_EQ(ParseConfig(std::nullopt, "", {"estimator.name=model"}).estimator_name, "model");
+  // TOML's hexadecimal is a number, read exactly.
+  EXPECT_EQ(ParseConfig(std::nullopt, "", {"campaign.cases=0x10"}).cases, 16);
+}
+
+TEST(ConfigLimitsTest, EchoedValuesAreCutToAFewDozenCharacters) {
+  const std::string huge(1000000, 'x');
+  const std::vector<std::string> sets = {
+      "sensor.beta_deg=" + huge,
+      "estimator.name=" + huge,
+      "sensor." + huge + "=1",
+      "sensor.beta_deg=[" + Repeat("1,", 100000) + "1]",
+      "initial.rate_deg_s=[" + Repeat("1,", 100000) + "1]",
+  };
+  for (const std::string& set : sets) {
+    const std::string error = ParseErrorOf(std::nullopt, {set});
+    EXPECT_LT(error.size(), 500u) << error.substr(0, 1000);
+    ExpectContains(error, "--set '" + set.substr(0, 10));
+    ExpectContains(error, fmt::format("({} bytes)", set.size()));
+  }
+  const std::string file = ParseErrorOf("[estimator]\nname = \"" + huge + "\"\n");
+  EXPECT_LT(file.size(), 500u) << file.substr(0, 1000);
+  ExpectContains(file, "doc.toml:2: estimator.name = ");
 }
 
 }  // namespace
