@@ -479,8 +479,12 @@ std::string Show(const toml::node& node) {
   return out.str();
 }
 
-// A value as error messages echo it: cut by Shorten (a --set value may be megabytes).
-std::string Echo(const toml::node& node) { return Shorten(Show(node)); }
+// A value as error messages echo it: cut by Shorten (a --set value may be megabytes); a
+// string cut inside its quotes.
+std::string Echo(const toml::node& node) {
+  if (const auto* text = node.as_string()) return Show(toml::value(Shorten(text->get())));
+  return Shorten(Show(node));
+}
 
 bool Compatible(const toml::node& expected, const toml::node& given) {
   if (expected.is_floating_point()) return given.is_floating_point() || given.is_integer();
@@ -840,7 +844,7 @@ void ReadScenario(const Builder& b, Config* config) {
   s.stop_at_success = b.Bool("sim.stop_at_success");
   s.phi_err_min_alpha_rad = b.Number("sim.phi_err_min_alpha_deg") * deg;
   s.seed = static_cast<std::uint64_t>(
-      b.IntegerIn("sim.seed", 0, std::numeric_limits<std::int64_t>::max(), "an integer >= 0"));
+      b.IntegerIn("sim.seed", 0, kMaxSeed, fmt::format("an integer 0..{}", kMaxSeed)));
   s.success.angle_rad = b.Number("success.angle_deg") * deg;
   s.success.rate_rad_s = b.Number("success.rate_deg_s") * deg;
   s.success.window_s = b.Number("success.window_s");
@@ -888,7 +892,7 @@ void ReadScenario(const Builder& b, Config* config) {
   config->cases =
       b.IntegerIn("campaign.cases", 1, kMaxCases, fmt::format("an integer 1..{}", kMaxCases));
   config->campaign_seed = static_cast<std::uint64_t>(
-      b.IntegerIn("campaign.seed", 0, std::numeric_limits<std::int64_t>::max(), "an integer >= 0"));
+      b.IntegerIn("campaign.seed", 0, kMaxSeed, fmt::format("an integer 0..{}", kMaxSeed)));
 
   WithOrigin(b, "sim", [&] { sim::ValidateScenario(s); },
              {{"angle_deg", "success.angle_deg"},

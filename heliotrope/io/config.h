@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,9 @@ struct ResolvedKey {
 
 /// The most cases a campaign may have (campaign.cases, campaign --cases).
 inline constexpr long kMaxCases = 100000000;
+
+/// Seeds are 0..kMaxSeed (sim.seed, campaign.seed, --seed): TOML's integers are 64-bit signed.
+inline constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
 
 /// What is read of a configuration, far beyond any real one (the default document is 8 KB,
 /// its keys have two parts, table.key, and its deepest array, thrusters.custom, is two deep):
