@@ -405,10 +405,10 @@ void AddCampaignCommand(CLI::App& app) {
       "The Monte Carlo campaign (SPEC section 6): random attitudes, rates and dispersions");
   auto options = std::make_shared<CampaignOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--cases", options->cases,
-                      "Number of cases (default: campaign.cases, 10000)");
+  command->add_option("--cases", options->cases, "Number of cases (default: campaign.cases, 10000)")
+      ->check(IntegerIn(1, io::kMaxCases));
   command->add_option("--seed", options->seed, "Campaign seed (default: campaign.seed, 1)")
-      ->check(SeedValidator());
+      ->check(IntegerIn(0, io::kMaxSeed));
   AddThreadsOption(*command, options->threads);
   AddEstimatorOption(*command, options->config);
   command->add_option("--out", options->out,

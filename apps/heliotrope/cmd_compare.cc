@@ -29,14 +29,16 @@ void AddCompareCommand(CLI::App& app) {
   AddConfigOptions(*command, o->config);
   command->add_option("--noise", o->compare.noise,
                       "[x I_max] noise sigma of the noisy condition (default 0.002)");
-  command->add_option("--adc-bits", o->compare.adc_bits,
-                      "ADC bits of the noisy condition (default 12; 0: none)");
+  command
+      ->add_option("--adc-bits", o->compare.adc_bits,
+                   "ADC bits of the noisy condition (default 12; 0: none)")
+      ->check(IntegerIn(0, 24, "(0: no ADC)"));
   command->add_option("--alpha-step", o->compare.alpha_step_deg,
                       "[deg] alpha grid step over [0, 90) (default 0.5)");
   command->add_option("--phi-step", o->compare.phi_step_deg,
                       "[deg] azimuth grid step (default 0.5)");
   command->add_option("--seed", o->compare.seed, "Seed of the noise draws (default 1)")
-      ->check(SeedValidator());
+      ->check(IntegerIn(0, io::kMaxSeed));
   AddThreadsOption(*command, o->compare.threads);
   command->add_option("--out", o->out, "CSV file to write");
   command->callback([o] {

@@ -125,7 +125,8 @@ void AddReportCommand(CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
   AddConfigOptions(*command, o->config);
   command->add_option("--out", o->out, "Folder for the report (default report)");
-  command->add_option("--cases", o->cases, "Campaign cases (default: campaign.cases, 10000)");
+  command->add_option("--cases", o->cases, "Campaign cases (default: campaign.cases, 10000)")
+      ->check(IntegerIn(1, io::kMaxCases));
   AddThreadsOption(*command, o->threads);
   command->callback([o] { Run(*o); });
 }

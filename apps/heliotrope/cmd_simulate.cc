@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iterator>
+#include <limits>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/campaign/runner.h"
@@ -116,13 +117,15 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");
   command->add_flag("--json", options->json, "Print the summary as one JSON object");
   AddEstimatorOption(*command, options->config);
-  command->add_option(
-      "--case", options->case_index,
-      "Run case K of a campaign (its attitude, rate and dispersions) instead of the test turn");
+  command
+      ->add_option(
+          "--case", options->case_index,
+          "Run case K of a campaign (its attitude, rate and dispersions) instead of the test turn")
+      ->check(IntegerIn(0, std::numeric_limits<long>::max()));
   command
       ->add_option("--seed", options->seed,
                    "The campaign's seed, with --case (default: campaign.seed)")
-      ->check(SeedValidator());
+      ->check(IntegerIn(0, io::kMaxSeed));
   command->callback([options] { Run(*options); });
 }
 

@@ -10,7 +10,6 @@
 
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/summaries.h"
-#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/study_csv.h"
 #include "heliotrope/study/characteristic.h"
@@ -129,17 +128,13 @@ void AddStudiesCommand(CLI::App& app) {
   command->add_option("--out", options->out,
                       "Folder for characteristic.csv and errmap.csv (default results)");
   AddThreadsOption(*command, options->threads);
-  command->add_option("--estimator", options->estimator,
-                      "Estimator of the error map (default paper, as in the paper's Figs. 6-7)");
+  command
+      ->add_option("--estimator", options->estimator,
+                   "Estimator of the error map (default paper, as in the paper's Figs. 6-7)")
+      ->check(EstimatorValidator());
   command->callback([options] {
     const io::Config config = Load(options->config);
     const sensor::PyramidSensor sensor(config.sensor);
-    try {  // before anything is written
-      estimation::ValidateEstimatorName(options->estimator);
-    } catch (const ParameterError& error) {
-      throw UsageError(
-          fmt::format("--estimator {} is not allowed: {}", error.value(), error.allowed()));
-    }
     EnsureFolder(options->out);
     const auto& p = config.sensor;
     fmt::print("sensor: beta = {} deg, alpha_M = {} deg, eps_PR = {} deg, I_max = {}\n\n",

@@ -2,10 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
+
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/format.h"
 
 namespace heliotrope::cli {
 
@@ -20,10 +25,43 @@ void AddConfigOptions(CLI::App& command, ConfigOptions& options) {
 }
 
 void AddEstimatorOption(CLI::App& command, ConfigOptions& options) {
-  command.add_option("--estimator", options.estimator,
-                     "Sun-direction estimator, the config key estimator.name (default tracking): "
-                     "paper, model, wls, "
-                     "tracking");
+  command
+      .add_option("--estimator", options.estimator,
+                  "Sun-direction estimator, the config key estimator.name (default tracking): "
+                  "paper, model, wls, "
+                  "tracking")
+      ->check(EstimatorValidator());
+}
+
+CLI::Validator EstimatorValidator() {
+  return CLI::Validator(
+      [](std::string& name) -> std::string {
+        try {
+          estimation::ValidateEstimatorName(name);
+        } catch (const ParameterError& error) {
+          return fmt::format("'{}' is not allowed: {}", io::Shorten(name), error.allowed());
+        }
+        return "";
+      },
+      "NAME");
+}
+
+CLI::Validator IntegerIn(std::int64_t lo, std::int64_t hi, const std::string& note) {
+  return CLI::Validator(
+      [lo, hi, note](std::string& text) -> std::string {
+        std::int64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        const std::size_t digits = !text.empty() && text.front() == '-' ? 1 : 0;
+        const bool decimal = ptr == end && ec == std::errc() && text.size() > digits &&
+                             (text[digits] != '0' || text.size() == 1);
+        if (decimal && value >= lo && value <= hi) return "";
+        return fmt::format(
+            "'{}' is not allowed: an integer {}..{} in decimal digits, without a "
+            "leading zero{}",
+            io::Shorten(text), lo, hi, note.empty() ? "" : " " + note);
+      },
+      fmt::format("{}..{}", lo, hi));
 }
 
 io::Config Load(const ConfigOptions& options) {
@@ -70,7 +108,7 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
 
 void AddThreadsOption(CLI::App& command, int& threads) {
   command.add_option("--threads", threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
+      ->check(IntegerIn(1, kMaxThreads));
 }
 
 void EnsureFolder(const std::string& path) {
@@ -94,15 +132,6 @@ void CheckOutputFile(const std::string& path) {
         "folder is needed",
         path, parent.string()));
   }
-}
-
-CLI::Validator SeedValidator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) return "";
-        return fmt::format("{} is not allowed: an integer >= 0", text);
-      },
-      "INT >= 0");
 }
 
 void CheckCases(long cases) {

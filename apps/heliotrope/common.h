@@ -36,6 +36,21 @@ void AddConfigOptions(CLI::App& command, ConfigOptions& options);
 /// Adds --estimator NAME (the config key estimator.name) to `command`.
 void AddEstimatorOption(CLI::App& command, ConfigOptions& options);
 
+/// The check of an --estimator option: one of the estimators' names. The error names the
+/// option as typed ("--estimator: 'kalman' is not allowed: one of: ...").
+CLI::Validator EstimatorValidator();
+
+/// The check of every integer option: the whole text, as typed, is an integer lo..hi in
+/// decimal digits, '-' only before a negative one; no '+', spaces, 0x, exponent or leading
+/// zero ("010" is refused, neither read as octal 8 nor as 10), so that what CLI11 then reads
+/// is exactly the number typed (it would read "010" as 8 and saturate 2^64 to 2^64 - 1).
+/// The error quotes the text (io::Shorten) and gives the range, then `note` if any; --help
+/// shows "lo..hi".
+CLI::Validator IntegerIn(std::int64_t lo, std::int64_t hi, const std::string& note = "");
+
+/// The most worker threads (--threads).
+inline constexpr int kMaxThreads = 1024;
+
 /// Loads the configuration; prints its warnings to stderr.
 io::Config Load(const ConfigOptions& options);
 
@@ -46,7 +61,7 @@ void WriteFileAtomically(const std::string& path, const std::string& text);
 /// The hardware's thread count, at least 1.
 int DefaultThreads();
 
-/// Adds --threads N (1..1024, default all cores) to `command`.
+/// Adds --threads N (1..kMaxThreads, default all cores) to `command`.
 void AddThreadsOption(CLI::App& command, int& threads);
 
 /// Creates the folder `path` (given as option --out) if needed; throws UsageError if it cannot.
@@ -55,9 +70,6 @@ void EnsureFolder(const std::string& path);
 /// Before any work: throws UsageError unless `path` (option --out) can be a file, i.e. its
 /// folder exists and it is not itself a folder.
 void CheckOutputFile(const std::string& path);
-
-/// The check of a --seed option: an integer >= 0 (CLI11 would wrap -1 to 2^64 - 1).
-CLI::Validator SeedValidator();
 
 /// Throws UsageError unless `cases` (option --cases) is 1..io::kMaxCases.
 void CheckCases(long cases);

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
         names += (names.empty() ? "" : ", ") + sub->get_name();
       }
       fmt::print(stderr, "heliotrope: error: unknown command '{}'; commands: {}\n",
-                 heliotrope::io::OneLine(argv[1]), names);
+                 heliotrope::io::OneLine(heliotrope::io::Shorten(argv[1])), names);
       return 2;
     }
   }
@@ -52,7 +52,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "heliotrope: error: {} (see --help)\n", heliotrope::io::OneLine(e.what()));
+    // CLI11's own message may quote a whole argument (an unexpected one, a number it cannot
+    // convert): cut as a whole.
+    fmt::print(
+        stderr, "heliotrope: error: {} (see --help)\n",
+        heliotrope::io::OneLine(heliotrope::io::Shorten(e.what(), 4 * heliotrope::io::kEchoBytes)));
     return 2;
   } catch (const ExitRequest& e) {
     return e.code;

@@ -3,9 +3,13 @@
 // complete. (config_keys_test covers every key's values; this covers the commands.)
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -120,17 +124,18 @@ TEST(CliErrorsTest, AnUnwritableOutputFolderIsOneLineNamingThePathAndLeavesNothi
 
 TEST(CliErrorsTest, BadArgumentsAreRefusedBeforeAnythingIsWritten) {
   const std::string t = TempDir().string();
-  ExpectUsageError("campaign --cases 0 --out " + t + "/campaign", {"--cases 0", "1..100000000"});
+  ExpectUsageError("campaign --cases 0 --out " + t + "/campaign", {"--cases: '0'", "1..100000000"});
   ExpectUsageError("campaign --cases 1000000000000 --out " + t + "/campaign",
-                   {"--cases 1000000000000", "1..100000000"});
+                   {"--cases: '1000000000000'", "1..100000000"});
   ExpectUsageError("campaign --cases 3 --seed -1 --out " + t + "/campaign",
-                   {"--seed", "-1", "an integer >= 0"});
-  ExpectUsageError("simulate --case 3 --seed -1", {"--seed", "-1", "an integer >= 0"});
-  ExpectUsageError("compare --seed -1", {"--seed", "-1", "an integer >= 0"});
+                   {"--seed", "-1", "an integer 0..9223372036854775807"});
+  ExpectUsageError("simulate --case 3 --seed -1",
+                   {"--seed", "-1", "an integer 0..9223372036854775807"});
+  ExpectUsageError("compare --seed -1", {"--seed", "-1", "an integer 0..9223372036854775807"});
   // report checks --cases before its studies, studies --estimator before its characteristic.
-  ExpectUsageError("report --cases 0 --out " + t + "/report", {"--cases 0"});
+  ExpectUsageError("report --cases 0 --out " + t + "/report", {"--cases: '0'"});
   ExpectUsageError("studies --estimator kalman --out " + t + "/studies",
-                   {"--estimator", "kalman", "one of:"});
+                   {"--estimator: 'kalman'", "one of:"});
   ExpectUsageError("simulate --set 'estimator.name=\"a\\nb\"'", {"estimator.name", "a\\nb"});
   ExpectNothingWritten();
 }
@@ -149,6 +154,166 @@ TEST(CliErrorsTest, AFailedCampaignLeavesNoSummary) {
       {"differ"});
   EXPECT_EQ(Slurp(dir / "cases.csv"), cases);
   EXPECT_EQ(Slurp(dir / "summary.json"), summary);
+}
+
+// Every option that takes an integer, with its range: the whole text must be that integer in
+// decimal digits, or the command stops with exit status 2 naming the option and the text.
+struct IntegerOption {
+  std::string command;
+  std::string option;
+  std::string lo, hi;        // the range, both ends allowed
+  std::string below, above;  // just outside it
+};
+
+const std::vector<IntegerOption>& IntegerOptions() {
+  static const std::vector<IntegerOption> options = {
+      {"campaign", "--cases", "1", "100000000", "0", "100000001"},
+      {"campaign", "--seed", "0", "9223372036854775807", "-1", "9223372036854775808"},
+      {"campaign", "--threads", "1", "1024", "0", "1025"},
+      {"report", "--cases", "1", "100000000", "0", "100000001"},
+      {"report", "--threads", "1", "1024", "0", "1025"},
+      {"simulate", "--case", "0", "9223372036854775807", "-1", "9223372036854775808"},
+      {"simulate", "--seed", "0", "9223372036854775807", "-1", "9223372036854775808"},
+      {"compare", "--adc-bits", "0", "24", "-1", "25"},
+      {"compare", "--seed", "0", "9223372036854775807", "-1", "9223372036854775808"},
+      {"compare", "--threads", "1", "1024", "0", "1025"},
+      {"errmap", "--threads", "1", "1024", "0", "1025"},
+      {"studies", "--threads", "1", "1024", "0", "1025"},
+  };
+  return options;
+}
+
+// The commands, from `heliotrope --help`.
+std::vector<std::string> CommandNames() {
+  const Result help = RunCli("--help");
+  std::vector<std::string> names;
+  std::istringstream lines(help.out);
+  bool listing = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      listing = true;
+    } else if (listing && line.size() > 2 && line[0] == ' ') {
+      names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    }
+  }
+  return names;
+}
+
+TEST(CliErrorsTest, EveryIntegerOptionHasARowAndEveryRowAnOption) {
+  std::set<std::string> listed, found;
+  for (const IntegerOption& o : IntegerOptions()) listed.insert(o.command + " " + o.option);
+  const std::regex integer(R"(^\s+(--[a-z-]+) U?INT\b)");
+  const std::vector<std::string> commands = CommandNames();
+  EXPECT_GE(commands.size(), 10u);
+  for (const std::string& command : commands) {
+    std::istringstream lines(RunCli(command + " --help").out);
+    std::smatch match;
+    for (std::string line; std::getline(lines, line);) {
+      if (std::regex_search(line, match, integer)) found.insert(command + " " + match[1].str());
+    }
+  }
+  EXPECT_EQ(found, listed) << "an integer option without a row in IntegerOptions(), or a row "
+                              "without its option";
+}
+
+TEST(CliErrorsTest, IntegerOptionsTakeOnlyTheWholeDecimalNumberInRange) {
+  for (const IntegerOption& o : IntegerOptions()) {
+    const std::vector<std::string> bad = {"",
+                                          "010",
+                                          "00",
+                                          "-0",
+                                          "0x10",
+                                          "+5",
+                                          "-1",
+                                          "1e3",
+                                          " 5",
+                                          "5 ",
+                                          "5.0",
+                                          "18446744073709551616",
+                                          "9223372036854775808",
+                                          "99999999999999999999",
+                                          o.below,
+                                          o.above,
+                                          "five"};
+    for (const std::string& value : bad) {
+      ExpectUsageError(o.command + " " + o.option + " '" + value + "'",
+                       {o.option + ": '" + value + "' is not allowed", o.lo + ".." + o.hi});
+    }
+    // Both ends are taken: the command goes on to read its configuration, which stops it.
+    for (const std::string& value : {o.lo, o.hi}) {
+      ExpectUsageError(o.command + " " + o.option + " " + value + " --set colour=1",
+                       {"unknown key 'colour'"});
+    }
+  }
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, TheLargestCaseAndSeedAreReadExactly) {
+  const Result r = RunCli("simulate --case 9223372036854775807 --seed 9223372036854775807");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\n9223372036854775807,9223372036854775807,"), std::string::npos) << r.out;
+}
+
+TEST(CliErrorsTest, TheEstimatorOptionIsNamedAsTyped) {
+  const std::vector<std::string> commands = {"simulate", "campaign --cases 3", "errmap",
+                                             "recover --currents 0.5,0.1,0.2,0.3"};
+  for (const std::string& command : commands) {
+    const Result r = RunCli(command + " --estimator bogus");
+    ExpectUsageError(command + " --estimator bogus",
+                     {"--estimator: 'bogus' is not allowed", "one of: paper"});
+    EXPECT_EQ(r.err.find("--set"), std::string::npos) << r.err;
+  }
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, HostileConfigurationsStopWithOneLine) {
+  const fs::path deep = TempDir() / "deep.toml";
+  {
+    std::ofstream out(deep);
+    for (int k = 0; k < 49999; ++k) out << "a.";
+    out << "a = 1\n";
+  }
+  const fs::path fifo = TempDir() / "fifo.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string brackets = std::string(60000, '[') + std::string(60000, ']');
+  for (const std::string& command : {std::string("config"), std::string("simulate")}) {
+    ExpectUsageError(command + " --config " + deep.string(),
+                     {deep.string() + ":1: ", "more than 16 dotted parts"});
+    ExpectUsageError(command + " --config /dev/zero",
+                     {"--config /dev/zero", "it is a character device"});
+    ExpectUsageError(command + " --config /dev/urandom",
+                     {"--config /dev/urandom", "it is a character device"});
+    ExpectUsageError(command + " --config " + fifo.string(), {fifo.string(), "it is a FIFO"});
+    ExpectUsageError(command + " --set 'sensor.beta_deg=" + brackets + "'",
+                     {"--set 'sensor.beta_deg=[[[", "nested more than 16 deep"});
+    ExpectUsageError(command + " --set sensor.beta_deg=1e400",
+                     {"--set 'sensor.beta_deg=1e400'", "1e400 is not allowed: out of range"});
+  }
+  fs::remove(fifo);
+  ExpectNothingWritten();
+}
+
+TEST(CliErrorsTest, EchoedArgumentsAreCutShort) {
+  const std::string huge(100000, 'x');
+  const std::string digits(100000, '7');
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {huge, "unknown command 'xxx"},
+      {"config " + huge, "not expected"},
+      {"config --set sensor.beta_deg=" + huge, "--set 'sensor.beta_deg=xxx"},
+      {"config --set " + huge + "=1", "unknown key 'xxx"},
+      {"simulate --estimator " + huge, "--estimator: 'xxx"},
+      {"campaign --threads " + digits, "--threads: '777"},
+      {"currents --alpha " + huge, "--alpha"},
+  };
+  for (const auto& [args, part] : cases) {
+    const Result r = RunCli(args);
+    EXPECT_EQ(r.status, 2) << r.err.substr(0, 300);
+    EXPECT_EQ(Lines(r.err), 1) << r.err.substr(0, 300);
+    EXPECT_LT(r.err.size(), 500u) << r.err.substr(0, 300);
+    EXPECT_NE(r.err.find(part), std::string::npos) << r.err.substr(0, 300);
+    EXPECT_NE(r.err.find("bytes)"), std::string::npos) << r.err.substr(0, 300);
+  }
+  ExpectNothingWritten();
 }
 
 }  // namespace
