@@ -36,6 +36,8 @@ namespace {
 constexpr std::string_view kDefaultToml =
     R"(# heliotrope configuration. Print it with `heliotrope config`, edit a copy, pass it with
 # --config FILE, and override single keys with --set key=value.
+# A file is a regular file of at most 4 MiB; keys have at most 16 dotted parts, arrays and
+# inline tables nest at most 16 deep; integers are 64-bit, numbers doubles.
 
 [sensor]
 # The four-cell pyramid sun sensor (SPEC section 2; the paper's eqs. 1-6).

@@ -66,8 +66,12 @@ struct Config {
 std::string_view DefaultConfigToml();
 
 /// Loads the default, then `path` (if given), then each `sets` entry ("key=value", the value
-/// written as in TOML; a bare word that is not a number or boolean is a string). Throws
-/// ConfigError with a one-line message.
+/// written as in TOML; one that is not valid TOML is a string if it is a bare word, i.e. does
+/// not start like a number, array, inline table or quoted string). `path` must be a regular
+/// file (not a device, FIFO, socket or folder) of at most kMaxConfigBytes; the file and each
+/// value must keep to kMaxKeyParts and kMaxNesting, and numbers must fit a double or a 64-bit
+/// integer. Throws ConfigError with a one-line message; values it echoes are cut by
+/// io::Shorten.
 Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets);
 
 /// LoadConfig for a document already read: `text` (none: the default alone) named `source`
