@@ -41,6 +41,21 @@ write("config", "custom_thrusters",
       b"[0,1,0, 0,0,1, 5,0.02,220],[0,1,0, 0,0,-1, 5,0.02,220],[0,0,1, 1,0,0, 5,0.02,220],"
       b"[0,0,1, -1,0,0, 5,0.02,220]]\n")
 write("config", "bad", b"[sensor]\nbeta_deg = nan\nunknown = 1\n[nope]\n")
+# Hostile shapes, written short: "\x01N\x01TEXT\x01" is TEXT N times (fuzz/config_fuzz.cc).
+write("config", "deep_key", b"\x0150000\x01a.\x01a = 1\n")
+write("config", "deep_table", b"[sensor]\n[[\x0150000\x01a.\x01a]]\n")
+write("config", "deep_array", b"[sensor]\nbeta_deg = \x01100000\x01[\x01\x01100000\x01]\x01\n")
+write("config", "deep_inline", b"a = \x01100000\x01{b=\x011\x01100000\x01}\x01\n")
+write("config", "deep_multiline", b"a = [\n\x011000\x01[ # c\n\x01\x011000\x01],\n\x01]\n")
+write("config", "at_the_limits", b"\x0115\x01a.\x01a = 1\n[sensor]\nbeta_deg = "
+      b"\x0116\x01[\x01\x0116\x01]\x01\n")
+write("config", "strings", b"# [[[[ a.a.a\n[estimator]\nname = \"\"\"\n[[[[\na.a.a.a = 1\n\"\"\"\"\"\n"
+      b"[control]\nenabled = '[[[[' # a.a.a\n")
+write("config", "set_deep", b"\0sensor.beta_deg=\x01100000\x01[\x01\x01100000\x01]\x01\n"
+      b"sensor.beta_deg={\x0150000\x01a.\x01a=1}\nsensor.beta_deg=1\n\x0150000\x01a.\x01a=1")
+write("config", "out_of_range", b"[sensor]\nbeta_deg = 1e400\n\0campaign.cases=99999999999999999999\n"
+      b"sensor.i_max=-1e400\ncampaign.seed=010\ninitial.rate_deg_s=[1,2\n")
+write("config", "long_values", b"\0estimator.name=\x01100000\x01x\x01\nsensor.\x01100000\x01x\x01=1\n")
 
 # cases_csv: a real campaign's files (some cases failing internally), and a cut one.
 tmp = "/tmp/heliotrope_fuzz_seeds"
