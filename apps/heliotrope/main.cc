@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
       for (const CLI::App* sub : app.get_subcommands({})) {
         names += (names.empty() ? "" : ", ") + sub->get_name();
       }
-      return usage_error(fmt::format("unknown command '{}'; commands: {}", argv[1], names));
+      return usage_error(fmt::format("unknown command '{}'; commands: {}",
+                                     heliotrope::io::Shorten(argv[1]), names));
     }
   }
   try {
@@ -85,7 +86,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return usage_error(std::string(e.what()) + " (see --help)");
+    // CLI11's own message may quote a whole argument (an unexpected one, a number it cannot
+    // convert): cut as a whole.
+    return usage_error(heliotrope::io::Shorten(e.what(), 4 * heliotrope::io::kEchoBytes) +
+                       " (see --help)");
   } catch (const ExitRequest& e) {
     if (e.remove_outputs) RemoveCreatedOutputs();
     return e.code;

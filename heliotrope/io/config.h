@@ -7,7 +7,9 @@
 /// error names where the value came from (file and line, or the --set argument), the key,
 /// the value and what is allowed.
 
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -38,6 +40,17 @@ struct ResolvedKey {
 /// The most cases a campaign may have (campaign.cases, campaign --cases).
 inline constexpr long kMaxCases = 100000000;
 
+/// Seeds are 0..kMaxSeed (sim.seed, campaign.seed, --seed): TOML's integers are 64-bit signed.
+inline constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
+
+/// What is read of a configuration, far beyond any real one (the default document is 8 KB,
+/// its keys have two parts, table.key, and its deepest array, thrusters.custom, is two deep):
+/// the text is checked against these before the TOML parser sees it, whose recursion a
+/// hostile document could otherwise drive past the end of the stack.
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{4} << 20;  ///< a file or --set value
+inline constexpr int kMaxKeyParts = 16;  ///< dotted parts of one key or table name
+inline constexpr int kMaxNesting = 16;   ///< arrays and inline tables inside one another
+
 struct Config {
   sensor::PyramidSensorParams sensor;     ///< [sensor] table, converted to radians
   std::string estimator_name;             ///< estimator.name
@@ -53,8 +66,12 @@ struct Config {
 std::string_view DefaultConfigToml();
 
 /// Loads the default, then `path` (if given), then each `sets` entry ("key=value", the value
-/// written as in TOML; a bare word that is not a number or boolean is a string). Throws
-/// ConfigError with a one-line message.
+/// written as in TOML; one that is not valid TOML is a string if it is a bare word, i.e. does
+/// not start like a number, array, inline table or quoted string). `path` must be a regular
+/// file (not a device, FIFO, socket or folder) of at most kMaxConfigBytes; the file and each
+/// value must keep to kMaxKeyParts and kMaxNesting, and numbers must fit a double or a 64-bit
+/// integer. Throws ConfigError with a one-line message; values it echoes are cut by
+/// io::Shorten.
 Config LoadConfig(const std::optional<std::string>& path, const std::vector<std::string>& sets);
 
 /// LoadConfig for a document already read: `text` (none: the default alone) named `source`

@@ -33,6 +33,12 @@ struct Descriptor {
 
 }  // namespace
 
+FileError::FileError(const std::string& path, const std::string& reason,
+                     std::size_t too_big_bytes)
+    : std::runtime_error(fmt::format("{}: {}", OneLine(path), reason)),
+      reason_(reason),
+      too_big_bytes_(too_big_bytes) {}
+
 std::string DescribeNonRegular(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
@@ -43,23 +49,24 @@ std::string DescribeNonRegular(const std::string& path) {
 }
 
 std::string ReadRegularFile(const std::string& path, std::size_t max_bytes) {
-  const std::string name = OneLine(path);
-  // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
-  const Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
-  if (file.fd < 0) {
-    throw FileError(fmt::format("{}: cannot open: {}", name,
-                                errno == ENOENT ? "no such file" : std::strerror(errno)));
-  }
-  struct stat st {};
-  if (::fstat(file.fd, &st) != 0)
-    throw FileError(fmt::format("{}: cannot read: {}", name, std::strerror(errno)));
-  if (!S_ISREG(st.st_mode))
-    throw FileError(fmt::format("{} is {}, not a regular file", name, KindName(st.st_mode)));
-  const auto too_big = [&] {
-    return FileError(
-        fmt::format("{} is larger than {} bytes, the most that is read", name, max_bytes));
+  const auto not_regular = [&](mode_t mode) {
+    return FileError(path, fmt::format("it is {}, not a regular file", KindName(mode)));
   };
-  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) throw too_big();
+  // stat first: a socket cannot be opened at all. The open does not wait either (a FIFO
+  // with no writer: O_NONBLOCK), and fstat judges what was opened.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) throw not_regular(st.st_mode);
+  const Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
+  if (file.fd < 0) throw FileError(path, fmt::format("cannot open it: {}", std::strerror(errno)));
+  if (::fstat(file.fd, &st) != 0)
+    throw FileError(path, fmt::format("cannot read it: {}", std::strerror(errno)));
+  if (!S_ISREG(st.st_mode)) throw not_regular(st.st_mode);
+  const auto too_big = [&](std::size_t bytes) {
+    return FileError(path, fmt::format("it is larger than {} bytes, the most that is read", max_bytes),
+                     bytes);
+  };
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
+    throw too_big(static_cast<std::size_t>(st.st_size));
   std::string text;
   text.reserve(static_cast<std::size_t>(st.st_size));
   char buffer[1 << 16];
@@ -67,10 +74,11 @@ std::string ReadRegularFile(const std::string& path, std::size_t max_bytes) {
     const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw FileError(fmt::format("{}: cannot read: {}", name, std::strerror(errno)));
+      throw FileError(path, fmt::format("cannot read it: {}", std::strerror(errno)));
     }
     if (n == 0) break;
-    if (text.size() + static_cast<std::size_t>(n) > max_bytes) throw too_big();  // it grew
+    if (text.size() + static_cast<std::size_t>(n) > max_bytes)  // it grew since fstat
+      throw too_big(text.size() + static_cast<std::size_t>(n));
     text.append(buffer, static_cast<std::size_t>(n));
   }
   return text;
@@ -79,7 +87,7 @@ std::string ReadRegularFile(const std::string& path, std::size_t max_bytes) {
 void RequireRegularOrMissing(const std::string& path) {
   const std::string kind = DescribeNonRegular(path);
   if (!kind.empty() && kind != "missing") {
-    throw FileError(fmt::format("{} is {}, not a regular file", OneLine(path), kind));
+    throw FileError(path, fmt::format("it is {}, not a regular file", kind));
   }
 }
 

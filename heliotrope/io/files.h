@@ -11,11 +11,19 @@
 
 namespace heliotrope::io {
 
-/// A file that cannot be read; the message is one line, "PATH: why" (the OS's reason, or
-/// what the path is instead of a regular file).
+/// A file that cannot be read; the message is one line, "PATH: REASON", the reason being
+/// the OS's ("cannot open it: No such file or directory"), what the path is instead of a
+/// regular file ("it is a FIFO (named pipe), not a regular file"), or its size.
 class FileError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  FileError(const std::string& path, const std::string& reason, std::size_t too_big_bytes = 0);
+  const std::string& reason() const { return reason_; }
+  /// [bytes] the size of a file refused as too big (at least the bound plus one); else 0.
+  std::size_t too_big_bytes() const { return too_big_bytes_; }
+
+ private:
+  std::string reason_;
+  std::size_t too_big_bytes_;
 };
 
 /// What `path` is, following symbolic links: "" for a regular file, "missing" when nothing

@@ -53,7 +53,7 @@ TEST(FilesTest, RefusesWhatIsNotARegularFileAtOnce) {
   ExpectRefused(fifo.string(), "a FIFO");  // returns: opening did not wait for a writer
   ExpectRefused(Scratch().string(), "a folder");
   ExpectRefused("/dev/zero", "a character device");
-  ExpectRefused((Scratch() / "missing").string(), "no such file");
+  ExpectRefused((Scratch() / "missing").string(), "No such file");
   EXPECT_EQ(DescribeNonRegular((Scratch() / "missing").string()), "missing");
   EXPECT_NO_THROW(RequireRegularOrMissing((Scratch() / "missing").string()));
   EXPECT_THROW(RequireRegularOrMissing(fifo.string()), FileError);
