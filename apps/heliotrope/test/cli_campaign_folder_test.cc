@@ -25,28 +25,13 @@ namespace {
 
 using namespace heliotrope::cli_test;
 
-// Starts `heliotrope ARGS…` directly (no shell, so the pid is the program's) in TempDir(),
-// with `hook` as HELIOTROPE_TEST_SIGNAL_AT (unless empty) and stdout/stderr on the given
-// descriptors.
-pid_t Start(const std::vector<std::string>& args, const std::string& hook, int out_fd, int err_fd) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir(TempDir().c_str()) != 0) ::_exit(126);
-    ::dup2(out_fd, STDOUT_FILENO);
-    ::dup2(err_fd, STDERR_FILENO);
-    const int null = ::open("/dev/null", O_RDONLY);
-    ::dup2(null, STDIN_FILENO);
-    if (!hook.empty()) ::setenv("HELIOTROPE_TEST_SIGNAL_AT", hook.c_str(), 1);
-    std::vector<char*> argv;
-    static std::string program = HELIOTROPE_CLI;
-    argv.push_back(program.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
+// Starts `heliotrope ARGS…` directly (no shell, so the pid is the program's), with `hook` as
+// HELIOTROPE_TEST_SIGNAL_AT (unless empty) and stdout/stderr on the given descriptors.
+pid_t Start(const std::vector<std::string>& args, const std::string& hook, int out_fd,
+            int err_fd) {
+  std::vector<std::pair<std::string, std::string>> env;
+  if (!hook.empty()) env.emplace_back("HELIOTROPE_TEST_SIGNAL_AT", hook);
+  return StartCliOn(args, env, out_fd, err_fd);
 }
 
 int OpenFile(const fs::path& path) {

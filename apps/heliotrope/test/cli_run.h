@@ -64,10 +64,11 @@ inline Result RunCli(const std::string& args, const std::string& prefix = "") {
 }
 
 /// Starts `heliotrope ARGS` (each argument passed as it is: no shell) in TempDir()/cwd with
-/// `env` added to the environment, its output going to files; returns its process id.
-inline pid_t StartCli(const std::vector<std::string>& args,
-                      const std::vector<std::pair<std::string, std::string>>& env,
-                      const fs::path& out, const fs::path& err) {
+/// `env` added to the environment, stdout and stderr on the descriptors given (a pipe, say);
+/// returns its process id, which is the program's own.
+inline pid_t StartCliOn(const std::vector<std::string>& args,
+                        const std::vector<std::pair<std::string, std::string>>& env, int out_fd,
+                        int err_fd) {
   fs::create_directories(TempDir() / "cwd");
   std::vector<std::string> argv = {HELIOTROPE_CLI};
   argv.insert(argv.end(), args.begin(), args.end());
@@ -78,8 +79,6 @@ inline pid_t StartCli(const std::vector<std::string>& args,
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int in_fd = ::open("/dev/null", O_RDONLY);
-    const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (in_fd < 0 || out_fd < 0 || err_fd < 0 || ::chdir(cwd.c_str()) != 0) ::_exit(127);
     ::dup2(in_fd, 0);
     ::dup2(out_fd, 1);
@@ -88,6 +87,18 @@ inline pid_t StartCli(const std::vector<std::string>& args,
     ::execv(pointers[0], pointers.data());
     ::_exit(127);
   }
+  return pid;
+}
+
+/// StartCliOn with stdout and stderr going to the files `out` and `err`.
+inline pid_t StartCli(const std::vector<std::string>& args,
+                      const std::vector<std::pair<std::string, std::string>>& env,
+                      const fs::path& out, const fs::path& err) {
+  const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const pid_t pid = StartCliOn(args, env, out_fd, err_fd);
+  ::close(out_fd);
+  ::close(err_fd);
   return pid;
 }
 
