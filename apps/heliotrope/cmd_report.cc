@@ -59,7 +59,9 @@ void CheckReportFolder(const std::string& out, const std::string& fingerprint) {
 // The plotting program's command line as messages show it: each argument in quotes.
 std::string Shown(const std::vector<std::string>& command) {
   std::string text;
-  for (const std::string& arg : command) text += (text.empty() ? "'" : " '") + ShownPath(arg) + "'";
+  for (const std::string& arg : command) {
+    text += fmt::format("{}'{}'", text.empty() ? "" : " ", ShownPath(arg));
+  }
   return text;
 }
 
