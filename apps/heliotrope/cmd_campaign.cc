@@ -399,8 +399,8 @@ void RunCampaign(const CampaignOptions& o) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (Interrupted() && static_cast<long>(p.records.size()) < cases) {
-    Note(fmt::format("interrupted: {} of {} cases are in {}; rerun with --resume to finish\n",
-                     p.records.size(), cases, io::OneLine(p.csv.string())));
+    Note(fmt::format("interrupted: {} of {} cases are in {}; {}\n", p.records.size(), cases,
+                     io::OneLine(p.csv.string()), o.finish_hint));
     throw ExitRequest{130};
   }
   const campaign::CampaignSummary summary = campaign::Summarize(p.records);

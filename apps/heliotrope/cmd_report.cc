@@ -153,6 +153,7 @@ void Run(const ReportOptions& o) {
   c.threads = o.threads;
   c.out = o.out + "/campaign";
   c.resume = true;  // a report rerun into the same folder finishes or reuses its campaign
+  c.finish_hint = "rerun the same report command to finish";
   fmt::print("report: the campaign\n");
   RunCampaign(c);
   const std::string campaign =

@@ -137,6 +137,7 @@ struct CampaignOptions {
   int threads = DefaultThreads();
   std::string out = "campaign";
   bool resume = false;
+  std::string finish_hint = "rerun with --resume to finish";  ///< after an interruption
 };
 
 /// Runs a campaign as `heliotrope campaign` does (printing its summary table).
