@@ -52,6 +52,15 @@ void ValidateDispersion(const DispersionParams& p) {
   }
 }
 
+double DispersedConsistencyTolerance(double base, const DispersionParams& d) {
+  if (!d.enabled) return base;
+  // The consistency test must allow for the sensor's specified errors (3σ bias and scale, 3×
+  // the largest noise σ, one step of the coarsest ADC), or noise alone would trip it; it
+  // still rejects the gross two-face errors, whose currents differ by tenths of I_max.
+  return base + 3.0 * (d.sensor_bias_sigma + d.sensor_scale_sigma + d.sensor_noise_max) +
+         (d.adc_bits_min > 0 ? 1.0 / (std::ldexp(1.0, d.adc_bits_min) - 1.0) : 0.0);
+}
+
 std::uint64_t CaseSeed(std::uint64_t campaign_seed, long case_index) {
   return MixSeed(campaign_seed, static_cast<std::uint64_t>(case_index));
 }
@@ -94,13 +103,7 @@ sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
   s.sensor_errors.adc_bits = rng.UniformInt(d.adc_bits_min, d.adc_bits_max);
   s.sensor_errors.dark_threshold = d.dark_threshold * i_max;
   s.sensor_misalignment_rad = d.sensor_misalignment_sigma_rad * rng.Normal3();
-  // The guard's consistency test must allow for the sensor's specified errors (3σ bias and
-  // scale, the largest noise, one ADC step), or noise alone would trip it; it still rejects
-  // the gross two-face errors, whose currents differ by tenths of I_max.
-  s.consistency_tolerance =
-      base.consistency_tolerance +
-      3.0 * (d.sensor_bias_sigma + d.sensor_scale_sigma + d.sensor_noise_max) +
-      (d.adc_bits_min > 0 ? 1.0 / (std::ldexp(1.0, d.adc_bits_min) - 1.0) : 0.0);
+  s.consistency_tolerance = DispersedConsistencyTolerance(base.consistency_tolerance, d);
 
   s.gyro.bias_rad_s = d.gyro_bias_sigma_rad_s * rng.Normal3();
   s.gyro.arw_rad_sqrt_s = rng.Uniform(0.0, d.gyro_arw_max_rad_sqrt_s);

@@ -39,6 +39,12 @@ struct DispersionParams {
 /// <= 24.
 void ValidateDispersion(const DispersionParams& params);
 
+/// [× I_max] The consistency tolerance (sim::Scenario::consistency_tolerance) for readings of a
+/// sensor dispersed by `params`: `base` plus 3σ of bias and scale, 3 × the largest noise σ and
+/// one step of the coarsest ADC (0.001 + 3·(0.002 + 0.01 + 0.002) + 1/1023 = 0.04398 by
+/// default); `base` alone when the dispersions are off. Every case of a campaign has it.
+double DispersedConsistencyTolerance(double base, const DispersionParams& params);
+
 /// The seed of case k: MixSeed(campaign seed, k).
 std::uint64_t CaseSeed(std::uint64_t campaign_seed, long case_index);
 
