@@ -8,9 +8,12 @@
 //
 // Properties, for every estimator (paper, model, wls, and tracking over two cycles):
 // no crash or undefined behaviour (ASan + UBSan), a finite unit sun_S, the status that
-// CheckCurrents gives the input (ok, no_sun, not_finite, negative, over_range) and the
-// boresight for every other status, `lit` = the number of non-zero currents when ok, and
-// finite unit candidates, spread and arc length.
+// CheckCurrents gives the input (ok, no_sun, not_finite, negative, over_range) — or, for the
+// estimators that fit the model (model, tracking), inconsistent where CheckCurrents says ok,
+// with a finite residual above their consistency tolerance — and the boresight for every
+// other status, `lit` = the number of non-zero currents when ok or inconsistent, the residual
+// when ok (for model and tracking ModelResidual at sun_S, within the tolerance; 0 for the
+// others), and finite unit candidates, spread and arc length.
 
 #include <cmath>
 #include <cstdint>
@@ -45,24 +48,37 @@ std::uint64_t ReadWord(const std::uint8_t* data, std::size_t size, std::size_t* 
 
 bool IsUnit(const Eigen::Vector3d& v) { return v.allFinite() && std::abs(v.norm() - 1.0) <= 1e-9; }
 
-void CheckEstimate(const char* name, const SunEstimate& e, const sensor::Currents& i,
-                   double i_max) {
+// `tolerance`: the estimator's consistency tolerance; 0 for those that do not fit the model.
+void CheckEstimate(const char* name, const SunEstimate& e, const sensor::PyramidSensor& s,
+                   const sensor::Currents& i, double tolerance) {
   int face = -1;
-  const EstimateStatus expected = est::CheckCurrents(i, i_max, &face);
-  FUZZ_CHECK(e.status == expected, "%s: status %d, the input gives %d", name,
+  const EstimateStatus expected = est::CheckCurrents(i, s.params().i_max, &face);
+  const bool inconsistent = tolerance > 0.0 && expected == EstimateStatus::kOk &&
+                            e.status == EstimateStatus::kInconsistent;
+  FUZZ_CHECK(e.status == expected || inconsistent, "%s: status %d, the input gives %d", name,
              static_cast<int>(e.status), static_cast<int>(expected));
   FUZZ_CHECK(IsUnit(e.sun_S), "%s: sun_S (%g, %g, %g) is not a finite unit vector", name,
              e.sun_S.x(), e.sun_S.y(), e.sun_S.z());
+  int lit = 0;
+  for (double c : i) lit += c > 0.0;
+  if (inconsistent) {
+    FUZZ_CHECK(std::isfinite(e.residual) && e.residual > tolerance,
+               "%s: inconsistent with residual %g, tolerance %g", name, e.residual, tolerance);
+    FUZZ_CHECK(e.lit == lit, "%s: lit %d, %d currents are non-zero", name, e.lit, lit);
+  }
   if (!e.ok()) {
     FUZZ_CHECK(e.sun_S == Eigen::Vector3d(1, 0, 0), "%s: not ok, but not the boresight", name);
-    if (expected != EstimateStatus::kNoSun) {
+    if (expected != EstimateStatus::kNoSun && !inconsistent) {
       FUZZ_CHECK(e.bad_face == face, "%s: bad face %d, expected %d", name, e.bad_face, face);
     }
     return;
   }
-  int lit = 0;
-  for (double c : i) lit += c > 0.0;
   FUZZ_CHECK(e.lit == lit, "%s: lit %d, %d currents are non-zero", name, e.lit, lit);
+  const double residual = tolerance > 0.0 ? est::ModelResidual(s, i, e.sun_S) : 0.0;
+  FUZZ_CHECK(std::isfinite(e.residual) && std::abs(e.residual - residual) <= 1e-12,
+             "%s: residual %g, expected %g", name, e.residual, residual);
+  FUZZ_CHECK(tolerance == 0.0 || e.residual <= tolerance, "%s: ok with residual %g above %g", name,
+             e.residual, tolerance);
   FUZZ_CHECK(e.n_candidates >= 0 && e.n_candidates <= 4, "%s: %d candidates", name, e.n_candidates);
   for (int k = 0; k < e.n_candidates; ++k) {
     FUZZ_CHECK(IsUnit(e.candidates[static_cast<std::size_t>(k)]),
@@ -113,6 +129,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool raw = (data[0] & 4) != 0;
   const sensor::PyramidSensor& s = *all.sensor[which];
   const double i_max = s.params().i_max;
+  const double tolerance = est::kDefaultConsistencyTolerance;
   std::size_t at = 1;
   sensor::Currents currents;
   for (double& c : currents) {
@@ -129,12 +146,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const char* names[3] = {"paper", "model", "wls"};
   for (int n = 0; n < 3; ++n) {
-    CheckEstimate(names[n], all.estimators[which][n]->Estimate(currents), currents, i_max);
+    CheckEstimate(names[n], all.estimators[which][n]->Estimate(currents), s, currents,
+                  n == 1 ? tolerance : 0.0);
   }
   est::TrackingState state;
   for (int cycle = 0; cycle < 2; ++cycle) {
     const SunEstimate e = all.tracking[which]->Update(currents, w_B, 0.1, &state);
-    CheckEstimate("tracking", e, currents, i_max);
+    CheckEstimate("tracking", e, s, currents, tolerance);
     FUZZ_CHECK(IsUnit(state.sun_S), "tracking: its state is not a finite unit vector");
   }
   return 0;

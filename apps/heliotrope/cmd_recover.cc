@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "apps/heliotrope/common.h"
+#include "heliotrope/campaign/dispersion.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/math/angles.h"
@@ -25,10 +26,22 @@ void Run(const RecoverOptions& options) {
         fmt::format("--currents '{}' is not four numbers i1,i2,i3,i4", options.currents));
   }
   const sensor::Currents currents{(*values)[0], (*values)[1], (*values)[2], (*values)[3]};
-  const auto estimator = estimation::MakeEstimator(config.estimator_name, sensor);
+  // Readings come from a real sensor: judge them by the tolerance its specified errors need
+  // (the campaign's), not the ideal sensor's.
+  const double tolerance = campaign::DispersedConsistencyTolerance(
+      config.scenario.consistency_tolerance, config.dispersion);
+  const auto estimator = estimation::MakeEstimator(config.estimator_name, sensor, tolerance);
   const estimation::SunEstimate estimate = estimator->Estimate(currents);
-  const std::string reason = estimation::DescribeStatus(estimate, currents, sensor.params().i_max);
-  const bool bad_input = !estimate.ok() && estimate.status != estimation::EstimateStatus::kNoSun;
+  const std::string reason =
+      estimation::DescribeStatus(estimate, currents, sensor.params().i_max, tolerance);
+  const bool inconsistent = estimate.status == estimation::EstimateStatus::kInconsistent;
+  // How well the answer fits (the estimators that fit the model know; for the others it is
+  // computed here): the best fit's miss when inconsistent, nothing for the other statuses.
+  const double residual = estimate.ok()
+                              ? estimation::ModelResidual(sensor, currents, estimate.sun_S)
+                              : estimate.residual;
+  const bool bad_input =
+      !estimate.ok() && estimate.status != estimation::EstimateStatus::kNoSun && !inconsistent;
 
   if (options.json) {
     if (estimate.ok()) {
@@ -50,17 +63,17 @@ void Run(const RecoverOptions& options) {
                                io::JsonNumber(RadToDeg(estimate.arc_length_rad)));
       }
       fmt::print(
-          "{{\"sun_s\":[{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"lit\":{},\"status\":\"ok\"{}}}"
-          "\n",
+          "{{\"sun_s\":[{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"lit\":{},\"status\":\"ok\","
+          "\"residual\":{}{}}}\n",
           io::JsonNumber(s.x()), io::JsonNumber(s.y()), io::JsonNumber(s.z()),
           io::JsonNumber(RadToDeg(estimate.alpha())), io::JsonNumber(RadToDeg(estimate.phi())),
-          estimate.lit, extra);
+          estimate.lit, io::JsonNumber(residual), extra);
     } else {
       fmt::print(
           "{{\"sun_s\":null,\"alpha_deg\":null,\"phi_deg\":null,\"lit\":{},\"status\":{},"
-          "\"reason\":{}}}\n",
+          "\"residual\":{},\"reason\":{}}}\n",
           estimate.lit, io::JsonString(estimation::StatusName(estimate.status)),
-          io::JsonString(reason));
+          inconsistent ? io::JsonNumber(residual) : std::string("null"), io::JsonString(reason));
     }
   } else if (estimate.ok()) {
     const Eigen::Vector3d& s = estimate.sun_S;
@@ -68,6 +81,7 @@ void Run(const RecoverOptions& options) {
                estimate.lit == 1 ? "" : "s");
     fmt::print("sun_S = ({}, {}, {})\nalpha = {} deg, phi = {} deg\n", s.x(), s.y(), s.z(),
                RadToDeg(estimate.alpha()), RadToDeg(estimate.phi()));
+    fmt::print("the sensor model there misses the currents by {:.3g} I_max\n", residual);
   } else if (!bad_input) {
     fmt::print("status {}: {}\n", estimation::StatusName(estimate.status), reason);
   }

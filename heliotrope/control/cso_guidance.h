@@ -46,7 +46,9 @@ struct GuidanceVector {
 /// far side of the boresight) the guidance steers by Σ i_n n_n, the current-weighted mean of
 /// the lit faces' normals, which always points into the lit faces' quadrant; the turn is
 /// rate-limited, so only its direction matters until the estimate becomes consistent.
-/// `estimate` must be ok.
+/// `estimate` must be ok. This is the plain model's miss, not estimation::ModelResidual: a
+/// face that noise put on the other side of its cut-off counts here (the estimate is then
+/// not steered by for that cycle), where the estimators' consistency check lets it fit.
 GuidanceVector SelectGuidanceVector(const sensor::PyramidSensor& sensor,
                                     const sensor::Currents& currents,
                                     const estimation::SunEstimate& estimate, double tolerance);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "heliotrope/math/angles.h"
 
@@ -46,12 +47,68 @@ double MaxPairAngle(const SunEstimate& e) {
   return spread;
 }
 
+// The d in the square |d_i| <= radius that minimises max_n (r_n + J_n·d), the largest of four
+// affine functions: a corner of the square, a point where two of them are equal on its edge,
+// or one where three are equal inside it.
+Eigen::Vector2d MinimaxStep(const std::array<double, 4>& r, const std::array<Eigen::Vector2d, 4>& j,
+                            double radius) {
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  double best_value = std::numeric_limits<double>::infinity();
+  const auto consider = [&](const Eigen::Vector2d& d) {
+    if (!(std::abs(d.x()) <= radius * (1.0 + 1e-12) && std::abs(d.y()) <= radius * (1.0 + 1e-12)))
+      return;
+    double value = r[0] + j[0].dot(d);
+    for (std::size_t n = 1; n < 4; ++n) value = std::max(value, r[n] + j[n].dot(d));
+    if (value < best_value) best_value = value, best = d;
+  };
+  for (double x : {-radius, radius}) {
+    for (double y : {-radius, radius}) consider({x, y});
+  }
+  for (std::size_t a = 0; a < 4; ++a) {
+    for (std::size_t b = a + 1; b < 4; ++b) {
+      // (J_a − J_b)·d = r_b − r_a on each edge of the square.
+      const Eigen::Vector2d w = j[a] - j[b];
+      const double rhs = r[b] - r[a];
+      for (double edge : {-radius, radius}) {
+        if (w.y() != 0.0) consider({edge, (rhs - w.x() * edge) / w.y()});
+        if (w.x() != 0.0) consider({(rhs - w.y() * edge) / w.x(), edge});
+      }
+      for (std::size_t c = b + 1; c < 4; ++c) {
+        Eigen::Matrix2d m;
+        m << w.transpose(), (j[a] - j[c]).transpose();
+        const double det = m.determinant();
+        if (std::abs(det) > 1e-300) consider(m.inverse() * Eigen::Vector2d(rhs, r[c] - r[a]));
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
-ModelEstimator::ModelEstimator(const sensor::PyramidSensor& sensor, double tolerance)
-    : sensor_(sensor), tolerance_(tolerance) {
+ModelEstimator::ModelEstimator(const sensor::PyramidSensor& sensor, double consistency_tolerance,
+                               double tolerance)
+    : sensor_(sensor), consistency_tolerance_(consistency_tolerance), tolerance_(tolerance) {
+  ValidateConsistencyTolerance(consistency_tolerance);
   u_ = {Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1), Eigen::Vector2d(1, 0),
         Eigen::Vector2d(-1, 0)};
+  // The search grid: rings evenly spaced in α out to α_M, then in K (1 − k/10, down to 0 at
+  // 90°), where the currents fall fast with α; 24 azimuths each, every other ring turned by
+  // half a step.
+  const double tan_beta = std::tan(sensor_.params().beta);
+  const double k_numerator = 1.0 + tan_beta * std::tan(sensor_.params().alpha_m);
+  std::size_t m = 0;
+  for (int ring = 0; ring < kUnshadedRings + kShadedRings; ++ring) {
+    double alpha = kHalfPi;
+    if (ring < kUnshadedRings) {
+      alpha = sensor_.params().alpha_m * (ring + 1) / kUnshadedRings;
+    } else if (ring + 1 < kUnshadedRings + kShadedRings) {
+      const double k = 1.0 - static_cast<double>(ring + 1 - kUnshadedRings) / kShadedRings;
+      alpha = std::atan((k_numerator / k - 1.0) / tan_beta);
+    }
+    for (int j = 0; j < kAzimuths; ++j)
+      grid_[m++] = SunFromAngles(alpha, kTwoPi * (j + 0.5 * (ring % 2)) / kAzimuths);
+  }
 }
 
 Eigen::Vector3d ModelEstimator::FromAzimuthPlane(int face, double x, double along,
@@ -66,6 +123,143 @@ SunEstimate ModelEstimator::Estimate(const sensor::Currents& currents) const {
   SunEstimate e;
   LitReadings readings;
   if (!ReadCurrents(currents, sensor_.params().i_max, &e, &readings)) return e;
+  ClosedForm(readings, &e);
+  e.residual = ModelResidual(sensor_, currents, e.sun_S);
+  if (e.residual > consistency_tolerance_) Search(currents, &e);
+  return e;
+}
+
+ModelEstimator::Fit ModelEstimator::Evaluate(const sensor::Currents& currents,
+                                             const Eigen::Vector3d& s) const {
+  const FaceMisses m = ModelFaceMisses(sensor_, currents, s);
+  Fit f{s, 0.0, 0.0};
+  for (std::size_t n = 0; n < 4; ++n) {
+    const double r = std::min(m.lit[n], m.dark[n]);
+    f.max = std::max(f.max, r);
+    f.sum += r;
+  }
+  return f;
+}
+
+ModelEstimator::Fit ModelEstimator::Refine(const sensor::Currents& currents, Fit x,
+                                           double* radius_io, double last_radius,
+                                           int iterations) const {
+  // Sequential linear programming: linearise each face's residual about x in the tangent
+  // plane, r_n + J_n·d, and step to the d within |d_i| <= radius that minimises the largest;
+  // keep the step if the residual falls (and widen the radius), else narrow it. Unlike a
+  // compass search it follows the narrow valleys where two or three faces' residuals are
+  // equal. Where the largest is a dark face's reading (flat: a plateau), a second step takes
+  // that face's lit state instead, which is how the search leaves the plateau.
+  double& radius = *radius_io;
+  for (int k = 0; k < iterations && radius > last_radius; ++k) {
+    const Eigen::Vector3d t1 = x.s.unitOrthogonal();
+    const Eigen::Vector3d t2 = x.s.cross(t1);
+    const double h = std::min(1e-6, 0.1 * radius);
+    const FaceMisses m = ModelFaceMisses(sensor_, currents, x.s);
+    std::array<FaceMisses, 4> around;  // at +h t1, −h t1, +h t2, −h t2
+    for (std::size_t q = 0; q < 4; ++q) {
+      const Eigen::Vector3d t = (q < 2 ? t1 : t2) * (q % 2 == 0 ? h : -h);
+      around[q] = ModelFaceMisses(sensor_, currents, UnitOrBoresight(x.s + t));
+    }
+    std::array<double, 4> r, r_lit;
+    std::array<Eigen::Vector2d, 4> j, j_lit;
+    bool plateau = false;
+    for (std::size_t n = 0; n < 4; ++n) {
+      const bool lit = m.lit[n] <= m.dark[n];
+      const Eigen::Vector2d g_lit((around[0].lit[n] - around[1].lit[n]) / (2.0 * h),
+                                  (around[2].lit[n] - around[3].lit[n]) / (2.0 * h));
+      const Eigen::Vector2d g_dark((around[0].dark[n] - around[1].dark[n]) / (2.0 * h),
+                                   (around[2].dark[n] - around[3].dark[n]) / (2.0 * h));
+      r[n] = lit ? m.lit[n] : m.dark[n];
+      j[n] = lit ? g_lit : g_dark;
+      const bool switch_face = !lit && m.dark[n] >= x.max;
+      plateau = plateau || switch_face;
+      r_lit[n] = switch_face ? m.lit[n] : r[n];
+      j_lit[n] = switch_face ? g_lit : j[n];
+    }
+    const auto step = [&](const Eigen::Vector2d& d) {
+      return Evaluate(currents, UnitOrBoresight(x.s + d.x() * t1 + d.y() * t2));
+    };
+    Fit trial = step(MinimaxStep(r, j, radius));
+    if (plateau) {
+      const Fit other = step(MinimaxStep(r_lit, j_lit, radius));
+      if (other.Better(trial)) trial = other;
+    }
+    if (trial.max < x.max) {
+      x = trial;
+      radius *= 2.0;
+    } else {
+      radius *= 0.25;
+    }
+  }
+  return x;
+}
+
+void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) const {
+  std::array<double, kGridPoints> grid_max, grid_sum;
+  for (std::size_t m = 0; m < kGridPoints; ++m) {
+    const Fit f = Evaluate(currents, grid_[m]);
+    grid_max[m] = f.max;
+    grid_sum[m] = f.sum;
+  }
+  // Starts: the closed form's answer, the boresight, and the best grid points at least two
+  // ring steps from each other (ordered by the largest face's residual, then by the sum, which
+  // tells apart the points of a plateau where a dark face's residual is its reading).
+  constexpr int kGridStarts = 4;
+  std::array<Fit, kGridStarts + 2> starts;
+  starts[0] = Evaluate(currents, e->sun_S);
+  starts[1] = Evaluate(currents, Eigen::Vector3d::UnitX());
+  int n_starts = 2;
+  const double ring_step = sensor_.params().alpha_m / kUnshadedRings;
+  const double separation = std::cos(2.0 * ring_step);
+  for (int k = 0; k < kGridStarts; ++k) {
+    int best = -1;
+    for (std::size_t m = 0; m < kGridPoints; ++m) {
+      if (best >= 0) {
+        const auto b = static_cast<std::size_t>(best);
+        if (grid_max[m] > grid_max[b] || (grid_max[m] == grid_max[b] && grid_sum[m] >= grid_sum[b]))
+          continue;
+      }
+      bool apart = true;
+      for (int q = 2; q < n_starts; ++q)
+        apart = apart && grid_[m].dot(starts[static_cast<std::size_t>(q)].s) < separation;
+      if (apart) best = static_cast<int>(m);
+    }
+    if (best < 0) break;
+    const auto b = static_cast<std::size_t>(best);
+    starts[static_cast<std::size_t>(n_starts++)] = {grid_[b], grid_max[b], grid_sum[b]};
+  }
+  // A local search from every start to 1 mrad, then on from the best. (The closed form's
+  // answer is a start, and the search only takes steps that lower the residual: the best fit
+  // is never worse than that answer.)
+  Fit best;
+  double best_radius = 0.0;
+  for (int k = 0; k < n_starts; ++k) {
+    double radius = ring_step;
+    const Fit f = Refine(currents, starts[static_cast<std::size_t>(k)], &radius, 1e-3, 15);
+    if (k == 0 || f.Better(best)) best = f, best_radius = radius;
+  }
+  best = Refine(currents, best, &best_radius, 1e-10, 60);
+  if (best.max <= consistency_tolerance_) {
+    e->sun_S = best.s;
+    e->residual = best.max;
+    e->candidates[0] = best.s;
+    e->n_candidates = 1;
+    e->unique = true;
+    e->spread_rad = 0.0;
+    e->arc = false;
+    e->arc_length_rad = 0.0;
+    return;
+  }
+  const int lit = e->lit;
+  *e = SunEstimate{};
+  e->status = EstimateStatus::kInconsistent;
+  e->lit = lit;
+  e->residual = best.max;
+}
+
+void ModelEstimator::ClosedForm(const LitReadings& readings, SunEstimate* out) const {
+  SunEstimate& e = *out;
   const std::array<double, 4>& g = readings.g;
   const std::array<int, 4>& lit = readings.faces;
   if (e.lit >= 3) {
@@ -86,14 +280,13 @@ SunEstimate ModelEstimator::Estimate(const sensor::Currents& currents) const {
     e.sun_S = UnitOrBoresight(v);
     e.candidates[0] = e.sun_S;
     e.n_candidates = 1;
-    return e;
+    return;
   }
   if (e.lit == 2) {
     TwoFaces(g, lit[0], lit[1], &e);
   } else {
     OneFace(g, lit[0], &e);
   }
-  return e;
 }
 
 void ModelEstimator::TwoFaces(const std::array<double, 4>& g, int a, int b, SunEstimate* e) const {

@@ -13,7 +13,15 @@
 /// - 1 lit face: the directions that fit form an arc, symmetric about the plane of the face's
 ///   normal; the pick is its middle, on the face's azimuth with K(α) cos(α − β) = i / I_max
 ///   (the paper's β + arccos i, with the shading), and the arc's two ends are the candidates.
-/// A reading no direction fits exactly (noise) still gets the nearest fit, never NaN.
+/// When that answer misses the readings by more than the consistency tolerance (ModelResidual:
+/// a face lit by noise above the dark threshold, low currents near the horizon where noise
+/// swamps their ratios), the estimator searches the field of view for the direction that
+/// misses them least: a grid (rings every α_M/12 out to α_M, then every 0.1 of K, 24
+/// azimuths), a local minimax search (sequential linear programming) to 1 mrad from its four
+/// best separate points, the boresight and the closed form's answer, and on to 1e-10 rad from
+/// the best of them. A fit within the tolerance is the answer (unique, one candidate); none
+/// is the status kInconsistent, with the best fit's residual. Never NaN. The search costs
+/// some tens of µs; readings the closed form fits within the tolerance do not need it.
 
 #include <string_view>
 
@@ -24,20 +32,46 @@ namespace heliotrope::estimation {
 
 class ModelEstimator final : public SunEstimator {
  public:
-  /// `tolerance` [× I_max]: how far a reading may be from the model and still fit (for
-  /// noise and quantisation); it decides which candidates are kept, not where they are.
-  explicit ModelEstimator(const sensor::PyramidSensor& sensor, double tolerance = 1e-9);
+  /// `consistency_tolerance` [× I_max]: the largest ModelResidual of a reading that fits
+  /// (> 0; for the sensor's noise, quantisation and calibration errors; see
+  /// docs/estimators.md). `tolerance` [× I_max]: how far a dark face may be from its cut-off
+  /// for a two-face root to count as a candidate; it decides which candidates are kept, not
+  /// where they are.
+  explicit ModelEstimator(const sensor::PyramidSensor& sensor,
+                          double consistency_tolerance = kDefaultConsistencyTolerance,
+                          double tolerance = 1e-9);
   SunEstimate Estimate(const sensor::Currents& currents) const override;
   std::string_view name() const override { return "model"; }
+  double consistency_tolerance() const { return consistency_tolerance_; }
 
  private:
+  void ClosedForm(const LitReadings& readings, SunEstimate* e) const;
   void TwoFaces(const std::array<double, 4>& g, int a, int b, SunEstimate* e) const;
   void OneFace(const std::array<double, 4>& g, int a, SunEstimate* e) const;
+  // A direction of the search with its residual and, to tell apart directions of equal
+  // residual, the sum of the four faces' residuals.
+  struct Fit {
+    Eigen::Vector3d s = Eigen::Vector3d::UnitX();
+    double max = 0.0;
+    double sum = 0.0;
+    bool Better(const Fit& o) const { return max < o.max || (max == o.max && sum < o.sum); }
+  };
+  Fit Evaluate(const sensor::Currents& currents, const Eigen::Vector3d& s) const;
+  // The local search: from `start`, with the trust radius *radius_io [rad], until it is
+  // below `last_radius` or after `iterations`.
+  Fit Refine(const sensor::Currents& currents, Fit start, double* radius_io, double last_radius,
+             int iterations) const;
+  void Search(const sensor::Currents& currents, SunEstimate* e) const;
   Eigen::Vector3d FromAzimuthPlane(int face, double x, double along, double across) const;
 
+  static constexpr int kUnshadedRings = 12, kShadedRings = 10, kAzimuths = 24;
+  static constexpr std::size_t kGridPoints = (kUnshadedRings + kShadedRings) * kAzimuths;
+
   sensor::PyramidSensor sensor_;
+  double consistency_tolerance_;
   double tolerance_;
-  std::array<Eigen::Vector2d, 4> u_;  // azimuth direction (Y, Z) of each face's normal
+  std::array<Eigen::Vector3d, kGridPoints> grid_;  // the search's starting grid, unit in S
+  std::array<Eigen::Vector2d, 4> u_;               // azimuth direction (Y, Z) of each face's normal
 };
 
 }  // namespace heliotrope::estimation

@@ -12,6 +12,9 @@
 /// - 1 lit: the azimuth of the lit face's normal and α = min(90°, β + arccos(i / I_max)),
 ///   the root consistent with both neighbouring faces dark (the paper gives no method);
 /// and the result is normalised, which makes the 3- and 4-face cases exact under shading.
+/// The status is never kInconsistent (and `residual` is left 0): the paper's answer is not a
+/// fit of the full model, so its miss (ModelResidual at it) says nothing about whether some
+/// direction fits.
 
 #include <Eigen/Core>
 #include <array>

@@ -26,10 +26,13 @@ void ValidateEstimatorName(std::string_view name) {
 }
 
 std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
-                                            const sensor::PyramidSensor& sensor) {
+                                            const sensor::PyramidSensor& sensor,
+                                            double consistency_tolerance) {
   ValidateEstimatorName(name);
+  ValidateConsistencyTolerance(consistency_tolerance);
   // "tracking" needs a history; taken one reading at a time it is the model's snapshot.
-  if (name == "model" || name == "tracking") return std::make_unique<ModelEstimator>(sensor);
+  if (name == "model" || name == "tracking")
+    return std::make_unique<ModelEstimator>(sensor, consistency_tolerance);
   if (name == "wls") return std::make_unique<WlsEstimator>(sensor);
   return std::make_unique<PaperEstimator>(sensor);
 }

@@ -14,10 +14,14 @@ namespace heliotrope::estimation {
 std::span<const std::string_view> EstimatorNames();
 
 /// The estimator called `name` for `sensor`. "tracking" is stateful (TrackingEstimator, used
-/// by the simulation); for a single reading it is the model-inverting snapshot. Throws
-/// ParameterError ("estimator") naming the allowed names when there is none of that name.
-std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
-                                            const sensor::PyramidSensor& sensor);
+/// by the simulation); for a single reading it is the model-inverting snapshot. The estimators
+/// that fit the model (model, tracking) call a reading inconsistent when their best fit misses
+/// it by more than `consistency_tolerance` [× I_max]. Throws ParameterError ("estimator")
+/// naming the allowed names when there is none of that name, or ("consistency_tolerance")
+/// for a tolerance that is not finite and > 0.
+std::unique_ptr<SunEstimator> MakeEstimator(
+    std::string_view name, const sensor::PyramidSensor& sensor,
+    double consistency_tolerance = kDefaultConsistencyTolerance);
 
 /// Throws like MakeEstimator when `name` is not an estimator's name.
 void ValidateEstimatorName(std::string_view name);

@@ -5,7 +5,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "heliotrope/core/parameter_error.h"
+
 namespace heliotrope::estimation {
+
+void ValidateConsistencyTolerance(double tolerance) {
+  if (!std::isfinite(tolerance) || !(tolerance > 0.0)) {
+    throw ParameterError("consistency_tolerance", fmt::format("{}", tolerance),
+                         "a finite fraction of I_max > 0");
+  }
+}
 
 std::string_view StatusName(EstimateStatus status) {
   switch (status) {
@@ -19,6 +28,8 @@ std::string_view StatusName(EstimateStatus status) {
       return "negative";
     case EstimateStatus::kOverRange:
       return "over_range";
+    case EstimateStatus::kInconsistent:
+      return "inconsistent";
   }
   return "unknown";
 }
@@ -47,7 +58,7 @@ EstimateStatus CheckCurrents(const sensor::Currents& currents, double i_max, int
 }
 
 std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& currents,
-                           double i_max) {
+                           double i_max, double consistency_tolerance) {
   const int n = estimate.bad_face;
   const double i = (n >= 0 && n < 4) ? currents[n] : 0.0;
   switch (estimate.status) {
@@ -65,8 +76,36 @@ std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& 
           "current i{} = {} exceeds I_max = {} by more than the relative tolerance {}; "
           "currents must be <= {}",
           n + 1, i, i_max, kOverRangeTolerance, i_max * (1.0 + kOverRangeTolerance));
+    case EstimateStatus::kInconsistent:
+      return fmt::format(
+          "no Sun direction gives these currents: the sensor model's best fit misses them by "
+          "{:.3g} I_max; readings must be within the consistency tolerance {:.3g} I_max of a fit",
+          estimate.residual, consistency_tolerance);
   }
   return "unknown status";
+}
+
+FaceMisses ModelFaceMisses(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                           const Eigen::Vector3d& sun_S) {
+  const double k = sensor.IlluminationFromCosAlpha(sun_S.x());
+  const double c = sensor.cos_eps_pr();
+  const double inv_i_max = 1.0 / sensor.params().i_max;
+  FaceMisses m;
+  for (std::size_t n = 0; n < 4; ++n) {
+    const double u = sensor.normals()[n].dot(sun_S);  // cos ε_n
+    const double g = currents[n] * inv_i_max;
+    m.lit[n] = std::abs(k * u - g) + k * std::max(0.0, c - u);
+    m.dark[n] = g + k * std::max(0.0, u - c);
+  }
+  return m;
+}
+
+double ModelResidual(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                     const Eigen::Vector3d& sun_S) {
+  const FaceMisses m = ModelFaceMisses(sensor, currents, sun_S);
+  double residual = 0.0;
+  for (std::size_t n = 0; n < 4; ++n) residual = std::max(residual, std::min(m.lit[n], m.dark[n]));
+  return residual;
 }
 
 bool ReadCurrents(const sensor::Currents& currents, double i_max, SunEstimate* estimate,

@@ -16,16 +16,27 @@ namespace heliotrope::estimation {
 /// I_max·(1 + kOverRangeTolerance) is accepted (and treated as at most I_max).
 inline constexpr double kOverRangeTolerance = 1e-6;
 
+/// [× I_max] The consistency tolerance of the estimators that fit the model when none is
+/// given: what the default configuration's sensor specification allows (docs/estimators.md).
+inline constexpr double kDefaultConsistencyTolerance = 0.044;
+
+/// Throws ParameterError ("consistency_tolerance") unless `tolerance` is finite and > 0.
+void ValidateConsistencyTolerance(double tolerance);
+
 enum class EstimateStatus {
   kOk,         ///< sun_S is the estimate
   kNoSun,      ///< all four currents are zero: the Sun is out of the field of view
   kNotFinite,  ///< a current is NaN or infinite
   kNegative,   ///< a current is below zero
   kOverRange,  ///< a current exceeds I_max by more than kOverRangeTolerance
+  /// Good currents that no Sun direction gives: the best fit of the sensor model misses them
+  /// by more than the estimator's consistency tolerance (`residual`). Only the estimators that
+  /// fit the model (model, tracking) say so; the paper's and wls answer as they always do.
+  kInconsistent,
 };
 
 /// The status as written in JSON and CSV: "ok", "no_sun", "not_finite", "negative",
-/// "over_range".
+/// "over_range", "inconsistent".
 std::string_view StatusName(EstimateStatus status);
 
 struct SunEstimate {
@@ -33,6 +44,10 @@ struct SunEstimate {
   int lit = 0;                           ///< number of faces with a non-zero current, 0…4
   EstimateStatus status = EstimateStatus::kNoSun;
   int bad_face = -1;  ///< for a bad-input status, the face (0…3) whose current is bad
+  /// [× I_max] For the estimators that fit the model (model, tracking): ModelResidual of the
+  /// readings at sun_S when ok; when inconsistent, that of the best fit (which is not
+  /// returned: sun_S is the boresight). 0 for the other statuses and the other estimators.
+  double residual = 0.0;
 
   // What estimators that invert the model know besides their pick (others leave these).
   bool unique = true;       ///< only one direction fits all four readings
@@ -56,9 +71,31 @@ struct SunEstimate {
 EstimateStatus CheckCurrents(const sensor::Currents& currents, double i_max, int* bad_face);
 
 /// One line saying why an estimate has its status, naming the current and the allowed
-/// range ("current i3 = -0.2 is negative; currents must be >= 0"). Empty when ok.
+/// range ("current i3 = -0.2 is negative; currents must be >= 0"), or for an inconsistent
+/// reading the residual and `consistency_tolerance` [× I_max], the estimator's. Empty when ok.
 std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& currents,
-                           double i_max);
+                           double i_max, double consistency_tolerance);
+
+/// [× I_max] How far the sensor model with the Sun at `sun_S` (unit) is from the readings:
+/// the largest over the four faces of |i_model − i| / I_max. A face is compared with the
+/// nearer of its two states — lit, i_model = I_max K n·s, or dark, i_model = 0 — and a state
+/// that the direction lies on the wrong side of the ε_PR cut-off for costs, in addition,
+/// I_max K |n·s − cos ε_PR|, the current by which the face is past the cut-off. So the residual
+/// is the plain model's miss away from the cut-off, is continuous in `sun_S`, and a face at
+/// its cut-off, which noise may light or not, does not count as a miss. Pure, allocation-free,
+/// finite for finite currents.
+double ModelResidual(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                     const Eigen::Vector3d& sun_S);
+
+/// What ModelResidual compares each face's reading with [× I_max]: its miss of the lit state
+/// and of the dark state, each with its cut-off cost. A face's residual is the smaller of
+/// the two; ModelResidual is the largest face's.
+struct FaceMisses {
+  std::array<double, 4> lit;
+  std::array<double, 4> dark;
+};
+FaceMisses ModelFaceMisses(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                           const Eigen::Vector3d& sun_S);
 
 /// The readings of a good set of currents, as the estimators use them.
 struct LitReadings {

@@ -7,10 +7,10 @@
 namespace heliotrope::estimation {
 
 TrackingEstimator::TrackingEstimator(const sensor::PyramidSensor& sensor,
-                                     const Eigen::Matrix3d& R_BS, double reset_angle_rad,
-                                     double tolerance)
+                                     const Eigen::Matrix3d& R_BS, double consistency_tolerance,
+                                     double reset_angle_rad, double tolerance)
     : sensor_(sensor),
-      model_(sensor, tolerance),
+      model_(sensor, consistency_tolerance, tolerance),
       R_SB_(R_BS.transpose()),
       reset_angle_(reset_angle_rad) {}
 
@@ -85,6 +85,14 @@ SunEstimate TrackingEstimator::Update(const sensor::Currents& currents, const Ei
   if (AngleBetween(p, corrected) > reset_angle_) {
     ++state->resets;
     corrected = snap.arc || !snap.unique ? snap.sun_S : corrected;
+  }
+  if (corrected != snap.sun_S) {
+    const double residual = ModelResidual(sensor_, currents, corrected);
+    if (residual <= model_.consistency_tolerance()) {
+      snap.residual = residual;
+    } else {
+      corrected = snap.sun_S;
+    }
   }
   state->sun_S = corrected;
   snap.sun_S = corrected;

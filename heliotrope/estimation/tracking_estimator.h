@@ -6,8 +6,11 @@
 /// - ambiguous candidates (the mirror fits just above α_gr): the one nearest the prediction;
 /// - one lit face (an arc of fits): the prediction moved onto the arc by Newton steps on
 ///   K(α) n_a·s = i_a / I_max, kept if the neighbours stay dark, else the nearer arc end.
-/// It starts from the snapshot's pick, and resets to it when the Sun is lost (no estimate)
-/// or when the correction is further than `reset_angle` from the prediction.
+/// It starts from the snapshot's pick, and resets to it when the Sun is lost (no estimate,
+/// bad currents, or a reading the snapshot finds inconsistent: not steered by, the status is
+/// passed on) or when the correction is further than `reset_angle` from the prediction. A
+/// correction that misses the readings by more than the consistency tolerance (ModelResidual)
+/// gives way to the snapshot's pick, so an ok estimate always fits within it.
 
 #include "heliotrope/estimation/model_estimator.h"
 
@@ -21,8 +24,10 @@ struct TrackingState {
 
 class TrackingEstimator {
  public:
+  /// `consistency_tolerance` [× I_max]: the snapshot's (ModelEstimator);
   /// `reset_angle_rad`: the largest correction still treated as tracking (default 5°).
   TrackingEstimator(const sensor::PyramidSensor& sensor, const Eigen::Matrix3d& R_BS,
+                    double consistency_tolerance = kDefaultConsistencyTolerance,
                     double reset_angle_rad = 0.08726646259971647, double tolerance = 1e-9);
 
   /// One cycle: `w_B` [rad/s] the measured body rate over the last `dt_s`. Allocation-free.

@@ -4,6 +4,8 @@
 /// (a bright face's reading is the more reliable), normalised. With two lit faces the normal
 /// matrix is singular and the minimum-norm solution lies in the plane of the two normals;
 /// with one it is the face normal: the usual "sum of lit normals" behaviour of such sensors.
+/// Like the paper's, it never gives the status kInconsistent (and leaves `residual` 0): it does
+/// not fit the full model.
 
 #include <string_view>
 

@@ -125,9 +125,11 @@ RunResult RunSimulation(const Scenario& scenario,
                         const std::function<void(const TraceRow&)>& trace) {
   ValidateScenario(scenario);
   const sensor::PyramidSensor sensor(scenario.sensor);
-  const auto estimator = estimation::MakeEstimator(scenario.estimator_name, sensor);
+  const auto estimator =
+      estimation::MakeEstimator(scenario.estimator_name, sensor, scenario.consistency_tolerance);
   std::optional<estimation::TrackingEstimator> tracker;
-  if (scenario.estimator_name == "tracking") tracker.emplace(sensor, scenario.control.R_BS);
+  if (scenario.estimator_name == "tracking")
+    tracker.emplace(sensor, scenario.control.R_BS, scenario.consistency_tolerance);
   estimation::TrackingState track;
   std::optional<double> first_in_view_s;
   const dynamics::RigidBody body(scenario.inertia_kg_m2);

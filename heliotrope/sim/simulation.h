@@ -52,10 +52,12 @@ struct Scenario {
   std::optional<std::vector<dynamics::Thruster>> model_thrusters;
   dynamics::GyroParams gyro;
   control::ControllerParams control;
-  bool control_enabled = true;                       ///< false: a torque-free body
-  bool guard_estimate = true;                        ///< steer by control::SelectGuidanceVector
-  double consistency_tolerance = 1e-3;               ///< [-] relative to I_max, for the guard
-  Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();  ///< [-] Sun direction in N (fixed)
+  bool control_enabled = true;  ///< false: a torque-free body
+  bool guard_estimate = true;   ///< steer by control::SelectGuidanceVector
+  /// [-] relative to I_max: the largest ModelResidual of a reading that fits, for the guard and
+  /// for the estimators that fit the model (beyond it they call the reading inconsistent)
+  double consistency_tolerance = 1e-3;
+  Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();          ///< [-] Sun direction in N (fixed)
   Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();  ///< initial attitude
   Eigen::Vector3d w_NB_B = Eigen::Vector3d::Zero();          ///< [rad/s] initial body rate
   Eigen::Vector3d disturbance_B = Eigen::Vector3d::Zero();   ///< [N·m] constant disturbance

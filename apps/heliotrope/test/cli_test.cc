@@ -51,11 +51,40 @@ TEST(CliTest, RecoverRoundTripsTheCurrents) {
   const Result r = RunCli(args.str());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex shape(
-      R"(\{"sun_s":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":([-0-9.e]+),"phi_deg":([-0-9.e]+),"lit":([0-4]),"status":"ok"(,"unique":.*)?\}\n)");
+      R"(\{"sun_s":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":([-0-9.e]+),"phi_deg":([-0-9.e]+),"lit":([0-4]),"status":"ok","residual":([0-9.e-]+)(,"unique":.*)?\}\n)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(r.out, m, shape)) << r.out;
   EXPECT_NEAR(std::stod(m[1]), 40.0, 1e-9);
   EXPECT_NEAR(std::stod(m[2]), 100.0, 1e-9);
+  EXPECT_LT(std::stod(m[4]), 1e-12);
+}
+
+TEST(CliTest, RecoverSaysWhenNoSunDirectionGivesTheCurrents) {
+  // Opposite faces lit, the others dark: no direction gives it; the best fit misses by 0.1.
+  const std::regex inconsistent(
+      R"(\{"sun_s":null,"alpha_deg":null,"phi_deg":null,"lit":2,"status":"inconsistent",)"
+      R"("residual":([0-9.e-]+),"reason":"no Sun direction [^"]*0\.044 I_max[^"]*"\}\n)");
+  std::smatch m;
+  for (const char* estimator : {"model", "tracking"}) {
+    const Result r =
+        RunCli(std::string("recover --json --estimator ") + estimator + " --currents 0.1,0.1,0,0");
+    EXPECT_EQ(r.status, 0) << r.err;
+    ASSERT_TRUE(std::regex_match(r.out, m, inconsistent)) << r.out;
+    EXPECT_NEAR(std::stod(m[1]), 0.1, 1e-6);
+  }
+  const Result text = RunCli("recover --estimator model --currents 1,1,1,1");
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(text.out.rfind("status inconsistent: no Sun direction gives these currents", 0), 0u)
+      << text.out;
+  EXPECT_EQ(Lines(text.out), 1);
+  // The paper's method answers as the paper does, with the residual of its answer.
+  const Result paper = RunCli("recover --json --estimator paper --currents 0.1,0.1,0,0");
+  const std::regex ok_residual(R"(.*"status":"ok","residual":([0-9.e-]+)\}\n)");
+  ASSERT_TRUE(std::regex_match(paper.out, m, ok_residual)) << paper.out;
+  EXPECT_GT(std::stod(m[1]), 0.1);
+  const Result none = RunCli("recover --json --estimator model --currents 0,0,0,0");
+  EXPECT_NE(none.out.find("\"status\":\"no_sun\",\"residual\":null,"), std::string::npos)
+      << none.out;
 }
 
 TEST(CliTest, RecoverReportsNoSunAndBadCurrents) {

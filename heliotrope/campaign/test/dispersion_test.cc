@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "heliotrope/core/parameter_error.h"
+#include "heliotrope/estimation/model_estimator.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
+#include "heliotrope/sensor/sensor_errors.h"
 
 namespace heliotrope::campaign {
 namespace {
@@ -27,6 +29,70 @@ double ChiSquare(const std::vector<double>& u, int bins) {
 
 // χ² with 19 degrees of freedom exceeds 43.82 with probability 0.001.
 constexpr double kChi2Limit19 = 43.82;
+
+TEST(DispersionTest, TheConsistencyToleranceIsTheSensorsSpecifiedErrorsAllowance) {
+  DispersionParams d;
+  EXPECT_NEAR(DispersedConsistencyTolerance(1e-3, d), 1e-3 + 3.0 * 0.014 + 1.0 / 1023.0, 1e-15);
+  // The library's default is the default configuration's, rounded up.
+  EXPECT_GE(estimation::kDefaultConsistencyTolerance, DispersedConsistencyTolerance(1e-3, d));
+  EXPECT_LT(estimation::kDefaultConsistencyTolerance,
+            DispersedConsistencyTolerance(1e-3, d) + 1e-4);
+  EXPECT_EQ(MakeCase(sim::Scenario{}, d, 1, 0).consistency_tolerance,
+            DispersedConsistencyTolerance(1e-3, d));
+  d.enabled = false;
+  EXPECT_EQ(DispersedConsistencyTolerance(1e-3, d), 1e-3);
+}
+
+TEST(DispersionTest, NoReadingOfTheWorstSpecifiedSensorIsInconsistent) {
+  // The sensor at the ends of its specified errors — the largest noise σ, the coarsest ADC,
+  // every face's bias and scale factor at ±3σ, the dark threshold — over Sun directions
+  // uniform on the whole sphere: the model estimator with the campaign's consistency
+  // tolerance calls no reading inconsistent, i.e. every reading has a fit within it. The best
+  // fit itself (the estimator's search, forced by a tolerance of 1e-12), taken for every
+  // tenth reading, shows the margin: below 0.8 of the tolerance, and with noise and ADC alone
+  // below a sixth of it.
+  const DispersionParams d;
+  const double tolerance = DispersedConsistencyTolerance(1e-3, d);
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const estimation::ModelEstimator fit(sensor, 1e-12);
+  const estimation::ModelEstimator model(sensor, tolerance);
+  Rng rng(42);
+  double largest = 0.0, largest_noise_only = 0.0;
+  int readings = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d sun = rng.Normal3().normalized();
+    for (bool calibration : {true, false}) {
+      sensor::SensorErrors errors;
+      for (int n = 0; n < 4; ++n) {
+        const double sign_scale = rng.Uniform() < 0.5 ? -3.0 : 3.0;
+        const double sign_bias = rng.Uniform() < 0.5 ? -3.0 : 3.0;
+        errors.scale[static_cast<std::size_t>(n)] =
+            calibration ? sign_scale * d.sensor_scale_sigma : 0.0;
+        errors.bias[static_cast<std::size_t>(n)] =
+            calibration ? sign_bias * d.sensor_bias_sigma : 0.0;
+      }
+      errors.noise_sigma = d.sensor_noise_max;
+      errors.adc_bits = d.adc_bits_min;
+      errors.dark_threshold = d.dark_threshold;
+      const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+      const sensor::Currents i =
+          sensor::ApplySensorErrors(sensor, errors, sensor::MeasureCurrents(sensor, sun), z);
+      const estimation::SunEstimate e = model.Estimate(i);
+      if (e.status == estimation::EstimateStatus::kNoSun) continue;
+      ++readings;
+      EXPECT_NE(e.status, estimation::EstimateStatus::kInconsistent)
+          << i[0] << "," << i[1] << "," << i[2] << "," << i[3];
+      if (k % 10 != 0) continue;
+      double& worst = calibration ? largest : largest_noise_only;
+      worst = std::max(worst, fit.Estimate(i).residual);
+    }
+  }
+  EXPECT_GT(readings, 1800);  // about half the sphere is in view
+  EXPECT_LT(largest, 0.8 * tolerance);
+  EXPECT_LT(largest_noise_only, tolerance / 6.0);
+  RecordProperty("largest_residual", std::to_string(largest));
+  RecordProperty("largest_residual_noise_and_adc", std::to_string(largest_noise_only));
+}
 
 TEST(DispersionTest, AttitudeIsUniformOverRotations) {
   // For a uniform rotation the rotated +X is uniform on the sphere (its z uniform in [−1, 1],

@@ -211,7 +211,7 @@ TEST(PaperEstimatorTest, BadCurrentsGetTheirStatusAndFace) {
     EXPECT_EQ(e.bad_face, c.face);
     EXPECT_TRUE(e.sun_S.allFinite());
     EXPECT_NEAR(e.sun_S.norm(), 1.0, 1e-15);
-    EXPECT_FALSE(DescribeStatus(e, c.currents, 1.0).empty());
+    EXPECT_FALSE(DescribeStatus(e, c.currents, 1.0, kDefaultConsistencyTolerance).empty());
   }
   // Within the stated tolerance a current at I_max is accepted and treated as I_max.
   const SunEstimate at_limit = estimator.Estimate({0.0, 0.0, 1.0 + 5e-7, 0.0});

@@ -97,8 +97,12 @@ TEST(AllocationTest, ModelAndTrackingEstimatorsDoNotAllocate) {
   g_allocations = 0;
   g_armed = true;
   for (int k = 0; k < 2000; ++k) {
-    const sensor::Currents i =
+    sensor::Currents i =
         sensor::MeasureCurrents(sensor, SunFromAngles(DegToRad(0.045 * k), DegToRad(3.0 * k)));
+    // A few readings off the model: a face lit by noise (the search) or opposite faces lit
+    // (inconsistent).
+    if (k % 50 == 1 && i[1] == 0.0) i[1] = 0.012;
+    if (k % 50 == 3) i = {0.1, 0.1, 0.0, 0.0};
     sink += model->Estimate(i).sun_S.x() + wls->Estimate(i).sun_S.x();
     sink += tracking.Update(i, Eigen::Vector3d(0.001, 0.0, -0.002), 0.1, &state).sun_S.x();
   }
