@@ -59,10 +59,12 @@ std::string SummaryJson(const campaign::CampaignSummary& s, const CampaignRun& r
   return fmt::format(
       R"({{"cases":{},"seed":{},"all":{},"sun_in_view_at_start":{},"sun_not_in_view_at_start":{},"worst":[{}],)"
       R"("internal_failures":{{"count":{},"first":[{}]}},)"
+      R"("inconsistent_readings":{{"total":{},"cases":{}}},)"
       R"("timing":{{"threads":{},"cases_run":{},"wall_s":{},"cases_per_s":{},"sim_s_per_wall_s":{}}}}})"
       "\n",
       run.cases, run.seed, GroupJson(s.all), GroupJson(s.sun_in_view), GroupJson(s.sun_not_in_view),
-      worst, s.internal_failures, internal, run.threads, run.cases_run, io::JsonNumber(run.wall_s),
+      worst, s.internal_failures, internal, s.inconsistent_readings,
+      s.cases_with_inconsistent_readings, run.threads, run.cases_run, io::JsonNumber(run.wall_s),
       io::JsonNumber(run.wall_s > 0 ? static_cast<double>(run.cases_run) / run.wall_s : 0.0),
       io::JsonNumber(run.wall_s > 0 ? run.simulated_s / run.wall_s : 0.0));
 }
@@ -94,6 +96,13 @@ std::string SummaryTable(const campaign::CampaignSummary& s, const CampaignRun& 
       out += fmt::format("  case {}: {}: {}\n", c.case_index, c.failure,
                          RerunCommand(run, c.case_index));
     }
+  }
+  if (s.inconsistent_readings > 0) {
+    out += fmt::format(
+        "inconsistent readings (no Sun direction fits them; not steered by): {} control cycle{} in "
+        "{} case{}\n",
+        s.inconsistent_readings, s.inconsistent_readings == 1 ? "" : "s",
+        s.cases_with_inconsistent_readings, s.cases_with_inconsistent_readings == 1 ? "" : "s");
   }
   out += "worst cases:\n";
   for (const auto& c : s.worst) {

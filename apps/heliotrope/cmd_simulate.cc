@@ -32,7 +32,7 @@ std::string SummaryJson(const sim::RunResult& r) {
       "deg\":{},"
       "\"max_phi_err_deg\":{},\"max_angle_err_deg\":{},\"max_angle_err_after_10s_deg\":{},\"final_"
       "pointing_err_deg\":{},\"final_rate_deg_s\":{},\"sim_time_s\":"
-      "{},\"failure\":{}}}\n",
+      "{},\"inconsistent_readings\":{},\"failure\":{}}}\n",
       r.success ? "true" : "false",
       r.acquisition_time_s ? io::JsonNumber(*r.acquisition_time_s) : std::string("null"),
       io::JsonNumber(r.fuel_kg), r.pulses, io::JsonNumber(RadToDeg(r.max_alpha_err_rad)),
@@ -40,7 +40,7 @@ std::string SummaryJson(const sim::RunResult& r) {
       io::JsonNumber(RadToDeg(r.max_angle_err_after_10s_rad)),
       io::JsonNumber(RadToDeg(r.final_pointing_err_rad)),
       io::JsonNumber(RadToDeg(r.final_rate_rad_s)), io::JsonNumber(r.sim_time_s),
-      r.failure.empty() ? std::string("null") : io::JsonString(r.failure));
+      r.inconsistent_readings, r.failure.empty() ? std::string("null") : io::JsonString(r.failure));
 }
 
 void Run(const SimulateOptions& options) {
@@ -90,6 +90,12 @@ void Run(const SimulateOptions& options) {
       "deg)\n",
       RadToDeg(result.max_alpha_err_rad), RadToDeg(result.max_phi_err_rad),
       RadToDeg(config.scenario.phi_err_min_alpha_rad));
+  if (result.inconsistent_readings > 0) {
+    fmt::print(
+        "{} control cycle{} with an inconsistent reading (no Sun direction fits it; not "
+        "steered by)\n",
+        result.inconsistent_readings, result.inconsistent_readings == 1 ? "" : "s");
+  }
   constexpr std::size_t kShown = 12;
   fmt::print("{} mode change{}:", result.modes.size(), result.modes.size() == 1 ? "" : "s");
   for (std::size_t k = 0; k < std::min(kShown, result.modes.size()); ++k) {

@@ -63,6 +63,7 @@ CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint
   c.final_pointing_err_deg = RadToDeg(r.final_pointing_err_rad);
   c.final_rate_deg_s = RadToDeg(r.final_rate_rad_s);
   c.sim_time_s = r.sim_time_s;
+  c.inconsistent_readings = r.inconsistent_readings;
   c.failure = r.failure;
   return c;
 }

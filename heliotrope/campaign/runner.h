@@ -29,6 +29,7 @@ struct CaseRecord {
   double final_pointing_err_deg = 0.0;
   double final_rate_deg_s = 0.0;
   double sim_time_s = 0.0;
+  long inconsistent_readings = 0;  ///< sim::RunResult::inconsistent_readings
   /// Empty, or why the case failed internally: the error it threw, or a non-finite state
   /// (sim::RunResult::failure). Such a case is recorded as failed and the campaign goes on.
   std::string failure;

@@ -41,6 +41,8 @@ CampaignSummary Summarize(std::vector<CaseRecord> records, std::size_t worst_cou
   order.resize(std::min(worst_count, order.size()));
   s.worst = order;
   for (const CaseRecord& c : records) {
+    s.inconsistent_readings += c.inconsistent_readings;
+    s.cases_with_inconsistent_readings += c.inconsistent_readings > 0;
     if (c.failure.empty()) continue;
     if (++s.internal_failures <= kListedInternalFailures) s.first_internal_failures.push_back(c);
   }

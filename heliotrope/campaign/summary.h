@@ -18,10 +18,12 @@ struct Group {
 
 struct CampaignSummary {
   Group all, sun_in_view, sun_not_in_view;
-  std::vector<CaseRecord> worst;  ///< internal failures first, then the other failures
-                                  ///< (largest final pointing error), then the slowest
-                                  ///< acquisitions; at most five
-  long internal_failures = 0;     ///< cases that threw or went non-finite (CaseRecord::failure)
+  std::vector<CaseRecord> worst;   ///< internal failures first, then the other failures
+                                   ///< (largest final pointing error), then the slowest
+                                   ///< acquisitions; at most five
+  long internal_failures = 0;      ///< cases that threw or went non-finite (CaseRecord::failure)
+  long inconsistent_readings = 0;  ///< control cycles with an inconsistent reading, all cases
+  long cases_with_inconsistent_readings = 0;        ///< cases with at least one
   std::vector<CaseRecord> first_internal_failures;  ///< the first (by case) of them; at most 20
 };
 

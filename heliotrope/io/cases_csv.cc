@@ -11,12 +11,12 @@ namespace heliotrope::io {
 
 std::string FormatCaseRow(const campaign::CaseRecord& c) {
   return fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index, c.campaign_seed,
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index, c.campaign_seed,
       c.success ? "true" : "false",
       c.acquisition_time_s ? fmt::format("{}", *c.acquisition_time_s) : std::string(), c.fuel_kg,
       c.pulses, c.sun_in_view_at_start ? "true" : "false", c.initial_alpha_deg,
       c.initial_rate_deg_s, c.max_alpha_err_deg, c.max_phi_err_deg, c.final_pointing_err_deg,
-      c.final_rate_deg_s, c.sim_time_s);
+      c.final_rate_deg_s, c.sim_time_s, c.inconsistent_readings);
 }
 
 namespace {
@@ -68,11 +68,22 @@ std::vector<std::string_view> CompleteLines(std::string_view text, std::size_t* 
   return lines;
 }
 
+// Why `line` is not the header: an older version's has the first columns of this one's.
+std::string CasesHeaderError(std::string_view line) {
+  const std::string_view header = kCasesHeader;
+  if (line.empty() || !header.starts_with(line) || header[line.size()] != ',')
+    return "cases.csv:1 is not the cases.csv header";
+  return fmt::format(
+      "cases.csv:1 is the header of an older version's cases.csv, without the columns {}; "
+      "this version cannot resume it: start the campaign in a new folder",
+      header.substr(line.size() + 1));
+}
+
 }  // namespace
 
 std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
-  const std::vector<std::string_view> f = Split(line, 15);
-  if (f.size() != 14) return std::nullopt;
+  const std::vector<std::string_view> f = Split(line, 16);
+  if (f.size() != 15) return std::nullopt;
   campaign::CaseRecord c;
   double acquisition = 0.0;
   const bool ok =
@@ -85,7 +96,8 @@ std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
       ParseIn(f[9], 0.0, 180.0, &c.max_alpha_err_deg) &&
       ParseIn(f[10], 0.0, 180.0, &c.max_phi_err_deg) &&
       ParseIn(f[11], 0.0, 180.0, &c.final_pointing_err_deg) &&
-      ParseIn(f[12], 0.0, kInf, &c.final_rate_deg_s) && ParseIn(f[13], 0.0, kInf, &c.sim_time_s);
+      ParseIn(f[12], 0.0, kInf, &c.final_rate_deg_s) && ParseIn(f[13], 0.0, kInf, &c.sim_time_s) &&
+      ParseNumber(f[14], &c.inconsistent_readings) && c.inconsistent_readings >= 0;
   if (!ok || c.success != !f[3].empty()) return std::nullopt;
   if (!f[3].empty()) c.acquisition_time_s = acquisition;
   return c;
@@ -152,7 +164,7 @@ FinishedCases ReadFinishedCases(std::string_view cases_text, std::string_view fa
   std::set<long> seen;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (i == 0) {
-      if (lines[0] != kCasesHeader) throw CasesCsvError("cases.csv:1 is not the cases.csv header");
+      if (lines[0] != kCasesHeader) throw CasesCsvError(CasesHeaderError(lines[0]));
       continue;
     }
     auto record = ParseCaseRow(lines[i]);

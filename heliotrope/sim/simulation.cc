@@ -195,6 +195,7 @@ RunResult RunSimulation(const Scenario& scenario,
         tracker ? tracker->Update(currents, w_meas, cp.period_s, &track)
                 : estimator->Estimate(currents);
     const double t_s = static_cast<double>(t_ns) / 1e9;
+    result.inconsistent_readings += estimate.status == estimation::EstimateStatus::kInconsistent;
     if (t_ns == 0) result.sun_in_view_at_start = estimate.ok();
     if (estimate.ok() && !first_in_view_s) first_in_view_s = t_s;
     // An estimate equal to the truth to 1e-15 (the exact cases, all of hold) adds no error:

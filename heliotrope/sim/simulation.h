@@ -107,6 +107,10 @@ struct RunResult {
   double final_pointing_err_rad = 0.0;       ///< angle between e_target and the true Sun at the end
   double final_rate_rad_s = 0.0;             ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
+  /// Control cycles whose reading the estimator found inconsistent (no direction fits it):
+  /// neither the estimate's statistics nor the controller used them (always 0 for the
+  /// estimators that do not fit the model, paper and wls)
+  long inconsistent_readings = 0;
   std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
   /// Empty, or why the run stopped early as a failure: the state stopped being finite, or
   /// the body rate exceeded 1 rad per integration step (a torque far beyond the thrusters':

@@ -122,6 +122,22 @@ TEST(CliTest, RecoverWithTheModelReportsItsCandidates) {
             0);
 }
 
+TEST(CliTest, ResumeRefusesTheCasesOfAnOlderVersion) {
+  const fs::path dir = TempDir() / "older";
+  ASSERT_EQ(RunCli("campaign --cases 3 --out " + dir.string()).status, 0);
+  EXPECT_NE(Slurp(dir / "summary.json").find("\"inconsistent_readings\":{\"total\":0,\"cases\":0}"),
+            std::string::npos);
+  // cases.csv as the version before the inconsistent_readings column wrote it.
+  std::istringstream in(Slurp(dir / "cases.csv"));
+  std::string older, line;
+  while (std::getline(in, line)) older += line.substr(0, line.rfind(',')) + "\n";
+  std::ofstream(dir / "cases.csv") << older;
+  ExpectUsageError("campaign --cases 3 --resume --out " + dir.string(),
+                   "cases.csv:1 is the header of an older version's cases.csv, without the "
+                   "columns inconsistent_readings");
+  EXPECT_EQ(Slurp(dir / "cases.csv"), older);
+}
+
 TEST(CliTest, StudiesWriteTheirExactHeaders) {
   const fs::path characteristic = TempDir() / "characteristic.csv";
   const Result c = RunCli("characteristic --step 1 --out " + characteristic.string());
@@ -182,7 +198,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
       R"(\{"success":true,"acquisition_time_s":[0-9.e+-]+,"fuel_kg":[0-9.e+-]+,"pulses":[0-9]+,)"
       R"("max_alpha_err_deg":[0-9.e+-]+,"max_phi_err_deg":[0-9.e+-]+,"max_angle_err_deg":[0-9.e+-]+,)"
       R"("max_angle_err_after_10s_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
-      R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"failure":null\}\n)");
+      R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"inconsistent_readings":0,)"
+      R"("failure":null\}\n)");
   EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
 
   const fs::path a = TempDir() / "sim_a", b = TempDir() / "sim_b";
@@ -250,7 +267,7 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
       header,
       "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
       "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
-      "s,sim_time_s");
+      "s,sim_time_s,inconsistent_readings");
   const auto rows = SortedRows(one / "cases.csv");
   ASSERT_EQ(rows.size(), 300u);
   EXPECT_EQ(rows, SortedRows(two / "cases.csv"));

@@ -58,17 +58,60 @@ TEST(RunnerTest, RowsReadBackExactly) {
   EXPECT_EQ(io::FormatCaseRow(*back), io::FormatCaseRow(r));
   EXPECT_FALSE(io::ParseCaseRow("1,2,true").has_value());
   EXPECT_FALSE(
-      io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1").has_value());  // success needs a time
-  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1").has_value());
+      io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0").has_value());  // success needs a time
+  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0").has_value());
   // Nothing non-finite or out of its range reads back.
-  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1").has_value());
+  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0").has_value());
   for (const char* bad :
-       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,inf,1,1,1,1,1,1",
-        "1,9,false,,0,0,true,181,1,1,1,1,1,1", "1,9,false,,0,-1,true,1,1,1,1,1,1,1",
-        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1", "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,", "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300"}) {
+       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0", "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0",
+        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0", "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0",
+        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0", "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,", "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0"}) {
     EXPECT_FALSE(io::ParseCaseRow(bad).has_value()) << bad;
+  }
+}
+
+TEST(RunnerTest, InconsistentReadingsAreTheLastColumnAndAreSummed) {
+  CaseRecord r = RunCase(sim::Scenario{}, DispersionParams{}, 9, 4);
+  r.inconsistent_readings = 17;
+  std::string line = io::FormatCaseRow(r);
+  EXPECT_EQ(line.substr(line.rfind(',', line.size() - 2)), ",17\n");
+  line.pop_back();
+  const auto back = io::ParseCaseRow(line);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->inconsistent_readings, 17);
+  EXPECT_EQ(std::string(io::kCasesHeader).substr(std::string(io::kCasesHeader).rfind(',')),
+            ",inconsistent_readings");
+  // A row of the earlier format (14 fields, no count) and a count that is not one are refused.
+  for (const char* bad :
+       {"1,9,false,,0,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,1,1,1,1,1,1,1,-1",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,1.5", "1,9,false,,0,0,true,1,1,1,1,1,1,1,"}) {
+    EXPECT_FALSE(io::ParseCaseRow(bad).has_value()) << bad;
+  }
+  std::vector<CaseRecord> records(4);
+  for (long k = 0; k < 4; ++k) {
+    records[static_cast<std::size_t>(k)].case_index = k;
+    records[static_cast<std::size_t>(k)].inconsistent_readings = k % 2 == 1 ? 10 * k : 0;
+  }
+  const CampaignSummary s = Summarize(records);
+  EXPECT_EQ(s.inconsistent_readings, 40);
+  EXPECT_EQ(s.cases_with_inconsistent_readings, 2);
+}
+
+TEST(RunnerTest, ResumeRefusesACasesCsvOfTheEarlierFormatSayingSo) {
+  const std::string old_header =
+      "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
+      "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
+      "s,sim_time_s";
+  try {
+    io::ReadFinishedCases(old_header + "\n1,9,false,,0,0,true,1,1,1,1,1,1,1\n", "", 9, 100);
+    FAIL() << "an old cases.csv was read";
+  } catch (const io::CasesCsvError& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("cases.csv:1"), std::string::npos) << what;
+    EXPECT_NE(what.find("older version"), std::string::npos) << what;
+    EXPECT_NE(what.find("inconsistent_readings"), std::string::npos) << what;
   }
 }
 

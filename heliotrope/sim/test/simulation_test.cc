@@ -59,6 +59,37 @@ TEST(SimulationTest, DefaultTestTurnSucceedsAsFiguresNineToElevenShow) {
   EXPECT_GT(RadToDeg(r.max_alpha_err_rad), 10.0);
 }
 
+TEST(SimulationTest, InconsistentReadingsAreCountedAndNotSteeredBy) {
+  // A cell that has lost half its gain: whenever it is lit, no direction gives the four
+  // readings. The estimators that fit the model say so; the controller treats such a cycle
+  // as one without a reading (search), and the run counts them.
+  Scenario s = TestTurn(40.0, 100.0);
+  s.sensor_errors.scale[0] = -0.5;
+  s.time_limit_s = 20.0;
+  for (const char* name : {"tracking", "model"}) {
+    s.estimator_name = name;
+    RunResult r;
+    const auto rows = Trace(s, &r);
+    long unsteered = 0;
+    for (const TraceRow& row : rows) {
+      if (row.estimate_valid || row.lit == 0) continue;
+      ++unsteered;
+      EXPECT_EQ(row.mode, control::Mode::kSearch) << name << " at " << row.t_s << " s";
+    }
+    EXPECT_GT(r.inconsistent_readings, 0) << name;
+    EXPECT_EQ(r.inconsistent_readings, unsteered) << name;
+  }
+  // The paper's method answers regardless: no reading is inconsistent for it.
+  s.estimator_name = "paper";
+  EXPECT_EQ(RunSimulation(s).inconsistent_readings, 0);
+  // An ideal sensor gives none, with every estimator.
+  for (const char* name : {"tracking", "model", "paper", "wls"}) {
+    Scenario ideal = TestTurn();
+    ideal.estimator_name = name;
+    EXPECT_EQ(RunSimulation(ideal).inconsistent_readings, 0) << name;
+  }
+}
+
 TEST(SimulationTest, SunBehindTheSpacecraftIsFoundBySearch) {
   RunResult r;
   Trace(TestTurn(150.0, 30.0), &r);
