@@ -125,9 +125,11 @@ RunResult RunSimulation(const Scenario& scenario,
                         const std::function<void(const TraceRow&)>& trace) {
   ValidateScenario(scenario);
   const sensor::PyramidSensor sensor(scenario.sensor);
-  const auto estimator = estimation::MakeEstimator(scenario.estimator_name, sensor);
+  const auto estimator =
+      estimation::MakeEstimator(scenario.estimator_name, sensor, scenario.consistency_tolerance);
   std::optional<estimation::TrackingEstimator> tracker;
-  if (scenario.estimator_name == "tracking") tracker.emplace(sensor, scenario.control.R_BS);
+  if (scenario.estimator_name == "tracking")
+    tracker.emplace(sensor, scenario.control.R_BS, scenario.consistency_tolerance);
   estimation::TrackingState track;
   std::optional<double> first_in_view_s;
   const dynamics::RigidBody body(scenario.inertia_kg_m2);
@@ -193,6 +195,7 @@ RunResult RunSimulation(const Scenario& scenario,
         tracker ? tracker->Update(currents, w_meas, cp.period_s, &track)
                 : estimator->Estimate(currents);
     const double t_s = static_cast<double>(t_ns) / 1e9;
+    result.inconsistent_readings += estimate.status == estimation::EstimateStatus::kInconsistent;
     if (t_ns == 0) result.sun_in_view_at_start = estimate.ok();
     if (estimate.ok() && !first_in_view_s) first_in_view_s = t_s;
     // An estimate equal to the truth to 1e-15 (the exact cases, all of hold) adds no error:

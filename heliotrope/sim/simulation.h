@@ -52,10 +52,12 @@ struct Scenario {
   std::optional<std::vector<dynamics::Thruster>> model_thrusters;
   dynamics::GyroParams gyro;
   control::ControllerParams control;
-  bool control_enabled = true;                       ///< false: a torque-free body
-  bool guard_estimate = true;                        ///< steer by control::SelectGuidanceVector
-  double consistency_tolerance = 1e-3;               ///< [-] relative to I_max, for the guard
-  Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();  ///< [-] Sun direction in N (fixed)
+  bool control_enabled = true;  ///< false: a torque-free body
+  bool guard_estimate = true;   ///< steer by control::SelectGuidanceVector
+  /// [-] relative to I_max: the largest ModelResidual of a reading that fits, for the guard and
+  /// for the estimators that fit the model (beyond it they call the reading inconsistent)
+  double consistency_tolerance = 1e-3;
+  Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();          ///< [-] Sun direction in N (fixed)
   Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();  ///< initial attitude
   Eigen::Vector3d w_NB_B = Eigen::Vector3d::Zero();          ///< [rad/s] initial body rate
   Eigen::Vector3d disturbance_B = Eigen::Vector3d::Zero();   ///< [N·m] constant disturbance
@@ -105,6 +107,10 @@ struct RunResult {
   double final_pointing_err_rad = 0.0;       ///< angle between e_target and the true Sun at the end
   double final_rate_rad_s = 0.0;             ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
+  /// Control cycles whose reading the estimator found inconsistent (no direction fits it):
+  /// neither the estimate's statistics nor the controller used them (always 0 for the
+  /// estimators that do not fit the model, paper and wls)
+  long inconsistent_readings = 0;
   std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
   /// Empty, or why the run stopped early as a failure: the state stopped being finite, or
   /// the body rate exceeded 1 rad per integration step (a torque far beyond the thrusters':

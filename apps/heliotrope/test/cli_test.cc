@@ -55,11 +55,40 @@ TEST(CliTest, RecoverRoundTripsTheCurrents) {
   const Result r = RunCli(args.str());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex shape(
-      R"(\{"sun_s":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":([-0-9.e]+),"phi_deg":([-0-9.e]+),"lit":([0-4]),"status":"ok"(,"unique":.*)?\}\n)");
+      R"(\{"sun_s":\[[-0-9.e]+,[-0-9.e]+,[-0-9.e]+\],"alpha_deg":([-0-9.e]+),"phi_deg":([-0-9.e]+),"lit":([0-4]),"status":"ok","residual":([0-9.e-]+)(,"unique":.*)?\}\n)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(r.out, m, shape)) << r.out;
   EXPECT_NEAR(std::stod(m[1]), 40.0, 1e-9);
   EXPECT_NEAR(std::stod(m[2]), 100.0, 1e-9);
+  EXPECT_LT(std::stod(m[4]), 1e-12);
+}
+
+TEST(CliTest, RecoverSaysWhenNoSunDirectionGivesTheCurrents) {
+  // Opposite faces lit, the others dark: no direction gives it; the best fit misses by 0.1.
+  const std::regex inconsistent(
+      R"(\{"sun_s":null,"alpha_deg":null,"phi_deg":null,"lit":2,"status":"inconsistent",)"
+      R"("residual":([0-9.e-]+),"reason":"no Sun direction [^"]*0\.044 I_max[^"]*"\}\n)");
+  std::smatch m;
+  for (const char* estimator : {"model", "tracking"}) {
+    const Result r =
+        RunCli(std::string("recover --json --estimator ") + estimator + " --currents 0.1,0.1,0,0");
+    EXPECT_EQ(r.status, 0) << r.err;
+    ASSERT_TRUE(std::regex_match(r.out, m, inconsistent)) << r.out;
+    EXPECT_NEAR(std::stod(m[1]), 0.1, 1e-6);
+  }
+  const Result text = RunCli("recover --estimator model --currents 1,1,1,1");
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(text.out.rfind("status inconsistent: no Sun direction gives these currents", 0), 0u)
+      << text.out;
+  EXPECT_EQ(Lines(text.out), 1);
+  // The paper's method answers as the paper does, with the residual of its answer.
+  const Result paper = RunCli("recover --json --estimator paper --currents 0.1,0.1,0,0");
+  const std::regex ok_residual(R"(.*"status":"ok","residual":([0-9.e-]+)\}\n)");
+  ASSERT_TRUE(std::regex_match(paper.out, m, ok_residual)) << paper.out;
+  EXPECT_GT(std::stod(m[1]), 0.1);
+  const Result none = RunCli("recover --json --estimator model --currents 0,0,0,0");
+  EXPECT_NE(none.out.find("\"status\":\"no_sun\",\"residual\":null,"), std::string::npos)
+      << none.out;
 }
 
 TEST(CliTest, RecoverReportsNoSunAndBadCurrents) {
@@ -95,6 +124,22 @@ TEST(CliTest, RecoverWithTheModelReportsItsCandidates) {
                    (TempDir() / "w.csv").string())
                 .status,
             0);
+}
+
+TEST(CliTest, ResumeRefusesTheCasesOfAnOlderVersion) {
+  const fs::path dir = TempDir() / "older";
+  ASSERT_EQ(RunCli("campaign --cases 3 --out " + dir.string()).status, 0);
+  EXPECT_NE(Slurp(dir / "summary.json").find("\"inconsistent_readings\":{\"total\":0,\"cases\":0}"),
+            std::string::npos);
+  // cases.csv as the version before the inconsistent_readings column wrote it.
+  std::istringstream in(Slurp(dir / "cases.csv"));
+  std::string older, line;
+  while (std::getline(in, line)) older += line.substr(0, line.rfind(',')) + "\n";
+  std::ofstream(dir / "cases.csv") << older;
+  ExpectUsageError("campaign --cases 3 --resume --out " + dir.string(),
+                   "cases.csv:1 is the header of an older version's cases.csv, without the "
+                   "columns inconsistent_readings");
+  EXPECT_EQ(Slurp(dir / "cases.csv"), older);
 }
 
 TEST(CliTest, StudiesWriteTheirExactHeaders) {
@@ -157,7 +202,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
       R"(\{"success":true,"acquisition_time_s":[0-9.e+-]+,"fuel_kg":[0-9.e+-]+,"pulses":[0-9]+,)"
       R"("max_alpha_err_deg":[0-9.e+-]+,"max_phi_err_deg":[0-9.e+-]+,"max_angle_err_deg":[0-9.e+-]+,)"
       R"("max_angle_err_after_10s_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
-      R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"failure":null\}\n)");
+      R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"inconsistent_readings":0,)"
+      R"("failure":null\}\n)");
   EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
 
   const fs::path a = TempDir() / "sim_a", b = TempDir() / "sim_b";
@@ -273,7 +319,7 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
       header,
       "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
       "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
-      "s,sim_time_s");
+      "s,sim_time_s,inconsistent_readings");
   const auto rows = SortedRows(one / "cases.csv");
   ASSERT_EQ(rows.size(), 300u);
   EXPECT_EQ(rows, SortedRows(two / "cases.csv"));
