@@ -44,15 +44,6 @@ std::string ReadFile(const fs::path& path) {
   }
 }
 
-// What the campaign's results depend on; a resumed run must match it line for line.
-std::string Fingerprint(const io::Config& config, long cases, std::uint64_t seed) {
-  std::string text = fmt::format("cases = {}\nseed = {}\n", cases, seed);
-  for (const io::ResolvedKey& key : config.resolved) {
-    if (key.key == "campaign.cases" || key.key == "campaign.seed") continue;
-    text += fmt::format("{} = {}\n", key.key, key.value);
-  }
-  return text;
-}
 
 // Cuts `path` to its first `bytes` (a line a kill left without its newline), so that
 // appending continues on a clean line.
@@ -241,7 +232,7 @@ Prepared Prepare(const CampaignOptions& o, const io::Config& config, long cases,
                                    io::OneLine(o.out), error.what()));
     }
   }
-  const std::string fingerprint = Fingerprint(config, cases, seed);
+  const std::string fingerprint = CampaignFingerprint(config, cases, seed);
   if (!fs::exists(p.csv)) {
     fs::remove(p.failures_csv);  // a stale one without its cases
   } else {
@@ -301,8 +292,14 @@ std::string RerunSuffix(const ConfigOptions& config) {
   return suffix;
 }
 
+// What the campaign's results depend on; a resumed run must match it line for line.
 std::string CampaignFingerprint(const io::Config& config, long cases, std::uint64_t seed) {
-  return Fingerprint(config, cases, seed);
+  std::string text = fmt::format("cases = {}\nseed = {}\n", cases, seed);
+  for (const io::ResolvedKey& key : config.resolved) {
+    if (key.key == "campaign.cases" || key.key == "campaign.seed") continue;
+    text += fmt::format("{} = {}\n", key.key, key.value);
+  }
+  return text;
 }
 
 void RunCampaign(const CampaignOptions& o) {
