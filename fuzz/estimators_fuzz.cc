@@ -100,7 +100,7 @@ struct Sensors {
 const Sensors& All() {
   static const Sensors all = [] {
     Sensors s;
-    // The default (SPEC's), a flatter pyramid, a steep one with a low cut-off, another I_max.
+    // The default (the specification's), a flatter pyramid, a steep one with a low cut-off, another I_max.
     const sensor::PyramidSensorParams params[4] = {
         {sensor::DefaultBeta(), 70.0 * M_PI / 180, 85.0 * M_PI / 180, 1.0},
         {55.0 * M_PI / 180, 60.0 * M_PI / 180, 89.0 * M_PI / 180, 1.0},

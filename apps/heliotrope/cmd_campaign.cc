@@ -1,4 +1,4 @@
-// `heliotrope campaign`: the 10,000-case Monte Carlo proof (SPEC §6), threaded, streamed to
+// `heliotrope campaign`: the 10,000-case Monte Carlo proof (docs/specification.md §6), threaded, streamed to
 // cases.csv as cases finish, resumable after any interruption.
 
 #include <fcntl.h>
@@ -418,7 +418,7 @@ void RunCampaign(const CampaignOptions& o) {
 void AddCampaignCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
       "campaign",
-      "The Monte Carlo campaign (SPEC section 6): random attitudes, rates and dispersions");
+      "The Monte Carlo campaign (docs/specification.md section 6): random attitudes, rates and dispersions");
   auto options = std::make_shared<CampaignOptions>();
   AddConfigOptions(*command, options->config);
   command->add_option("--cases", options->cases, "Number of cases (default: campaign.cases, 10000)")

@@ -1,5 +1,5 @@
 // `heliotrope compare`: the estimators side by side, per band of α, ideal and with noise
-// and ADC quantisation (issue 5).
+// and ADC quantisation.
 
 #include <fmt/format.h>
 

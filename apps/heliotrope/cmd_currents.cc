@@ -1,4 +1,4 @@
-// `heliotrope currents`: the four photocell currents for a Sun direction (SPEC §2).
+// `heliotrope currents`: the four photocell currents for a Sun direction (docs/specification.md §2).
 
 #include <fmt/format.h>
 
@@ -71,7 +71,7 @@ void Run(const CurrentsOptions& options) {
 
 void AddCurrentsCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "currents", "The four photocell currents for a Sun direction (SPEC section 2)");
+      "currents", "The four photocell currents for a Sun direction (docs/specification.md section 2)");
   auto options = std::make_shared<CurrentsOptions>();
   AddConfigOptions(*command, options->config);
   auto* alpha = command->add_option("--alpha", options->alpha_deg,

@@ -1,4 +1,4 @@
-// `heliotrope recover`: the Sun direction from four currents (SPEC §3).
+// `heliotrope recover`: the Sun direction from four currents (docs/specification.md §3).
 
 #include <fmt/format.h>
 
@@ -95,7 +95,7 @@ void Run(const RecoverOptions& options) {
 
 void AddRecoverCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "recover", "The Sun direction in the sensor frame from four currents (SPEC section 3)");
+      "recover", "The Sun direction in the sensor frame from four currents (docs/specification.md section 3)");
   auto options = std::make_shared<RecoverOptions>();
   AddConfigOptions(*command, options->config);
   command

@@ -1,4 +1,4 @@
-// `heliotrope simulate`: one run of the CSO mode (SPEC §4-5), by default the paper's test
+// `heliotrope simulate`: one run of the CSO mode (docs/specification.md §4-5), by default the paper's test
 // turn (Figs. 9-11): the Sun first seen at α = 85°, φ = 30°; with --case K, a campaign's case.
 
 #include <fmt/format.h>
@@ -109,7 +109,7 @@ void Run(const SimulateOptions& options) {
 void AddSimulateCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
       "simulate",
-      "One simulated turn to the Sun and hold (SPEC sections 4-5; the paper's Figs. 9-11)");
+      "One simulated turn to the Sun and hold (docs/specification.md sections 4-5; the paper's Figs. 9-11)");
   auto options = std::make_shared<SimulateOptions>();
   AddConfigOptions(*command, options->config);
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");

@@ -1,5 +1,5 @@
 #pragma once
-/// The campaign's cases (SPEC §6): case k of a campaign with seed S is the base scenario with
+/// The campaign's cases (docs/specification.md §6): case k of a campaign with seed S is the base scenario with
 /// a random attitude, rate and dispersed parameters drawn from a generator seeded by
 /// (S, k) alone, so a case reruns by itself and results do not depend on threads or ranks.
 

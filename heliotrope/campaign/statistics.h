@@ -1,5 +1,5 @@
 #pragma once
-/// The campaign's statistics (SPEC §6): the success rate with its Wilson 95% interval and
+/// The campaign's statistics (docs/specification.md §6): the success rate with its Wilson 95% interval and
 /// distributions of acquisition time and fuel.
 
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-/// The campaign's summary (SPEC §6): success rate with its Wilson interval, acquisition time
+/// The campaign's summary (docs/specification.md §6): success rate with its Wilson interval, acquisition time
 /// and fuel distributions (all cases, and split by whether the Sun was in view at the
 /// start), and the worst cases.
 

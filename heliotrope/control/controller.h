@@ -1,5 +1,5 @@
 #pragma once
-/// The CSO control law and its modes (SPEC §5). The paper takes the law from its ref. [6],
+/// The CSO control law and its modes (docs/specification.md §5). The paper takes the law from its ref. [6],
 /// which is not available; this is our design, documented in docs/control.md.
 ///
 /// Per axis i, with J_i the diagonal inertia, ω_n the bandwidth and ζ the damping:

@@ -1,5 +1,5 @@
 #pragma once
-/// The angular-rate sensor (gyro), SPEC §4: constant bias, white rate noise (angle random
+/// The angular-rate sensor (gyro), docs/specification.md §4: constant bias, white rate noise (angle random
 /// walk), quantisation, and a sample period. The noise sample comes in as an argument (a
 /// standard normal draw per axis), so the model is pure and deterministic.
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The spacecraft as a rigid body (SPEC §4): Euler's equations J ω̇ = −ω × Jω + τ and the
+/// The spacecraft as a rigid body (docs/specification.md §4): Euler's equations J ω̇ = −ω × Jω + τ and the
 /// quaternion kinematics q̇ = ½ q ⊗ (0, ω), integrated by classical RK4 with the torque held
 /// constant over each (sub)step; |q| is renormalised after every step.
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Reaction-control thrusters (SPEC §4; the paper's "small-thrust engines") and the
+/// Reaction-control thrusters (docs/specification.md §4; the paper's "small-thrust engines") and the
 /// propagation of the rigid body through a control cycle with exact pulse edges.
 
 #include <Eigen/Core>
@@ -22,7 +22,7 @@ struct Thruster {
   double isp_s;                 ///< [s] specific impulse, > 0
 };
 
-/// The default of issue 3: 12 thrusters in six pure couples giving ± torque about each body
+/// The default layout: 12 thrusters in six pure couples giving ± torque about each body
 /// axis; each `thrust_n` on a `lever_arm_m` arm (a couple gives 2·thrust·arm).
 std::vector<Thruster> CouplesLayout(double thrust_n, double lever_arm_m, double min_on_time_s,
                                     double isp_s);

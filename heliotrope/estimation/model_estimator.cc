@@ -295,7 +295,7 @@ void ModelEstimator::TwoFaces(const std::array<double, 4>& g, int a, int b, SunE
   const Eigen::Vector2d& ub = u_[static_cast<std::size_t>(b)];
   const double ga = g[static_cast<std::size_t>(a)], gb = g[static_cast<std::size_t>(b)];
   if (std::abs(ua.dot(ub)) > 0.5) {
-    // Opposite faces lit, the others dark: no direction gives that (SPEC §3: two lit faces
+    // Opposite faces lit, the others dark: no direction gives that (docs/specification.md §3: two lit faces
     // are always adjacent). The nearest fit: the plane of the two normals.
     e->sun_S = UnitOrBoresight(ga * sensor_.normals()[static_cast<std::size_t>(a)] +
                                gb * sensor_.normals()[static_cast<std::size_t>(b)]);

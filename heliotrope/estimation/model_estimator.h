@@ -1,5 +1,5 @@
 #pragma once
-/// The model-inverting snapshot estimator (SPEC §3, "beyond the paper"): it uses what the
+/// The model-inverting snapshot estimator (docs/specification.md §3, "beyond the paper"): it uses what the
 /// sensor model knows — the shading K(α), the ε_PR cut-off and the faces that read zero —
 /// and returns every direction consistent with all four readings.
 ///

@@ -1,5 +1,5 @@
 #pragma once
-/// The paper's sun-direction recovery (SPEC §3), by the number of lit faces.
+/// The paper's sun-direction recovery (docs/specification.md §3), by the number of lit faces.
 ///
 /// It works on the normalised currents of eq. (5), i_n / I_max, and ignores the baffle
 /// shading K and the ε_PR cut-off, as the paper does:

@@ -1,6 +1,6 @@
 #pragma once
 /// What every sun-direction estimator returns, the checks on its input currents that all
-/// estimators share, and the interface they implement (SPEC §3).
+/// estimators share, and the interface they implement (docs/specification.md §3).
 
 #include <Eigen/Core>
 #include <array>
@@ -110,7 +110,7 @@ struct LitReadings {
 bool ReadCurrents(const sensor::Currents& currents, double i_max, SunEstimate* estimate,
                   LitReadings* readings);
 
-/// The least-squares solution of eq. (5) with all four faces lit, in closed form (SPEC §3):
+/// The least-squares solution of eq. (5) with all four faces lit, in closed form (docs/specification.md §3):
 /// X = Σg / (4 cos β), Y = (g3 − g4) / (2 sin β), Z = (g1 − g2) / (2 sin β). Not normalised.
 Eigen::Vector3d FourFaceLeastSquares(const sensor::PyramidSensor& sensor,
                                      const std::array<double, 4>& g);

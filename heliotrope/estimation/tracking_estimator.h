@@ -1,5 +1,5 @@
 #pragma once
-/// The gyro-aided tracking estimator (SPEC §3, "beyond the paper"). Each cycle it propagates
+/// The gyro-aided tracking estimator (docs/specification.md §3, "beyond the paper"). Each cycle it propagates
 /// its last estimate with the measured body rate (the Sun is fixed in N, so in S it turns at
 /// −ω_S = −R_SB ω_B), then uses the model-inverting snapshot to correct it:
 /// - a unique snapshot replaces the prediction;

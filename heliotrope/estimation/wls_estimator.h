@@ -1,5 +1,5 @@
 #pragma once
-/// The classical coarse-sun-sensor estimate, as a baseline (SPEC §3, "beyond the paper"):
+/// The classical coarse-sun-sensor estimate, as a baseline (docs/specification.md §3, "beyond the paper"):
 /// weighted least squares of n_n · v = i_n / I_max over the lit faces, weights w_n = i_n / I_max
 /// (a bright face's reading is the more reliable), normalised. With two lit faces the normal
 /// matrix is singular and the minimum-norm solution lies in the plane of the two normals;

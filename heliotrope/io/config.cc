@@ -38,7 +38,7 @@ constexpr std::string_view kDefaultToml =
 # inline tables nest at most 16 deep; integers are 64-bit, numbers doubles.
 
 [sensor]
-# The four-cell pyramid sun sensor (SPEC section 2; the paper's eqs. 1-6).
+# The four-cell pyramid sun sensor (docs/specification.md section 2; the paper's eqs. 1-6).
 # [deg] tilt of each face to the base plane, 0 < beta_deg < 90.
 # Default arctan(sqrt 6), which puts the paper's alpha_gr at 60 deg.
 beta_deg = 67.79234570140352
@@ -55,11 +55,11 @@ r_bs = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0]
 [estimator]
 # Sun-direction recovery: "tracking" (gyro-aided, the best we measured: docs/estimators.md),
 # "model" (inverts the full sensor model: shading, cut-off, dark faces; one reading at a
-# time), "wls" (weighted least squares baseline) or "paper" (SPEC section 3, the paper's).
+# time), "wls" (weighted least squares baseline) or "paper" (docs/specification.md section 3, the paper's).
 name = "tracking"
 
 [initial]
-# The state at the start of `heliotrope simulate` (the default test turn, SPEC section 5).
+# The state at the start of `heliotrope simulate` (the default test turn, docs/specification.md section 5).
 # [deg] where the Sun is first seen in the sensor frame: off-boresight angle, 0..180
 sun_alpha_deg = 85.0
 # [deg] ... and its azimuth from +Y towards +Z, any finite angle
@@ -107,7 +107,7 @@ quantisation_deg_s = 0.0
 sample_period_s = 0.1
 
 [control]
-# The CSO controller (SPEC section 5; docs/control.md). false: a torque-free body.
+# The CSO controller (docs/specification.md section 5; docs/control.md). false: a torque-free body.
 enabled = true
 # [s] control cycle, 0 < period_s <= 1e7
 period_s = 0.1
@@ -153,7 +153,7 @@ phi_err_min_alpha_deg = 5.0
 seed = 1
 
 [dispersion]
-# The campaign's random cases (SPEC section 6). Every case draws an attitude uniform over all
+# The campaign's random cases (docs/specification.md section 6). Every case draws an attitude uniform over all
 # rotations and a rate uniform in +/- rate_max_deg_s per axis; with enabled = true also the
 # parameters below (1 sigma, normal, unless "max": uniform in [0, max]).
 enabled = true
@@ -193,7 +193,7 @@ cases = 10000
 seed = 1
 
 [success]
-# SPEC section 5: the true Sun within angle_deg of e_target and every rate component within
+# docs/specification.md section 5: the true Sun within angle_deg of e_target and every rate component within
 # rate_deg_s, for window_s without a break: 0 < angle_deg <= 180, rate_deg_s > 0,
 # 0 <= window_s <= 1e7.
 angle_deg = 2.0

@@ -1,5 +1,5 @@
 #pragma once
-/// Angles and the sun-direction parametrisation of the sensor frame (SPEC §1).
+/// Angles and the sun-direction parametrisation of the sensor frame (docs/specification.md §1).
 ///
 /// Inside the library every angle is in radians; degrees appear only in names that say so.
 /// The sensor frame S has +X on the boresight; the Sun's off-boresight angle α satisfies

@@ -1,5 +1,5 @@
 #pragma once
-/// The four-cell pyramid sun sensor of the paper (SPEC §2): sun direction → four currents.
+/// The four-cell pyramid sun sensor of the paper (docs/specification.md §2): sun direction → four currents.
 ///
 /// A regular truncated four-sided pyramid with a photocell on each lateral face, the faces
 /// inclined to the base at β. Face normals in S, eq. (1) (the paper's fourth face, misprinted
@@ -27,7 +27,7 @@ struct PyramidSensorParams {
 /// β = arctan √6 (≈ 67.79°), the tilt that puts the paper's α_gr at exactly 60°.
 double DefaultBeta();
 
-/// The defaults of SPEC §2: β = arctan √6, α_M = 70°, ε_PR = 85°, I_max = 1.
+/// The defaults of docs/specification.md §2: β = arctan √6, α_M = 70°, ε_PR = 85°, I_max = 1.
 PyramidSensorParams DefaultPyramidSensorParams();
 
 /// Throws ParameterError (naming the field in the user's units: beta_deg, alpha_m_deg,
@@ -35,11 +35,11 @@ PyramidSensorParams DefaultPyramidSensorParams();
 void ValidatePyramidSensorParams(const PyramidSensorParams& params);
 
 /// α_gr = arccot(√2 cot β) = arctan(tan β / √2): up to this off-boresight angle the paper's
-/// recovery is exact for every azimuth (SPEC §3). [rad]
+/// recovery is exact for every azimuth (docs/specification.md §3). [rad]
 double AlphaGr(double beta);
 
 /// The smallest ε_PR for which no single lit face occurs at α ≤ α_gr:
-/// arccos(cos α_gr · cos β) (SPEC §3; ≈ 79.1° for the default β). [rad]
+/// arccos(cos α_gr · cos β) (docs/specification.md §3; ≈ 79.1° for the default β). [rad]
 double MinEpsPrWithoutSingleFace(double beta);
 
 /// The four photocell currents i1…i4, in the unit of I_max.

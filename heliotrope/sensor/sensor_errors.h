@@ -1,5 +1,5 @@
 #pragma once
-/// What a real sensor adds to the paper's ideal currents (SPEC §2, "beyond the paper"):
+/// What a real sensor adds to the paper's ideal currents (docs/specification.md §2, "beyond the paper"):
 /// per-face scale-factor error and bias, Gaussian noise, saturation, and ADC quantisation.
 /// The noise draws come in as arguments, so the model is pure.
 ///

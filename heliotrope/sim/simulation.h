@@ -1,5 +1,5 @@
 #pragma once
-/// One simulated run of the CSO mode (SPEC §4-5): sensor → estimator → controller →
+/// One simulated run of the CSO mode (docs/specification.md §4-5): sensor → estimator → controller →
 /// thrusters → rigid body, from the initial state to success or the time limit.
 ///
 /// Time runs in integer nanoseconds: the control period is an integer multiple of the
@@ -30,7 +30,7 @@ inline constexpr double kMaxTimeS = 1e7;
 /// of a turn per default 0.1 s step; beyond it the run says nothing about a spacecraft.
 inline constexpr double kMaxRateRadS = kTwoPi;
 
-/// SPEC §5's success: the true angle between e_target and the Sun ≤ angle and every body
+/// docs/specification.md §5's success: the true angle between e_target and the Sun ≤ angle and every body
 /// rate component ≤ rate, without a break for `window_s`.
 struct SuccessCriteria {
   double angle_rad = 0.03490658503988659;    ///< [rad] 2°

@@ -1,5 +1,5 @@
 #pragma once
-/// Estimators side by side (issue 5's `compare`): for each estimator, each band of α
+/// Estimators side by side (`heliotrope compare`): for each estimator, each band of α
 /// (0–α_gr, α_gr–α_M, α_M–90°) and each condition (ideal currents; with noise and ADC
 /// quantisation), the largest and the 95th-percentile angle error over a grid of directions.
 

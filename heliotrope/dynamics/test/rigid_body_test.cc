@@ -10,7 +10,7 @@
 namespace heliotrope::dynamics {
 namespace {
 
-// The longest run (SPEC §5's time limit) at the default step.
+// The longest run (docs/specification.md §5's time limit) at the default step.
 constexpr double kStep = 0.1;
 constexpr int kSteps = 36000;
 

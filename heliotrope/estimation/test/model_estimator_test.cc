@@ -72,7 +72,7 @@ RC_GTEST_PROP(ModelEstimatorProperty, UniqueMeansExactAndAmbiguousHoldsTheTruth,
 }
 
 TEST(ModelEstimatorTest, ExactWhereThePapersRecoveryFailsInTheShadedBand) {
-  // SPEC §3: with two lit faces the solution is unique from about α = 74° on.
+  // docs/specification.md §3: with two lit faces the solution is unique from about α = 74° on.
   const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
   const ModelEstimator model(sensor);
   for (double alpha_deg : {74.5, 75.0, 76.0}) {

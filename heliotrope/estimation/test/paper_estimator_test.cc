@@ -162,7 +162,7 @@ TEST(PaperEstimatorTest, SingleFaceUsesTheFaceAzimuthAndBetaPlusArccos) {
 }
 
 TEST(PaperEstimatorTest, SingleFaceBelowAlphaGrNeedsSmallEpsPr) {
-  // SPEC §3: one lit face first appears on the aligned azimuth, where the side faces see
+  // docs/specification.md §3: one lit face first appears on the aligned azimuth, where the side faces see
   // the Sun at cos ε = cos α cos β; below arccos(cos α_gr cos β) ≈ 79.1° it happens under α_gr.
   const PyramidSensor low(Params(RadToDeg(sensor::DefaultBeta()), 70.0, 75.0));
   const Eigen::Vector3d sun = SunFromAngles(DegToRad(59.0), 0.0);
@@ -174,7 +174,7 @@ TEST(PaperEstimatorTest, SingleFaceBelowAlphaGrNeedsSmallEpsPr) {
 TEST(PaperEstimatorTest, FourLitFacesUseLeastSquares) {
   const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
   const PaperEstimator estimator(sensor);
-  // Inconsistent currents (noise): the closed form of SPEC §3, normalised.
+  // Inconsistent currents (noise): the closed form of docs/specification.md §3, normalised.
   const Currents i{0.40, 0.36, 0.39, 0.35};
   const double cb = sensor.cos_beta(), sb = sensor.sin_beta();
   const Eigen::Vector3d expected =

@@ -1,4 +1,4 @@
-// Named edge cases of the geometry and of the loop (issue 7's list, the first part).
+// Named edge cases of the geometry and of the loop (the geometry's named angles and the loop's limits).
 
 #include <gtest/gtest.h>
 

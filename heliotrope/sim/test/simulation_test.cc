@@ -44,7 +44,7 @@ TEST(SimulationTest, DefaultTestTurnSucceedsAsFiguresNineToElevenShow) {
   EXPECT_LT(RadToDeg(rows.back().alpha_true_rad), 0.5);
   // Fig. 11: the Sun in B ends at (0, 0, −1).
   EXPECT_LT(AngleBetween(rows.back().sun_B, Eigen::Vector3d(0, 0, -1)), DegToRad(0.5));
-  // Large recovery errors only where SPEC §3 predicts them: above α_gr; exact below.
+  // Large recovery errors only where docs/specification.md §3 predicts them: above α_gr; exact below.
   const double alpha_gr = sensor::AlphaGr(sensor::DefaultBeta());
   double max_err_below = 0.0, max_err_above = 0.0;
   for (const TraceRow& row : rows) {
@@ -160,7 +160,7 @@ namespace heliotrope::sim {
 namespace {
 
 TEST(SimulationTest, TrackingEstimatorHoldsTheTestTurnWithinTwoDegrees) {
-  // Issue 5: after the first 10 s in view the tracking estimate is within 2° of the truth,
+  // The tracking estimator's claim: after the first 10 s in view the tracking estimate is within 2° of the truth,
   // where the paper's recovery errs by tens of degrees.
   Scenario s = TestTurn();
   s.estimator_name = "tracking";
