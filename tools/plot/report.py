@@ -7,7 +7,8 @@ Usage: report.py DIR
 
 Reads only the CSV and JSON files the C++ wrote (characteristic.csv, errmap_*.csv,
 turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, manifest.json); computes no
-number of its own beyond what drawing needs (histogram bins). Writes each figure as PNG and
+number of its own beyond what drawing needs (histogram bins) and the rounding of the numbers
+it shows (each keeps its exact value beside it). Writes each figure as PNG and
 SVG, and a self-contained report.html with the figures embedded, the summary tables, the
 parameters used, and under each figure the command that made its data.
 """
@@ -16,6 +17,7 @@ import base64
 import csv
 import html
 import json
+import math
 import os
 import sys
 
@@ -139,61 +141,206 @@ def campaign(out):
     return summary
 
 
-def number(value):
-    """A number as summary.json has it (Python's repr is the shortest round-trip form too)."""
-    return html.escape(repr(value) if isinstance(value, float) else str(value))
+# ---- The HTML: numbers for people, tables that fit the page ----------------------------------
+# Every number shown comes from summary.json. It is shown rounded (percent with the digits that
+# matter, seconds to 0.1 s, fuel in grams to 4 significant digits) inside a <data> element whose
+# value (and tooltip) is the exact number as summary.json has it, for machines and for checking.
+
+STYLE = """
+body{font-family:system-ui,sans-serif;max-width:1100px;margin:0 auto;padding:0 16px;line-height:1.4;color:#222}
+h1{margin-bottom:0.2em}h2{margin-top:1.6em;border-bottom:1px solid #ccc}
+table{width:100%;table-layout:fixed;border-collapse:collapse;margin:0.6em 0}
+th,td{padding:3px 8px;border-bottom:1px solid #ddd;vertical-align:top;overflow-wrap:anywhere;word-break:break-word}
+th{text-align:left;background:#f4f4f4}
+td.n,th.n{text-align:right;font-variant-numeric:tabular-nums}
+data{white-space:nowrap}
+code{background:#f4f4f4;overflow-wrap:anywhere;white-space:pre-wrap}
+img{max-width:100%;height:auto}
+.headline{display:grid;grid-template-columns:repeat(auto-fit,minmax(200px,1fr));gap:10px;margin:1em 0}
+.headline div{background:#f4f7fb;border:1px solid #d6e0ee;border-radius:6px;padding:8px 12px}
+.headline b{display:block;font-size:1.5em;font-variant-numeric:tabular-nums}
+.headline span{color:#555;font-size:0.9em}
+.note{color:#555;font-size:0.9em}
+"""
+
+
+def exact(value):
+    """A number exactly as summary.json has it (Python's repr is the shortest round-trip form too)."""
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def shown(value, text):
+    """`text` for people, with the exact value kept beside it."""
+    e = html.escape(exact(value))
+    return f"<data value='{e}' title='{e}'>{html.escape(text)}</data>"
+
+
+def percent(p):
+    """A proportion in percent, with as many decimals as tell it from 0 and from 100%."""
+    pct = 100.0 * p
+    if min(p, 1.0 - p) < 1e-12:  # the end itself, to the last bits of a double
+        return "0%" if p < 0.5 else "100%"
+    gap = min(pct, 100.0 - pct)  # two significant digits of the nearer distance
+    decimals = min(4, max(1, 1 - math.floor(math.log10(gap))))
+    text = f"{pct:.{decimals}f}".rstrip("0")
+    text += "0" if text.endswith(".") else ""
+    if float(text) in (0.0, 100.0):  # closer to the end than four decimals show
+        return "< 0.0001%" if pct < 50.0 else "> 99.9999%"
+    return f"{text}%"
+
+
+def significant(x, digits):
+    """`x` to `digits` significant digits, in fixed notation with thousands separators."""
+    if x == 0 or not math.isfinite(x):
+        return f"{x:g}"
+    decimals = max(0, digits - 1 - math.floor(math.log10(abs(x))))
+    return f"{x:,.{decimals}f}"
+
+
+def seconds(t):
+    return "—" if t is None else shown(t, f"{t:,.1f} s")
+
+
+def grams(kg):
+    return shown(kg, f"{significant(1000.0 * kg, 4)} g")
+
+
+def count(n):
+    return shown(n, f"{n:,}")
+
+
+def rate_with_interval(g):
+    if g["trials"] == 0:
+        return "—"
+    low, high = g["wilson95"]
+    return (f"{shown(g['success_rate'], percent(g['success_rate']))}<br>"
+            f"<span class='note'>{shown(low, percent(low))} – {shown(high, percent(high))}</span>")
+
+
+def described(distribution, key, cell):
+    """One statistic of a distribution; "—" when it has no values."""
+    return cell(distribution[key]) if distribution["count"] > 0 else "—"
+
+
+def headline(summary):
+    g = summary["all"]
+    t, f = g["acquisition_time_s"], g["fuel_kg"]
+    tiles = [
+        ("cases", count(g["trials"]), f"successes: {count(g['successes'])}"),
+        ("success rate", shown(g["success_rate"], percent(g["success_rate"])),
+         "Wilson 95%: " + "–".join(shown(x, percent(x)) for x in g["wilson95"])),
+        ("acquisition time, median", described(t, "median", seconds),
+         f"p99 {described(t, 'p99', seconds)} (over the successes)"),
+        ("fuel, median", described(f, "median", grams), f"p99 {described(f, 'p99', grams)} (over all cases)"),
+    ]
+    parts = ["<div class='headline'>"]
+    for title, value, small in tiles:
+        parts.append(f"<div><span>{title}</span><b>{value}</b><span>{small}</span></div>")
+    parts.append("</div>")
+    failures = summary.get("internal_failures", {}).get("count", 0)
+    inconsistent = summary.get("inconsistent_readings")
+    notes = [f"{count(failures)} cases failed internally (see the worst cases)."] if failures else []
+    if inconsistent is not None:
+        notes.append(f"Control cycles with an inconsistent reading: {count(inconsistent['total'])} "
+                     f"(in {count(inconsistent['cases'])} cases).")
+    if notes:
+        parts.append(f"<p class='note'>{' '.join(notes)}</p>")
+    return "".join(parts)
+
+
+def summary_table(summary):
+    groups = [("all", "all cases"), ("sun_in_view_at_start", "Sun in view at start"),
+              ("sun_not_in_view_at_start", "Sun not in view at start")]
+    rows = [("cases", lambda g: count(g["trials"])), ("successes", lambda g: count(g["successes"])),
+            ("success rate (Wilson 95%)", rate_with_interval)]
+    for key, label in [("median", "median"), ("p95", "95th percentile"), ("p99", "99th percentile"),
+                       ("max", "maximum"), ("mean", "mean")]:
+        rows.append((f"acquisition time, {label}",
+                     lambda g, k=key: described(g["acquisition_time_s"], k, seconds)))
+    for key, label in [("median", "median"), ("p95", "95th percentile"), ("p99", "99th percentile"),
+                       ("max", "maximum"), ("mean", "mean")]:
+        rows.append((f"fuel, {label}", lambda g, k=key: described(g["fuel_kg"], k, grams)))
+    parts = ["<table><colgroup><col style='width:28%'><col style='width:24%'><col style='width:24%'>"
+             "<col style='width:24%'></colgroup><tr><th></th>"]
+    parts += [f"<th class='n'>{label}</th>" for _, label in groups]
+    parts.append("</tr>")
+    for label, cell in rows:
+        parts.append(f"<tr><td>{label}</td>" + "".join(f"<td class='n'>{cell(summary[k])}</td>" for k, _ in groups)
+                     + "</tr>")
+    parts.append("</table><p class='note'>Acquisition time over the successes, fuel over all cases; "
+                 "percentiles interpolate linearly between cases.</p>")
+    return "".join(parts)
+
+
+def worst_table(summary):
+    parts = ["<table><colgroup><col style='width:7%'><col style='width:10%'><col style='width:12%'>"
+             "<col style='width:10%'><col style='width:13%'><col style='width:48%'></colgroup>"
+             "<tr><th class='n'>case</th><th>result</th><th class='n'>acquisition</th><th class='n'>fuel</th>"
+             "<th class='n'>final pointing error</th><th>why it failed; the command that reruns it alone</th></tr>"]
+    for w in summary["worst"]:
+        why = f"{html.escape(w['failure'])}<br>" if w.get("failure") else ""
+        err = w.get("final_pointing_err_deg")
+        err_cell = "—" if err is None else shown(err, f"{significant(err, 3)}°")
+        result = "success" if w["success"] else "failure"
+        parts.append(f"<tr><td class='n'>{shown(w['case'], str(w['case']))}</td><td>{result}</td>"
+                     f"<td class='n'>{seconds(w['acquisition_time_s'])}</td><td class='n'>{grams(w['fuel_kg'])}</td>"
+                     f"<td class='n'>{err_cell}</td><td>{why}<code>{html.escape(w['command'])}</code></td></tr>")
+    parts.append("</table>")
+    return "".join(parts)
+
+
+def parameters_table(manifest):
+    parts = ["<table><colgroup><col style='width:34%'><col style='width:36%'><col style='width:30%'></colgroup>"
+             "<tr><th>key</th><th>value</th><th>from</th></tr>"]
+    for key, value, origin in manifest["parameters"]:
+        parts.append(f"<tr><td><code>{html.escape(key)}</code></td><td><code>{html.escape(value)}</code></td>"
+                     f"<td><code>{html.escape(origin)}</code></td></tr>")
+    parts.append("</table>")
+    return "".join(parts)
+
+
+CAPTIONS = {
+    "fig4": "Fig. 4 — K·cos ε₁ with the Sun in the sensor's XZ plane",
+    "fig5": "Fig. 5 — the characteristic i₁ − i₂",
+    "fig6": "Fig. 6 — largest α recovery error over azimuth, per estimator",
+    "fig7": "Fig. 7 — largest φ recovery error over azimuth, per estimator",
+    "fig9": "Fig. 9 — true and recovered α during the test turn",
+    "fig10": "Fig. 10 — true and recovered φ during the test turn",
+    "fig11": "Fig. 11 — the Sun vector in the body frame during the test turn",
+    "campaign_time": "Campaign — acquisition time",
+    "campaign_fuel": "Campaign — fuel",
+    "campaign_time_vs_alpha": "Campaign — acquisition time against the initial Sun angle",
+    "campaign_success": "Campaign — success rate",
+}
+
+
+def figures(out, manifest):
+    parts = []
+    for name, caption in CAPTIONS.items():
+        with open(os.path.join(out, name + ".png"), "rb") as f:
+            data = base64.b64encode(f.read()).decode()
+        parts.append(f"<h2>{html.escape(caption)}</h2><img alt='{name}' src='data:image/png;base64,{data}'>"
+                     f"<p>Data: <code>{html.escape(manifest['figures'][name])}</code> "
+                     f"(figure: {name}.png, {name}.svg)</p>")
+    return "".join(parts)
 
 
 def report(out, summary):
     manifest = json.load(open(os.path.join(out, "manifest.json")))
-    captions = {
-        "fig4": "Fig. 4 — K·cos ε₁ with the Sun in the sensor's XZ plane",
-        "fig5": "Fig. 5 — the characteristic i₁ − i₂",
-        "fig6": "Fig. 6 — largest α recovery error over azimuth, per estimator",
-        "fig7": "Fig. 7 — largest φ recovery error over azimuth, per estimator",
-        "fig9": "Fig. 9 — true and recovered α during the test turn",
-        "fig10": "Fig. 10 — true and recovered φ during the test turn",
-        "fig11": "Fig. 11 — the Sun vector in the body frame during the test turn",
-        "campaign_time": "Campaign — acquisition time",
-        "campaign_fuel": "Campaign — fuel",
-        "campaign_time_vs_alpha": "Campaign — acquisition time against the initial Sun angle",
-        "campaign_success": "Campaign — success rate",
-    }
-    parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'><title>heliotrope report</title>",
-             "<style>body{font-family:sans-serif;max-width:960px;margin:auto}td,th{padding:2px 8px;"
-             "border-bottom:1px solid #ddd;text-align:right}td.k{text-align:left}code{background:#f4f4f4}</style>",
-             "</head><body><h1>heliotrope report</h1>",
+    parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>"
+             "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+             f"<title>heliotrope report</title><style>{STYLE}</style></head><body>",
+             "<h1>heliotrope report</h1>",
              f"<p>Made by <code>{html.escape(manifest['command'])}</code>.</p>",
-             "<h2>Campaign summary</h2><table><tr><th></th><th>cases</th><th>successes</th><th>rate</th>"
-             "<th>Wilson 95% low</th><th>high</th><th>time median [s]</th><th>p95</th><th>p99</th><th>max</th>"
-             "<th>fuel median [kg]</th><th>p99</th><th>max</th></tr>"]
-    for key, label in [("all", "all"), ("sun_in_view_at_start", "Sun in view at start"),
-                       ("sun_not_in_view_at_start", "Sun not in view")]:
-        g = summary[key]
-        t, f = g["acquisition_time_s"], g["fuel_kg"]
-        cells = [g["trials"], g["successes"], g["success_rate"], g["wilson95"][0], g["wilson95"][1], t["median"],
-                 t["p95"], t["p99"], t["max"], f["median"], f["p99"], f["max"]]
-        parts.append(f"<tr><td class='k'>{label}</td>" + "".join(f"<td class='num'>{number(c)}</td>" for c in cells)
-                     + "</tr>")
-    parts.append("</table><h3>Worst cases</h3><table><tr><th>case</th><th>acquisition [s]</th><th>fuel [kg]</th>"
-                 "<th>rerun</th></tr>")
-    for w in summary["worst"]:
-        acq = "—" if w["acquisition_time_s"] is None else f"<span class='num'>{number(w['acquisition_time_s'])}</span>"
-        parts.append(f"<tr><td class='num'>{w['case']}</td><td>{acq}</td><td class='num'>{number(w['fuel_kg'])}</td>"
-                     f"<td class='k'><code>{html.escape(w['command'])}</code></td></tr>")
-    parts.append("</table>")
-    for name, caption in captions.items():
-        with open(os.path.join(out, name + ".png"), "rb") as f:
-            data = base64.b64encode(f.read()).decode()
-        parts.append(f"<h2>{html.escape(caption)}</h2><img alt='{name}' style='max-width:100%' "
-                     f"src='data:image/png;base64,{data}'><p>Data: <code>{html.escape(manifest['figures'][name])}"
-                     f"</code> (figure: {name}.png, {name}.svg)</p>")
-    parts.append("<h2>Parameters</h2><table><tr><th class='k'>key</th><th class='k'>value</th>"
-                 "<th class='k'>from</th></tr>")
-    for key, value, origin in manifest["parameters"]:
-        parts.append(f"<tr><td class='k'>{html.escape(key)}</td><td class='k'>{html.escape(value)}</td>"
-                     f"<td class='k'>{html.escape(origin)}</td></tr>")
-    parts.append("</table></body></html>\n")
+             headline(summary),
+             "<p class='note'>Numbers are rounded for reading; hover one for its exact value in "
+             "<code>campaign/summary.json</code>.</p>",
+             "<h2>Campaign summary</h2>", summary_table(summary),
+             "<h3>Worst cases</h3><p class='note'>Failures first, by final pointing error; then the slowest "
+             "acquisitions.</p>", worst_table(summary),
+             figures(out, manifest),
+             "<h2>Parameters</h2>", parameters_table(manifest),
+             "</body></html>\n"]
     with open(os.path.join(out, "report.html"), "w") as f:
         f.write("".join(parts))
 

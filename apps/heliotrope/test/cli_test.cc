@@ -588,7 +588,8 @@ TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
     const std::string svg = Slurp(dir / (std::string(name) + ".svg"));
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
   }
-  // Every number in report.html's tables is one that summary.json holds.
+  // Every number in report.html's tables is one that summary.json holds (shown rounded, the
+  // exact value in its <data> element).
   const std::string summary = Slurp(dir / "campaign" / "summary.json");
   std::vector<double> known;
   const std::regex number(R"((-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?))");
@@ -597,7 +598,7 @@ TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
     known.push_back(std::stod(it->str()));
   }
   const std::string report = Slurp(dir / "report.html");
-  const std::regex cell(R"(class='num'>([^<]+)<)");
+  const std::regex cell(R"(<data value='([^']+)')");
   int checked = 0;
   for (auto it = std::sregex_iterator(report.begin(), report.end(), cell);
        it != std::sregex_iterator(); ++it) {
