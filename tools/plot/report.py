@@ -253,13 +253,11 @@ def summary_table(summary):
               ("sun_not_in_view_at_start", "Sun not in view at start")]
     rows = [("cases", lambda g: count(g["trials"])), ("successes", lambda g: count(g["successes"])),
             ("success rate (Wilson 95%)", rate_with_interval)]
-    for key, label in [("median", "median"), ("p95", "95th percentile"), ("p99", "99th percentile"),
-                       ("max", "maximum"), ("mean", "mean")]:
-        rows.append((f"acquisition time, {label}",
-                     lambda g, k=key: described(g["acquisition_time_s"], k, seconds)))
-    for key, label in [("median", "median"), ("p95", "95th percentile"), ("p99", "99th percentile"),
-                       ("max", "maximum"), ("mean", "mean")]:
-        rows.append((f"fuel, {label}", lambda g, k=key: described(g["fuel_kg"], k, grams)))
+    statistics = [("median", "median"), ("p95", "95th percentile"), ("p99", "99th percentile"),
+                  ("max", "maximum"), ("mean", "mean")]
+    for what, field, cell in [("acquisition time", "acquisition_time_s", seconds), ("fuel", "fuel_kg", grams)]:
+        rows += [(f"{what}, {label}", lambda g, k=key, f=field, c=cell: described(g[f], k, c))
+                 for key, label in statistics]
     parts = ["<table><colgroup><col style='width:28%'><col style='width:24%'><col style='width:24%'>"
              "<col style='width:24%'></colgroup><tr><th></th>"]
     parts += [f"<th class='n'>{label}</th>" for _, label in groups]
