@@ -9,6 +9,7 @@ set(HELIOTROPE_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in th
 
 function(heliotrope_fuzz name corpus)
   add_executable(${name} ${name}.cc)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # "fuzz/fuzz_check.h"
   target_link_libraries(${name} PRIVATE heliotrope_io heliotrope_warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})

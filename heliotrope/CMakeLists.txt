@@ -1,5 +1,6 @@
 # The core library: sensor model, estimators and the studies built on them.
-# Eigen and fmt only; no file I/O, no command line, no globals.
+# Eigen and fmt only (fmt privately: no public header includes it); no file I/O, no command
+# line, no globals. Installed and exported as heliotrope::heliotrope (cmake/install.cmake).
 add_library(heliotrope
   sensor/pyramid_sensor.cc
   sensor/sensor_errors.cc
@@ -23,11 +24,15 @@ add_library(heliotrope
   study/error_map.cc
   study/compare.cc
 )
-target_include_directories(heliotrope PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(heliotrope PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
-                      PRIVATE heliotrope_warnings)
+add_library(heliotrope::heliotrope ALIAS heliotrope)
+target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>
+                           $<BUILD_INTERFACE:${HELIOTROPE_GENERATED_DIR}>)
+target_compile_features(heliotrope PUBLIC cxx_std_20)
+target_link_libraries(heliotrope PUBLIC Eigen3::Eigen Threads::Threads
+                      PRIVATE fmt::fmt $<BUILD_INTERFACE:heliotrope_warnings>)
 
-# Configuration (TOML) and writers: a layer on top of the core.
+# Configuration (TOML) and writers: a layer on top of the core. Exported as heliotrope::io;
+# toml++ and fmt stay private (no public header includes them).
 add_library(heliotrope_io
   io/config.cc
   io/files.cc
@@ -36,6 +41,7 @@ add_library(heliotrope_io
   io/trace_csv.cc
   io/cases_csv.cc
 )
-target_include_directories(heliotrope_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(heliotrope_io PUBLIC heliotrope PRIVATE tomlplusplus::tomlplusplus
-                      heliotrope_warnings)
+add_library(heliotrope::io ALIAS heliotrope_io)
+set_target_properties(heliotrope_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(heliotrope_io PUBLIC heliotrope PRIVATE fmt::fmt tomlplusplus::tomlplusplus
+                      $<BUILD_INTERFACE:heliotrope_warnings>)

@@ -16,7 +16,10 @@ add_executable(heliotrope_cli
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(heliotrope_cli PRIVATE heliotrope_io CLI11::CLI11 heliotrope_warnings)
+# The CLI's own headers are included as "apps/heliotrope/..." (the libraries cannot see them).
+target_include_directories(heliotrope_cli PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(heliotrope_cli PRIVATE heliotrope_io fmt::fmt CLI11::CLI11
+                      heliotrope_warnings)
 # `report` runs the plot script from the source tree.
 target_compile_definitions(heliotrope_cli PRIVATE
                            HELIOTROPE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/report.py")

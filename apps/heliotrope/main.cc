@@ -16,6 +16,7 @@
 #include "apps/heliotrope/process.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/io/format.h"
+#include "heliotrope/version.h"  // generated from project(heliotrope VERSION ...)
 
 namespace {
 
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
       "Zhukov & Yaroshevsky (2019), Luna-Glob.",
       "heliotrope"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "heliotrope 0.1.0");
+  app.set_version_flag("--version", std::string("heliotrope ") + heliotrope::kVersion);
   AddConfigCommand(app);
   AddCurrentsCommand(app);
   AddRecoverCommand(app);

@@ -1,3 +1,5 @@
+# apps/heliotrope/test/cli_run.h is included from the source root.
+include_directories(${PROJECT_SOURCE_DIR})
 heliotrope_test(cli_test cli_test.cc)
 target_compile_definitions(cli_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
 add_dependencies(cli_test heliotrope_cli)
