@@ -33,11 +33,10 @@ int main() {
         heliotrope::io::ParseConfig(std::nullopt, "the default configuration", {});
     heliotrope::sim::ValidateScenario(config.scenario);  // throws ParameterError, naming the key
     const heliotrope::sim::RunResult result = heliotrope::sim::RunSimulation(config.scenario);
-    std::printf(
-        "{\"success\":%s,\"acquisition_time_s\":%s,\"fuel_kg\":%s,\"pulses\":%ld}\n",
-        result.success ? "true" : "false",
-        result.acquisition_time_s ? JsonNumber(*result.acquisition_time_s).c_str() : "null",
-        JsonNumber(result.fuel_kg).c_str(), result.pulses);
+    std::printf("{\"success\":%s,\"acquisition_time_s\":%s,\"fuel_kg\":%s,\"pulses\":%ld}\n",
+                result.success ? "true" : "false",
+                result.acquisition_time_s ? JsonNumber(*result.acquisition_time_s).c_str() : "null",
+                JsonNumber(result.fuel_kg).c_str(), result.pulses);
     return result.success ? 0 : 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "embed: %s\n", error.what());
