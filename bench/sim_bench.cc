@@ -1,5 +1,9 @@
-// Simulated seconds per wall second of the default test turn (`heliotrope simulate`), trace
-// off, on one core: flown to the time limit (3600 s) and to success.
+// Simulated seconds per CPU second of the default test turn (`heliotrope simulate`), trace
+// off, on one core: flown to the time limit (3600 s) and to success, in process (no start-up,
+// no output). The clock is the thread's CPU time (Google Benchmark's default, no
+// UseRealTime()): the run is single-threaded, so on an idle core CPU and wall time agree, and on
+// a shared machine CPU time leaves out the time spent waiting for a core. Whole-process wall
+// times, and the comparison with NASA 42, are in docs/performance.md.
 
 #include <benchmark/benchmark.h>
 
@@ -23,7 +27,7 @@ void Run(benchmark::State& state, const sim::Scenario& scenario) {
     simulated_s += r.sim_time_s;
     benchmark::DoNotOptimize(r.fuel_kg);
   }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
 
 void BM_TestTurnTo3600s(benchmark::State& state) {
