@@ -1,1 +1,2 @@
 heliotrope_test(pyramid_sensor_test pyramid_sensor_test.cc)
+heliotrope_test(sensor_errors_test sensor_errors_test.cc)
