@@ -68,6 +68,7 @@ TEST(RigidBodyTest, InertiaIsValidated) {
   EXPECT_THROW(RigidBody{nan}, ParameterError);
   try {
     RigidBody{asymmetric};
+    FAIL() << "an asymmetric inertia was accepted";
   } catch (const ParameterError& error) {
     EXPECT_EQ(error.field(), "inertia_kg_m2");
     EXPECT_NE(std::string(error.what()).find("symmetric"), std::string::npos);

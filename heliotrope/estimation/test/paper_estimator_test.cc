@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 
@@ -172,18 +173,31 @@ TEST(PaperEstimatorTest, SingleFaceBelowAlphaGrNeedsSmallEpsPr) {
 }
 
 TEST(PaperEstimatorTest, FourLitFacesUseLeastSquares) {
+  // Inconsistent currents (noise): the direction of the least-squares solution of the four
+  // equations n_n · v = i_n (K scales v only), solved here independently of the estimator's
+  // closed form by Householder QR and by SVD of the 4×3 system of face normals.
   const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
   const PaperEstimator estimator(sensor);
-  // Inconsistent currents (noise): the closed form of docs/specification.md §3, normalised.
-  const Currents i{0.40, 0.36, 0.39, 0.35};
-  const double cb = sensor.cos_beta(), sb = sensor.sin_beta();
-  const Eigen::Vector3d expected =
-      Eigen::Vector3d((0.40 + 0.36 + 0.39 + 0.35) / (4 * cb), (0.39 - 0.35) / (2 * sb),
-                      (0.40 - 0.36) / (2 * sb))
-          .normalized();
-  const SunEstimate e = estimator.Estimate(i);
-  EXPECT_EQ(e.lit, 4);
-  EXPECT_LE(AngleBetween(e.sun_S, expected), 1e-15);
+  const Currents cases[] = {
+      {0.40, 0.36, 0.39, 0.35}, {0.52, 0.20, 0.31, 0.44}, {0.9, 0.1, 0.1, 0.1}};
+  for (const Currents& i : cases) {
+    Eigen::Matrix<double, 4, 3> normals;
+    Eigen::Vector4d rhs;
+    for (int n = 0; n < 4; ++n) {
+      normals.row(n) = sensor.normals()[static_cast<std::size_t>(n)].transpose();
+      rhs[n] = i[static_cast<std::size_t>(n)];
+    }
+    const Eigen::Vector3d qr = normals.colPivHouseholderQr().solve(rhs).normalized();
+    const Eigen::Vector3d svd =
+        normals.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(rhs).normalized();
+    ASSERT_LE(AngleBetween(qr, svd), 1e-14);
+    // The residual is orthogonal to the columns: the normal equations hold.
+    const Eigen::Vector3d v = normals.colPivHouseholderQr().solve(rhs);
+    ASSERT_LE((normals.transpose() * (normals * v - rhs)).norm(), 1e-14);
+    const SunEstimate e = estimator.Estimate(i);
+    EXPECT_EQ(e.lit, 4);
+    EXPECT_LE(AngleBetween(e.sun_S, qr), 1e-14);
+  }
 }
 
 TEST(PaperEstimatorTest, BadCurrentsGetTheirStatusAndFace) {

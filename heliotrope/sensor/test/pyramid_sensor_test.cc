@@ -222,6 +222,7 @@ TEST(PyramidSensorTest, NormalizeSunVectorRejectsZeroAndNonFinite) {
   EXPECT_THROW(NormalizeSunVector({0, kInf, 1}), std::invalid_argument);
   try {
     NormalizeSunVector(Eigen::Vector3d::Zero());
+    FAIL() << "the zero vector was normalised";
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("zero"), std::string::npos);
   }

@@ -70,13 +70,42 @@ TEST(EdgeCasesTest, FaceExactlyAtTheCutOff) {
 }
 
 TEST(EdgeCasesTest, SunAtExactlyNinetyDegrees) {
-  for (double phi_deg : {0.0, 30.0, 45.0}) {
-    const sensor::Currents i = sensor::MeasureCurrentsAt(Sensor(), kHalfPi, DegToRad(phi_deg));
-    for (double c : i) EXPECT_EQ(c, 0.0);
+  // Through the sun-vector path, not MeasureCurrentsAt (which returns zeros for α ≥ 90°
+  // before the model runs): SunFromAngles(π/2, φ) has X = cos(π/2) = 6.1e-17 > 0, and the
+  // faces towards the Sun have cos ε = sin β cos(φ − φ_face) well above cos ε_PR, so only the
+  // horizon cut-off (K = 0 for X ≤ cos 90° as the double computes it) can make them dark.
+  // Just inside the horizon the same faces are lit, with currents that fall continuously to
+  // zero: K ≈ (1 + tan β tan α_M) δ / tan β at α = 90° − δ.
+  const double tan_beta = std::tan(Sensor().params().beta);
+  const double k_numerator = 1.0 + tan_beta * std::tan(Sensor().params().alpha_m);
+  for (double phi_deg : {0.0, 30.0, 45.0, 200.0}) {
+    const double phi = DegToRad(phi_deg);
+    const Eigen::Vector3d at = SunFromAngles(kHalfPi, phi);
+    ASSERT_GT(at.x(), 0.0);
+    const sensor::Currents i = sensor::MeasureCurrents(Sensor(), at);
+    for (double c : i) EXPECT_EQ(c, 0.0) << phi_deg;
+    for (const Eigen::Vector3d& horizon : {Eigen::Vector3d(0.0, std::cos(phi), std::sin(phi)),
+                                           Eigen::Vector3d(-at.x(), at.y(), at.z())}) {
+      for (double c : sensor::MeasureCurrents(Sensor(), horizon)) EXPECT_EQ(c, 0.0) << phi_deg;
+    }
     for (std::string_view name : estimation::EstimatorNames()) {
       EXPECT_EQ(estimation::MakeEstimator(name, Sensor())->Estimate(i).status,
-                estimation::EstimateStatus::kNoSun);
+                estimation::EstimateStatus::kNoSun)
+          << name;
     }
+    const double delta = 1e-6;
+    const Eigen::Vector3d inside = SunFromAngles(kHalfPi - delta, phi);
+    const sensor::Currents lit = sensor::MeasureCurrents(Sensor(), inside);
+    const double k = k_numerator * delta / tan_beta;  // to O(δ²)
+    for (std::size_t n = 0; n < 4; ++n) {
+      const double cos_eps = inside.dot(Sensor().normals()[n]);
+      if (cos_eps > Sensor().cos_eps_pr()) {
+        EXPECT_NEAR(lit[n], k * cos_eps, 1e-5 * k) << phi_deg << " face " << n;
+      } else {
+        EXPECT_EQ(lit[n], 0.0) << phi_deg << " face " << n;
+      }
+    }
+    EXPECT_GT(*std::max_element(lit.begin(), lit.end()), 0.0) << phi_deg;
   }
 }
 
