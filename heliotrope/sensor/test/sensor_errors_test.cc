@@ -179,6 +179,8 @@ struct AdcCase {
   double i_max;
 };
 
+void PrintTo(const AdcCase& c, std::ostream* os) { *os << c.bits << " bits, I_max " << c.i_max; }
+
 class AdcTest : public ::testing::TestWithParam<AdcCase> {};
 
 TEST_P(AdcTest, ReadingsLandOnTheGridWithinHalfAStep) {
