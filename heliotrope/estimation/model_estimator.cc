@@ -84,6 +84,65 @@ Eigen::Vector2d MinimaxStep(const std::array<double, 4>& r, const std::array<Eig
   return best;
 }
 
+// A unique answer of the search: the fit `s` with its residual.
+void SetUniqueFit(const Eigen::Vector3d& s, double residual, SunEstimate* e) {
+  e->sun_S = s;
+  e->residual = residual;
+  e->candidates[0] = s;
+  e->n_candidates = 1;
+  e->unique = true;
+  e->spread_rad = 0.0;
+  e->arc = false;
+  e->arc_length_rad = 0.0;
+}
+
+// No direction fits within the tolerance: the boresight, with the best fit's residual.
+void SetInconsistent(double residual, SunEstimate* e) {
+  const int lit = e->lit;
+  *e = SunEstimate{};
+  e->status = EstimateStatus::kInconsistent;
+  e->lit = lit;
+  e->residual = residual;
+}
+
+// Two lit faces at X = cos α, with the shading K(X): the components c_n = (g_n / K − X cos β)
+// / sin β of (Y, Z) along the faces' azimuth directions.
+void TwoFaceCoefficients(const sensor::PyramidSensor& sensor, double ga, double gb, double x,
+                         double* ca, double* cb) {
+  const double k = std::max(sensor.IlluminationFromCosAlpha(x), 1e-300);
+  *ca = (ga / k - x * sensor.cos_beta()) / sensor.sin_beta();
+  *cb = (gb / k - x * sensor.cos_beta()) / sensor.sin_beta();
+}
+
+// f(X) = c_a² + c_b² − (1 − X²): zero where the two faces' equations meet the unit sphere.
+double TwoFaceMismatch(const sensor::PyramidSensor& sensor, double ga, double gb, double x) {
+  double ca, cb;
+  TwoFaceCoefficients(sensor, ga, gb, x, &ca, &cb);
+  return ca * ca + cb * cb - (1.0 - x * x);
+}
+
+// One lit face with reading g at X: the component c along the face's azimuth, and the
+// returned t² = 1 − X² − c² across it (negative where no point fits).
+double ArcAcross(const sensor::PyramidSensor& sensor, double g, double x, double* c) {
+  const double k = std::max(sensor.IlluminationFromCosAlpha(x), 1e-300);
+  *c = (g / k - x * sensor.cos_beta()) / sensor.sin_beta();
+  return 1.0 - x * x - *c * *c;
+}
+
+// The pick among the candidates: the one nearest the boresight; with its spread and whether
+// the candidates are one direction.
+void PickNearestBoresight(SunEstimate* e) {
+  int pick = 0;
+  for (int i = 1; i < e->n_candidates; ++i) {
+    if (e->candidates[static_cast<std::size_t>(i)].x() >
+        e->candidates[static_cast<std::size_t>(pick)].x())
+      pick = i;
+  }
+  e->sun_S = e->candidates[static_cast<std::size_t>(pick)];
+  e->spread_rad = MaxPairAngle(*e);
+  e->unique = e->n_candidates == 1 || e->spread_rad < 1e-9;
+}
+
 }  // namespace
 
 ModelEstimator::ModelEstimator(const sensor::PyramidSensor& sensor, double consistency_tolerance,
@@ -195,7 +254,9 @@ ModelEstimator::Fit ModelEstimator::Refine(const sensor::Currents& currents, Fit
   return x;
 }
 
-void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) const {
+int ModelEstimator::SearchStarts(const sensor::Currents& currents,
+                                 const Eigen::Vector3d& closed_form,
+                                 std::array<Fit, kSearchStarts>* starts_out) const {
   std::array<double, kGridPoints> grid_max, grid_sum;
   for (std::size_t m = 0; m < kGridPoints; ++m) {
     const Fit f = Evaluate(currents, grid_[m]);
@@ -205,14 +266,13 @@ void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) co
   // Starts: the closed form's answer, the boresight, and the best grid points at least two
   // ring steps from each other (ordered by the largest face's residual, then by the sum, which
   // tells apart the points of a plateau where a dark face's residual is its reading).
-  constexpr int kGridStarts = 4;
-  std::array<Fit, kGridStarts + 2> starts;
-  starts[0] = Evaluate(currents, e->sun_S);
+  std::array<Fit, kSearchStarts>& starts = *starts_out;
+  starts[0] = Evaluate(currents, closed_form);
   starts[1] = Evaluate(currents, Eigen::Vector3d::UnitX());
   int n_starts = 2;
   const double ring_step = sensor_.params().alpha_m / kUnshadedRings;
   const double separation = std::cos(2.0 * ring_step);
-  for (int k = 0; k < kGridStarts; ++k) {
+  for (int k = 0; k + 2 < kSearchStarts; ++k) {
     int best = -1;
     for (std::size_t m = 0; m < kGridPoints; ++m) {
       if (best >= 0) {
@@ -229,9 +289,16 @@ void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) co
     const auto b = static_cast<std::size_t>(best);
     starts[static_cast<std::size_t>(n_starts++)] = {grid_[b], grid_max[b], grid_sum[b]};
   }
+  return n_starts;
+}
+
+void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) const {
+  std::array<Fit, kSearchStarts> starts;
+  const int n_starts = SearchStarts(currents, e->sun_S, &starts);
   // A local search from every start to 1 mrad, then on from the best. (The closed form's
   // answer is a start, and the search only takes steps that lower the residual: the best fit
   // is never worse than that answer.)
+  const double ring_step = sensor_.params().alpha_m / kUnshadedRings;
   Fit best;
   double best_radius = 0.0;
   for (int k = 0; k < n_starts; ++k) {
@@ -241,21 +308,10 @@ void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) co
   }
   best = Refine(currents, best, &best_radius, 1e-10, 60);
   if (best.max <= consistency_tolerance_) {
-    e->sun_S = best.s;
-    e->residual = best.max;
-    e->candidates[0] = best.s;
-    e->n_candidates = 1;
-    e->unique = true;
-    e->spread_rad = 0.0;
-    e->arc = false;
-    e->arc_length_rad = 0.0;
-    return;
+    SetUniqueFit(best.s, best.max, e);
+  } else {
+    SetInconsistent(best.max, e);
   }
-  const int lit = e->lit;
-  *e = SunEstimate{};
-  e->status = EstimateStatus::kInconsistent;
-  e->lit = lit;
-  e->residual = best.max;
 }
 
 void ModelEstimator::ClosedForm(const LitReadings& readings, SunEstimate* out) const {
@@ -290,31 +346,56 @@ void ModelEstimator::ClosedForm(const LitReadings& readings, SunEstimate* out) c
 }
 
 void ModelEstimator::TwoFaces(const std::array<double, 4>& g, int a, int b, SunEstimate* e) const {
-  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta(), c_pr = sensor_.cos_eps_pr();
   const Eigen::Vector2d& ua = u_[static_cast<std::size_t>(a)];
   const Eigen::Vector2d& ub = u_[static_cast<std::size_t>(b)];
   const double ga = g[static_cast<std::size_t>(a)], gb = g[static_cast<std::size_t>(b)];
   if (std::abs(ua.dot(ub)) > 0.5) {
-    // Opposite faces lit, the others dark: no direction gives that (docs/specification.md §3: two lit faces
-    // are always adjacent). The nearest fit: the plane of the two normals.
+    // Opposite faces lit, the others dark: no direction gives that (docs/specification.md §3: two
+    // lit faces are always adjacent). The nearest fit: the plane of the two normals.
     e->sun_S = UnitOrBoresight(ga * sensor_.normals()[static_cast<std::size_t>(a)] +
                                gb * sensor_.normals()[static_cast<std::size_t>(b)]);
     e->candidates[0] = e->sun_S;
     e->n_candidates = 1;
     return;
   }
-  // c_n(X) and f(X) = c_a² + c_b² − (1 − X²), with the shading K(X).
-  const auto coefficients = [&](double x, double* ca, double* cbv) {
-    const double k = std::max(sensor_.IlluminationFromCosAlpha(x), 1e-300);
-    *ca = (ga / k - x * cb) / sb;
-    *cbv = (gb / k - x * cb) / sb;
-  };
-  const auto f = [&](double x) {
-    double ca, cbv;
-    coefficients(x, &ca, &cbv);
-    return ca * ca + cbv * cbv - (1.0 - x * x);
-  };
   std::array<double, 6> roots{};
+  double best_x = 0.0;
+  const int n_roots = TwoFaceRoots(ga, gb, &roots, &best_x);
+  // Keep the roots with both other faces dark (within the tolerance, in cosine units).
+  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta(), c_pr = sensor_.cos_eps_pr();
+  const double tol = tolerance_;
+  const auto make = [&](double x) {
+    double ca, cbv;
+    TwoFaceCoefficients(sensor_, ga, gb, x, &ca, &cbv);
+    const double s = std::sqrt(std::max(0.0, 1.0 - x * x));
+    Eigen::Vector2d w = ca * ua + cbv * ub;
+    // With noise |w| ≠ sin α: keep the direction of w and the boresight angle.
+    if (w.norm() > 0.0) w *= s / w.norm();
+    return Eigen::Vector3d(x, w.x(), w.y());
+  };
+  for (int r = 0; r < n_roots; ++r) {
+    const double x = roots[static_cast<std::size_t>(r)];
+    double ca, cbv;
+    TwoFaceCoefficients(sensor_, ga, gb, x, &ca, &cbv);
+    const double k = sensor_.IlluminationFromCosAlpha(x);
+    const bool dark = x * cb - sb * ca <= c_pr + tol / std::max(k, 1e-6) &&
+                      x * cb - sb * cbv <= c_pr + tol / std::max(k, 1e-6);
+    if (dark && e->n_candidates < 4)
+      e->candidates[static_cast<std::size_t>(e->n_candidates++)] = make(x).normalized();
+  }
+  if (e->n_candidates == 0) {
+    // Nothing fits exactly (noise): the grid point nearest a fit.
+    e->candidates[0] = make(best_x).normalized();
+    e->n_candidates = 1;
+  }
+  PickNearestBoresight(e);
+}
+
+int ModelEstimator::TwoFaceRoots(double ga, double gb, std::array<double, 6>* roots_out,
+                                 double* best_x_out) const {
+  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta();
+  const auto f = [&](double x) { return TwoFaceMismatch(sensor_, ga, gb, x); };
+  std::array<double, 6>& roots = *roots_out;
   int n_roots = 0;
   const auto add = [&](double x) {
     if (n_roots < static_cast<int>(roots.size())) roots[static_cast<std::size_t>(n_roots++)] = x;
@@ -344,47 +425,40 @@ void ModelEstimator::TwoFaces(const std::array<double, 4>& g, int a, int b, SunE
     if (std::abs(fx) < best_f) best_f = std::abs(fx), best_x = x;
     x_prev = x, f_prev = fx;
   }
-  // Keep the roots with both other faces dark (within the tolerance, in cosine units).
-  const double tol = tolerance_;
-  const auto make = [&](double x) {
-    double ca, cbv;
-    coefficients(x, &ca, &cbv);
-    const double s = std::sqrt(std::max(0.0, 1.0 - x * x));
-    Eigen::Vector2d w = ca * ua + cbv * ub;
-    // With noise |w| ≠ sin α: keep the direction of w and the boresight angle.
-    if (w.norm() > 0.0) w *= s / w.norm();
-    return Eigen::Vector3d(x, w.x(), w.y());
-  };
-  for (int r = 0; r < n_roots; ++r) {
-    const double x = roots[static_cast<std::size_t>(r)];
-    double ca, cbv;
-    coefficients(x, &ca, &cbv);
-    const double k = sensor_.IlluminationFromCosAlpha(x);
-    const bool dark = x * cb - sb * ca <= c_pr + tol / std::max(k, 1e-6) &&
-                      x * cb - sb * cbv <= c_pr + tol / std::max(k, 1e-6);
-    if (dark && e->n_candidates < 4)
-      e->candidates[static_cast<std::size_t>(e->n_candidates++)] = make(x).normalized();
-  }
-  if (e->n_candidates == 0) {
-    // Nothing fits exactly (noise): the grid point nearest a fit.
-    e->candidates[0] = make(best_x).normalized();
-    e->n_candidates = 1;
-  }
-  // The pick: the candidate nearest the boresight.
-  int pick = 0;
-  for (int i = 1; i < e->n_candidates; ++i) {
-    if (e->candidates[static_cast<std::size_t>(i)].x() >
-        e->candidates[static_cast<std::size_t>(pick)].x())
-      pick = i;
-  }
-  e->sun_S = e->candidates[static_cast<std::size_t>(pick)];
-  e->spread_rad = MaxPairAngle(*e);
-  e->unique = e->n_candidates == 1 || e->spread_rad < 1e-9;
+  *best_x_out = best_x;
+  return n_roots;
 }
 
 void ModelEstimator::OneFace(const std::array<double, 4>& g, int a, SunEstimate* e) const {
-  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta(), c_pr = sensor_.cos_eps_pr();
   const double ga = g[static_cast<std::size_t>(a)];
+  const double x0 = OneFaceMiddle(ga);
+  const double s0 = std::sqrt(std::max(0.0, 1.0 - x0 * x0));
+  e->sun_S = FromAzimuthPlane(a, x0, s0, 0.0);
+  e->unique = false;
+  e->arc = true;
+  const double x_end = OneFaceArcEnd(ga, x0);
+  double c_end;
+  const double t_end = std::sqrt(std::max(0.0, ArcAcross(sensor_, ga, x_end, &c_end)));
+  e->candidates[0] = FromAzimuthPlane(a, x_end, c_end, t_end);
+  e->candidates[1] = FromAzimuthPlane(a, x_end, c_end, -t_end);
+  e->n_candidates = 2;
+  e->spread_rad = AngleBetween(e->candidates[0], e->candidates[1]);
+  // Length: twice the polyline from the middle to one end.
+  double length = 0.0;
+  Eigen::Vector3d prev = e->sun_S;
+  for (int k = 1; k <= 16; ++k) {
+    const double x = x0 + (x_end - x0) * k / 16.0;
+    double c;
+    const double t = std::sqrt(std::max(0.0, ArcAcross(sensor_, ga, x, &c)));
+    const Eigen::Vector3d p = FromAzimuthPlane(a, x, c, t);
+    length += AngleBetween(prev, p);
+    prev = p;
+  }
+  e->arc_length_rad = 2.0 * length;
+}
+
+double ModelEstimator::OneFaceMiddle(double ga) const {
+  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta();
   const double beta = sensor_.params().beta;
   // The middle of the arc: on the face's azimuth, K(α) cos(α − β) = g with α ≥ β; this is
   // decreasing in α there, from K(β) down to 0 at 90°.
@@ -393,21 +467,16 @@ void ModelEstimator::OneFace(const std::array<double, 4>& g, int a, SunEstimate*
     return sensor_.IlluminationFromCosAlpha(x) * (x * cb + s * sb) - ga;
   };
   const double x_beta = std::cos(beta);
-  const double x0 = h(x_beta) <= 0.0 ? x_beta : Bisect(h, 1e-12, x_beta);
-  const double s0 = std::sqrt(std::max(0.0, 1.0 - x0 * x0));
-  e->sun_S = FromAzimuthPlane(a, x0, s0, 0.0);
-  e->unique = false;
-  e->arc = true;
+  return h(x_beta) <= 0.0 ? x_beta : Bisect(h, 1e-12, x_beta);
+}
+
+double ModelEstimator::OneFaceArcEnd(double ga, double x0) const {
   // Along the arc, for each X: n_a·s = g/K gives the component c along the face's azimuth and
   // t = √(1 − X² − c²) across it; the neighbours stay dark while |t| ≤ (cos ε_PR − X cos β)/sin β.
-  const auto across = [&](double x, double* c) {
-    const double k = std::max(sensor_.IlluminationFromCosAlpha(x), 1e-300);
-    *c = (ga / k - x * cb) / sb;
-    return 1.0 - x * x - *c * *c;  // t², negative where no point fits
-  };
+  const double cb = sensor_.cos_beta(), sb = sensor_.sin_beta(), c_pr = sensor_.cos_eps_pr();
   const auto slack = [&](double x) {  // > 0 while the point is on the arc
     double c;
-    const double t2 = across(x, &c);
+    const double t2 = ArcAcross(sensor_, ga, x, &c);
     if (t2 < 0.0) return -1.0;
     return (c_pr - x * cb) / sb - std::sqrt(t2);
   };
@@ -415,7 +484,7 @@ void ModelEstimator::OneFace(const std::array<double, 4>& g, int a, SunEstimate*
   const double step = 1e-3;
   const double side_probe = std::max(1e-9, x0 - step);
   double c_tmp;
-  const bool towards_horizon = across(side_probe, &c_tmp) >= 0.0;
+  const bool towards_horizon = ArcAcross(sensor_, ga, side_probe, &c_tmp) >= 0.0;
   double inside = x0, outside = x0;
   bool found = false;
   for (int k = 1; k <= 64; ++k) {  // walk in X in steps of 1/64 of the range
@@ -427,25 +496,7 @@ void ModelEstimator::OneFace(const std::array<double, 4>& g, int a, SunEstimate*
     }
     inside = x;
   }
-  const double x_end = found ? Bisect(slack, inside, outside) : inside;
-  double c_end;
-  const double t_end = std::sqrt(std::max(0.0, across(x_end, &c_end)));
-  e->candidates[0] = FromAzimuthPlane(a, x_end, c_end, t_end);
-  e->candidates[1] = FromAzimuthPlane(a, x_end, c_end, -t_end);
-  e->n_candidates = 2;
-  e->spread_rad = AngleBetween(e->candidates[0], e->candidates[1]);
-  // Length: twice the polyline from the middle to one end.
-  double length = 0.0;
-  Eigen::Vector3d prev = e->sun_S;
-  for (int k = 1; k <= 16; ++k) {
-    const double x = x0 + (x_end - x0) * k / 16.0;
-    double c;
-    const double t = std::sqrt(std::max(0.0, across(x, &c)));
-    const Eigen::Vector3d p = FromAzimuthPlane(a, x, c, t);
-    length += AngleBetween(prev, p);
-    prev = p;
-  }
-  e->arc_length_rad = 2.0 * length;
+  return found ? Bisect(slack, inside, outside) : inside;
 }
 
 }  // namespace heliotrope::estimation

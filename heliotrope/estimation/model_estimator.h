@@ -1,6 +1,6 @@
 #pragma once
-/// The model-inverting snapshot estimator (docs/specification.md §3, "beyond the paper"): it uses what the
-/// sensor model knows — the shading K(α), the ε_PR cut-off and the faces that read zero —
+/// The model-inverting snapshot estimator (docs/specification.md §3, "beyond the paper"): it uses
+/// what the sensor model knows — the shading K(α), the ε_PR cut-off and the faces that read zero —
 /// and returns every direction consistent with all four readings.
 ///
 /// - 3 or 4 lit faces: K scales every lit current alike, so the direction of the (least-
@@ -62,6 +62,17 @@ class ModelEstimator final : public SunEstimator {
   Fit Refine(const sensor::Currents& currents, Fit start, double* radius_io, double last_radius,
              int iterations) const;
   void Search(const sensor::Currents& currents, SunEstimate* e) const;
+  // The search's starts: the closed form's answer, the boresight and the best separate grid
+  // points; returns how many.
+  static constexpr int kSearchStarts = 6;
+  int SearchStarts(const sensor::Currents& currents, const Eigen::Vector3d& closed_form,
+                   std::array<Fit, kSearchStarts>* starts) const;
+  // Two lit faces: the roots in X = cos α of their equations on the unit sphere (returns how
+  // many), and the grid point nearest a fit for when there is none.
+  int TwoFaceRoots(double ga, double gb, std::array<double, 6>* roots, double* best_x) const;
+  // One lit face with reading g: X at the middle of the arc of fits, and at its ends.
+  double OneFaceMiddle(double g) const;
+  double OneFaceArcEnd(double g, double x0) const;
   Eigen::Vector3d FromAzimuthPlane(int face, double x, double along, double across) const;
 
   static constexpr int kUnshadedRings = 12, kShadedRings = 10, kAzimuths = 24;
