@@ -1,5 +1,6 @@
-// The default 10,000-case campaign (dispersions on) on 1 and 2 threads: wall time, cases per
-// second and simulated seconds per wall second; the ratio of the two is the thread scaling.
+// The default 10,000-case campaign (dispersions on, the default scenario's estimator, which
+// the benchmark's label names) on 1 and 2 threads: wall time, cases per second and simulated
+// seconds per wall second; the ratio of the two is the thread scaling.
 
 #include <benchmark/benchmark.h>
 
@@ -21,6 +22,7 @@ void BM_DefaultCampaign(benchmark::State& state) {
                        [&](const campaign::CaseRecord& r) { simulated_s += r.sim_time_s; });
     runs += 1.0;
   }
+  state.SetLabel("estimator " + base.estimator_name);
   state.counters["cases_per_s"] = benchmark::Counter(10000.0 * runs, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }

@@ -1,5 +1,7 @@
-// ns per call of the sensor model and the paper's estimator, and the wall time of the
-// error map on the 0.01° × 0.01° grid (1.08·10⁸ points) with 1 and 2 threads.
+// ns per call of the sensor model, of the default estimator (the scenario's, which `simulate`
+// and `campaign` run) and of every estimator by name, of one TrackingEstimator::Update along
+// a turn, and the wall time of the error map on the 0.01° × 0.01° grid (1.08·10⁸ points)
+// with 1 and 2 threads.
 
 #include <benchmark/benchmark.h>
 
@@ -8,8 +10,12 @@
 
 #include "heliotrope/estimation/paper_estimator.h"
 #include "heliotrope/estimation/registry.h"
+#include "heliotrope/estimation/tracking_estimator.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/math/random.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/sensor/sensor_errors.h"
+#include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/error_map.h"
 
 namespace heliotrope {
@@ -51,8 +57,15 @@ void BM_PaperEstimate(benchmark::State& state) {
 // The whole field of view, then the bands 0-α_gr (2-4 faces, exact) and α_gr-90° (1-3).
 BENCHMARK(BM_PaperEstimate)->Args({0, 90})->Args({0, 60})->Args({60, 90});
 
+// The estimator a default scenario runs, one reading at a time (for "tracking" that is its
+// snapshot, the model-inverting estimator; BM_TrackingUpdate below times the whole cycle).
+const std::string& DefaultEstimatorName() {
+  static const std::string name = sim::Scenario().estimator_name;
+  return name;
+}
+
 // Every estimator by name, over the field of view and its bands.
-void BM_Estimator(benchmark::State& state, const char* name) {
+void BM_Estimator(benchmark::State& state, const std::string& name) {
   const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
   const auto estimator = estimation::MakeEstimator(name, sensor);
   const auto dirs =
@@ -61,9 +74,60 @@ void BM_Estimator(benchmark::State& state, const char* name) {
   for (const auto& s : dirs) currents.push_back(sensor::MeasureCurrents(sensor, s));
   std::size_t k = 0;
   for (auto _ : state) benchmark::DoNotOptimize(estimator->Estimate(currents[k++ & 4095]));
+  state.SetLabel(name);
 }
-BENCHMARK_CAPTURE(BM_Estimator, model, "model")->Args({0, 90})->Args({0, 60})->Args({60, 90});
-BENCHMARK_CAPTURE(BM_Estimator, wls, "wls")->Args({0, 90});
+BENCHMARK_CAPTURE(BM_Estimator, default, DefaultEstimatorName())
+    ->Args({0, 90})
+    ->Args({0, 60})
+    ->Args({60, 90});
+BENCHMARK_CAPTURE(BM_Estimator, model, std::string("model"))
+    ->Args({0, 90})
+    ->Args({0, 60})
+    ->Args({60, 90});
+BENCHMARK_CAPTURE(BM_Estimator, wls, std::string("wls"))->Args({0, 90});
+
+// One control cycle of the tracking estimator along a realistic reading sequence: the body
+// turns at 1°/s about an axis 45° off the boresight, so the Sun circles it at 40° and sweeps
+// α from 5° to 85° over every azimuth; 3600 cycles of 0.1 s are one turn, so the sequence
+// repeats without a jump. Arg 0: ideal currents; 1: noise 0.002 I_max, a 12-bit ADC and a
+// 3σ dark threshold (those of `heliotrope compare`), with a gyro that measures the true rate.
+void BM_TrackingUpdate(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const Eigen::Matrix3d R_BS = control::ControllerParams().R_BS;
+  const estimation::TrackingEstimator tracker(sensor, R_BS);
+  constexpr int kCycles = 3600;
+  constexpr double kPeriodS = 0.1;
+  const Eigen::Vector3d axis_S = SunFromAngles(DegToRad(45.0), DegToRad(10.0));
+  const Eigen::Vector3d w_S = DegToRad(1.0) * axis_S;  // [rad/s]
+  const Eigen::Vector3d w_B = R_BS * w_S;
+  // The Sun at 40° from the axis, in the plane of the axis and the boresight.
+  const Eigen::Vector3d sun0_S =
+      Eigen::AngleAxisd(DegToRad(40.0), axis_S.cross(Eigen::Vector3d::UnitX()).normalized()) *
+      axis_S;
+  sensor::SensorErrors errors;
+  if (state.range(0) == 1) {
+    errors.noise_sigma = 0.002;
+    errors.adc_bits = 12;
+    errors.dark_threshold = 0.006;
+  }
+  Rng rng(2019);
+  std::vector<sensor::Currents> readings(kCycles);
+  for (int k = 0; k < kCycles; ++k) {
+    // The Sun is fixed in N: in S it turns at −ω_S.
+    const Eigen::Vector3d sun_S = Eigen::AngleAxisd(-w_S.norm() * kPeriodS * k, axis_S) * sun0_S;
+    const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+    readings[static_cast<std::size_t>(k)] =
+        sensor::ApplySensorErrors(sensor, errors, sensor::MeasureCurrents(sensor, sun_S), z);
+  }
+  estimation::TrackingState track;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tracker.Update(readings[k], w_B, kPeriodS, &track));
+    if (++k == readings.size()) k = 0;
+  }
+  state.counters["resets"] = static_cast<double>(track.resets);
+}
+BENCHMARK(BM_TrackingUpdate)->Arg(0)->Arg(1);
 
 void BM_ErrorMapFineGrid(benchmark::State& state) {
   const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
