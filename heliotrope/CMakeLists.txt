@@ -9,8 +9,8 @@ add_library(heliotrope
   control/cso_guidance.cc
   control/controller.cc
   sim/simulation.cc
+  stats/statistics.cc
   campaign/dispersion.cc
-  campaign/statistics.cc
   campaign/runner.cc
   campaign/summary.cc
   estimation/sun_estimate.cc

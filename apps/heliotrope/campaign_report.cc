@@ -7,7 +7,7 @@
 namespace heliotrope::cli {
 namespace {
 
-std::string DistributionJson(const campaign::Distribution& d) {
+std::string DistributionJson(const stats::Distribution& d) {
   return fmt::format(R"({{"count":{},"mean":{},"median":{},"p95":{},"p99":{},"max":{}}})", d.count,
                      io::JsonNumber(d.mean), io::JsonNumber(d.median), io::JsonNumber(d.p95),
                      io::JsonNumber(d.p99), io::JsonNumber(d.max));

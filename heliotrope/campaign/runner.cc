@@ -1,12 +1,11 @@
 #include "heliotrope/campaign/runner.h"
 
-#include <atomic>
 #include <exception>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 
+#include "heliotrope/core/parallel.h"
 #include "heliotrope/math/angles.h"
 
 namespace heliotrope::campaign {
@@ -72,38 +71,28 @@ void RunCases(const sim::Scenario& base, const DispersionParams& dispersion,
               std::uint64_t campaign_seed, const std::vector<long>& cases, int threads,
               const std::function<void(const CaseRecord&)>& done, const std::function<bool()>& stop,
               const CaseFunction& run) {
-  std::atomic<std::size_t> next{0};
-  std::mutex lock;
-  std::exception_ptr failure;
-  const auto work = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < cases.size();) {
-      if (stop && stop()) return;
-      CaseRecord record;
-      try {
-        record = run(base, dispersion, campaign_seed, cases[k]);
-      } catch (const std::exception& error) {
-        record = FailedRecord(nullptr, campaign_seed, cases[k], error.what());
-      } catch (...) {
-        record = FailedRecord(nullptr, campaign_seed, cases[k], {});
-      }
-      const std::lock_guard<std::mutex> guard(lock);
-      if (failure) return;
-      try {
-        done(record);
-      } catch (...) {
-        failure = std::current_exception();
-        next = cases.size();
-        return;
-      }
+  std::mutex lock;      // one call of `done` at a time
+  bool failed = false;  // `done` threw: no record after that one
+  ParallelFor(static_cast<long>(cases.size()), threads, [&](long i) {
+    if (stop && stop()) return;
+    const long case_index = cases[static_cast<std::size_t>(i)];
+    CaseRecord record;
+    try {
+      record = run(base, dispersion, campaign_seed, case_index);
+    } catch (const std::exception& error) {
+      record = FailedRecord(nullptr, campaign_seed, case_index, error.what());
+    } catch (...) {
+      record = FailedRecord(nullptr, campaign_seed, case_index, {});
     }
-  };
-  const int n = std::max(1, std::min<int>(threads, static_cast<int>(cases.size())));
-  {
-    std::vector<std::jthread> workers;
-    for (int w = 1; w < n; ++w) workers.emplace_back(work);
-    work();
-  }
-  if (failure) std::rethrow_exception(failure);
+    const std::lock_guard<std::mutex> guard(lock);
+    if (failed) return;
+    try {
+      done(record);
+    } catch (...) {
+      failed = true;
+      throw;  // ParallelFor stops the workers and rethrows it
+    }
+  });
 }
 
 }  // namespace heliotrope::campaign

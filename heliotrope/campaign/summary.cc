@@ -19,7 +19,7 @@ Group Collect(const std::vector<CaseRecord>& records, int in_view) {  // in_view
       times.push_back(*c.acquisition_time_s);
     }
   }
-  return {WilsonInterval(successes, trials), Describe(times), Describe(fuel)};
+  return {stats::WilsonInterval(successes, trials), stats::Describe(times), stats::Describe(fuel)};
 }
 
 }  // namespace

@@ -1,19 +1,19 @@
 #pragma once
-/// The campaign's summary (docs/specification.md §6): success rate with its Wilson interval, acquisition time
-/// and fuel distributions (all cases, and split by whether the Sun was in view at the
-/// start), and the worst cases.
+/// The campaign's summary (docs/specification.md §6): success rate with its Wilson interval,
+/// acquisition time and fuel distributions (all cases, and split by whether the Sun was in view at
+/// the start), and the worst cases.
 
 #include <vector>
 
 #include "heliotrope/campaign/runner.h"
-#include "heliotrope/campaign/statistics.h"
+#include "heliotrope/stats/statistics.h"
 
 namespace heliotrope::campaign {
 
 struct Group {
-  Proportion success;
-  Distribution acquisition_time_s;  ///< over the successful cases
-  Distribution fuel_kg;             ///< over all cases
+  stats::Proportion success;
+  stats::Distribution acquisition_time_s;  ///< over the successful cases
+  stats::Distribution fuel_kg;             ///< over all cases
 };
 
 struct CampaignSummary {

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <memory>
 
-#include "heliotrope/campaign/statistics.h"
 #include "heliotrope/core/parallel.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
+#include "heliotrope/stats/statistics.h"
 #include "heliotrope/study/grid.h"
 
 namespace heliotrope::study {
@@ -76,7 +76,7 @@ std::vector<CompareRow> CompareEstimators(const sensor::PyramidSensor& sensor,
                        bands[b + 1], static_cast<long>(band.size()),     0.0,
                        0.0};
         if (!band.empty()) {
-          const campaign::Distribution d = campaign::Describe(band);  // the campaign's percentiles
+          const stats::Distribution d = stats::Describe(band);  // the campaign's percentiles
           row.max_err_deg = RadToDeg(d.max);
           row.p95_err_deg = RadToDeg(d.p95);
         }

@@ -1,4 +1,3 @@
 heliotrope_test(dispersion_test dispersion_test.cc)
-heliotrope_test(statistics_test statistics_test.cc)
 heliotrope_test(runner_test runner_test.cc)
 target_link_libraries(runner_test PRIVATE heliotrope_io)

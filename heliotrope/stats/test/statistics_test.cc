@@ -1,8 +1,8 @@
-#include "heliotrope/campaign/statistics.h"
+#include "heliotrope/stats/statistics.h"
 
 #include <gtest/gtest.h>
 
-namespace heliotrope::campaign {
+namespace heliotrope::stats {
 namespace {
 
 TEST(StatisticsTest, WilsonIntervalMatchesTheClosedForm) {
@@ -33,5 +33,15 @@ TEST(StatisticsTest, PercentilesInterpolateLikeNumpy) {
   EXPECT_EQ(Describe({}).count, 0);
 }
 
+TEST(StatisticsTest, QuantilesReachTheEndsAndInterpolateBetweenOrderStatistics) {
+  // numpy.quantile([1, 2, 3, 4, 10], [0, 0.25, 0.6, 1]) = 1, 2, 3.4, 10
+  const std::vector<double> sorted = {1, 2, 3, 4, 10};
+  EXPECT_DOUBLE_EQ(Quantile(sorted, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(Quantile(sorted, 0.25), 2.0);
+  EXPECT_NEAR(Quantile(sorted, 0.6), 3.4, 1e-12);
+  EXPECT_DOUBLE_EQ(Quantile(sorted, 1.0), 10.0);
+  EXPECT_DOUBLE_EQ(Quantile({7.5}, 0.95), 7.5);  // one value: every quantile is it
+}
+
 }  // namespace
-}  // namespace heliotrope::campaign
+}  // namespace heliotrope::stats

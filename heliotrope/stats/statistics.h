@@ -1,11 +1,12 @@
 #pragma once
-/// The campaign's statistics (docs/specification.md §6): the success rate with its Wilson 95% interval and
-/// distributions of acquisition time and fuel.
+/// Descriptive statistics of a sample: a proportion with its Wilson 95% interval, and a
+/// distribution's mean and percentiles. The campaign (docs/specification.md §6) summarises its
+/// success rate, acquisition times and fuel with them; `compare` its angle errors.
 
 #include <optional>
 #include <vector>
 
-namespace heliotrope::campaign {
+namespace heliotrope::stats {
 
 struct Proportion {
   long successes = 0;
@@ -26,4 +27,8 @@ struct Distribution {
 /// all zero for no values.
 Distribution Describe(std::vector<double> values);
 
-}  // namespace heliotrope::campaign
+/// The q-quantile (0 <= q <= 1) of `sorted` (ascending, not empty) by linear interpolation
+/// between order statistics, as numpy.percentile does by default.
+double Quantile(const std::vector<double>& sorted, double q);
+
+}  // namespace heliotrope::stats

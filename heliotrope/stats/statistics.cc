@@ -1,10 +1,10 @@
-#include "heliotrope/campaign/statistics.h"
+#include "heliotrope/stats/statistics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-namespace heliotrope::campaign {
+namespace heliotrope::stats {
 
 Proportion WilsonInterval(long successes, long trials) {
   Proportion p{successes, trials};
@@ -21,14 +21,12 @@ Proportion WilsonInterval(long successes, long trials) {
   return p;
 }
 
-namespace {
-double Percentile(const std::vector<double>& sorted, double q) {
+double Quantile(const std::vector<double>& sorted, double q) {
   const double pos = q * static_cast<double>(sorted.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));
   const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
   return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
-}  // namespace
 
 Distribution Describe(std::vector<double> values) {
   Distribution d;
@@ -36,11 +34,11 @@ Distribution Describe(std::vector<double> values) {
   if (values.empty()) return d;
   std::sort(values.begin(), values.end());
   d.mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
-  d.median = Percentile(values, 0.5);
-  d.p95 = Percentile(values, 0.95);
-  d.p99 = Percentile(values, 0.99);
+  d.median = Quantile(values, 0.5);
+  d.p95 = Quantile(values, 0.95);
+  d.p99 = Quantile(values, 0.99);
   d.max = values.back();
   return d;
 }
 
-}  // namespace heliotrope::campaign
+}  // namespace heliotrope::stats

@@ -1,0 +1,1 @@
+heliotrope_test(parallel_test parallel_test.cc)

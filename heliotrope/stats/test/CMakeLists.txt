@@ -1,0 +1,1 @@
+heliotrope_test(statistics_test statistics_test.cc)
