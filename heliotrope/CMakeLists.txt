@@ -32,10 +32,24 @@ add_library(heliotrope_io
   io/config.cc
   io/files.cc
   io/format.cc
+  io/json.cc
   io/study_csv.cc
   io/trace_csv.cc
   io/cases_csv.cc
+  io/campaign_store.cc
 )
 target_include_directories(heliotrope_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(heliotrope_io PUBLIC heliotrope PRIVATE tomlplusplus::tomlplusplus
+# nlohmann_json is public: io/json.h hands its documents to the callers.
+target_link_libraries(heliotrope_io PUBLIC heliotrope nlohmann_json::nlohmann_json
+                      PRIVATE tomlplusplus::tomlplusplus
                       heliotrope_warnings)
+
+# A campaign across the processes of an `mpirun` launch: with MPI when it was found (at the
+# top level), otherwise a world of one process.
+add_library(heliotrope_mpi mpi/world.cc)
+target_include_directories(heliotrope_mpi PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heliotrope_mpi PUBLIC heliotrope PRIVATE heliotrope_io heliotrope_warnings)
+if(MPI_CXX_FOUND)
+  target_link_libraries(heliotrope_mpi PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(heliotrope_mpi PRIVATE HELIOTROPE_HAVE_MPI=1)
+endif()
