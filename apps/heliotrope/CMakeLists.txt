@@ -16,13 +16,9 @@ add_executable(heliotrope_cli
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(heliotrope_cli PRIVATE heliotrope_io CLI11::CLI11 heliotrope_warnings)
+target_link_libraries(heliotrope_cli PRIVATE heliotrope_io heliotrope_mpi CLI11::CLI11
+                      heliotrope_warnings)
 # `report` runs the plot script from the source tree.
 target_compile_definitions(heliotrope_cli PRIVATE
                            HELIOTROPE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/report.py")
 
-# MPI is optional (found at the top level): with it the campaign can run under mpirun.
-if(MPI_CXX_FOUND)
-  target_link_libraries(heliotrope_cli PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(heliotrope_cli PRIVATE HELIOTROPE_HAVE_MPI=1)
-endif()

@@ -2,23 +2,56 @@
 
 #include <fmt/format.h>
 
-#include "heliotrope/io/format.h"
+#include "heliotrope/io/json.h"
 
 namespace heliotrope::cli {
 namespace {
 
-std::string DistributionJson(const stats::Distribution& d) {
-  return fmt::format(R"({{"count":{},"mean":{},"median":{},"p95":{},"p99":{},"max":{}}})", d.count,
-                     io::JsonNumber(d.mean), io::JsonNumber(d.median), io::JsonNumber(d.p95),
-                     io::JsonNumber(d.p99), io::JsonNumber(d.max));
+io::Json DistributionJson(const stats::Distribution& d) {
+  return {{"count", d.count}, {"mean", d.mean}, {"median", d.median},
+          {"p95", d.p95},     {"p99", d.p99},   {"max", d.max}};
 }
 
-std::string GroupJson(const campaign::Group& g) {
-  return fmt::format(
-      R"({{"trials":{},"successes":{},"success_rate":{},"wilson95":[{},{}],"acquisition_time_s":{},"fuel_kg":{}}})",
-      g.success.trials, g.success.successes, io::JsonNumber(g.success.rate),
-      io::JsonNumber(g.success.low), io::JsonNumber(g.success.high),
-      DistributionJson(g.acquisition_time_s), DistributionJson(g.fuel_kg));
+io::Json GroupJson(const campaign::Group& g) {
+  return {{"trials", g.success.trials},
+          {"successes", g.success.successes},
+          {"success_rate", g.success.rate},
+          {"wilson95", {g.success.low, g.success.high}},
+          {"acquisition_time_s", DistributionJson(g.acquisition_time_s)},
+          {"fuel_kg", DistributionJson(g.fuel_kg)}};
+}
+
+io::Json WorstJson(const campaign::CampaignSummary& s, const CampaignRun& run) {
+  io::Json worst = io::Json::array();
+  for (const auto& c : s.worst) {
+    worst.push_back({{"case", c.case_index},
+                     {"success", c.success},
+                     {"acquisition_time_s", io::ValueOrNull(c.acquisition_time_s)},
+                     {"fuel_kg", c.fuel_kg},
+                     {"final_pointing_err_deg", c.final_pointing_err_deg},
+                     {"failure", c.failure.empty() ? io::Json(nullptr) : io::Json(c.failure)},
+                     {"command", RerunCommand(run, c.case_index)}});
+  }
+  return worst;
+}
+
+io::Json InternalFailuresJson(const campaign::CampaignSummary& s, const CampaignRun& run) {
+  io::Json first = io::Json::array();
+  for (const auto& c : s.first_internal_failures) {
+    first.push_back({{"case", c.case_index},
+                     {"reason", c.failure},
+                     {"command", RerunCommand(run, c.case_index)}});
+  }
+  return {{"count", s.internal_failures}, {"first", first}};
+}
+
+io::Json TimingJson(const CampaignRun& run) {
+  const double wall_s = run.wall_s;
+  return {{"threads", run.threads},
+          {"cases_run", run.cases_run},
+          {"wall_s", wall_s},
+          {"cases_per_s", wall_s > 0 ? static_cast<double>(run.cases_run) / wall_s : 0.0},
+          {"sim_s_per_wall_s", wall_s > 0 ? run.simulated_s / wall_s : 0.0}};
 }
 
 std::string Row(const char* name, const campaign::Group& g) {
@@ -40,33 +73,18 @@ std::string RerunCommand(const CampaignRun& run, long case_index) {
 }
 
 std::string SummaryJson(const campaign::CampaignSummary& s, const CampaignRun& run) {
-  std::string worst;
-  for (const auto& c : s.worst) {
-    worst += fmt::format(
-        R"({}{{"case":{},"success":{},"acquisition_time_s":{},"fuel_kg":{},"final_pointing_err_deg":{},"failure":{},"command":{}}})",
-        worst.empty() ? "" : ",", c.case_index, c.success ? "true" : "false",
-        c.acquisition_time_s ? io::JsonNumber(*c.acquisition_time_s) : "null",
-        io::JsonNumber(c.fuel_kg), io::JsonNumber(c.final_pointing_err_deg),
-        c.failure.empty() ? "null" : io::JsonString(c.failure),
-        io::JsonString(RerunCommand(run, c.case_index)));
-  }
-  std::string internal;
-  for (const auto& c : s.first_internal_failures) {
-    internal += fmt::format(R"({}{{"case":{},"reason":{},"command":{}}})",
-                            internal.empty() ? "" : ",", c.case_index, io::JsonString(c.failure),
-                            io::JsonString(RerunCommand(run, c.case_index)));
-  }
-  return fmt::format(
-      R"({{"cases":{},"seed":{},"all":{},"sun_in_view_at_start":{},"sun_not_in_view_at_start":{},"worst":[{}],)"
-      R"("internal_failures":{{"count":{},"first":[{}]}},)"
-      R"("inconsistent_readings":{{"total":{},"cases":{}}},)"
-      R"("timing":{{"threads":{},"cases_run":{},"wall_s":{},"cases_per_s":{},"sim_s_per_wall_s":{}}}}})"
-      "\n",
-      run.cases, run.seed, GroupJson(s.all), GroupJson(s.sun_in_view), GroupJson(s.sun_not_in_view),
-      worst, s.internal_failures, internal, s.inconsistent_readings,
-      s.cases_with_inconsistent_readings, run.threads, run.cases_run, io::JsonNumber(run.wall_s),
-      io::JsonNumber(run.wall_s > 0 ? static_cast<double>(run.cases_run) / run.wall_s : 0.0),
-      io::JsonNumber(run.wall_s > 0 ? run.simulated_s / run.wall_s : 0.0));
+  const io::Json json = {
+      {"cases", run.cases},
+      {"seed", run.seed},
+      {"all", GroupJson(s.all)},
+      {"sun_in_view_at_start", GroupJson(s.sun_in_view)},
+      {"sun_not_in_view_at_start", GroupJson(s.sun_not_in_view)},
+      {"worst", WorstJson(s, run)},
+      {"internal_failures", InternalFailuresJson(s, run)},
+      {"inconsistent_readings",
+       {{"total", s.inconsistent_readings}, {"cases", s.cases_with_inconsistent_readings}}},
+      {"timing", TimingJson(run)}};
+  return io::WriteJson(json) + "\n";
 }
 
 std::string SummaryTable(const campaign::CampaignSummary& s, const CampaignRun& run) {

@@ -17,6 +17,34 @@ struct CompareCliOptions {
   std::optional<std::string> out;
 };
 
+void Run(const CompareCliOptions& o) {
+  const sensor::PyramidSensor sensor(Load(o.config).sensor);
+  if (o.out) CheckOutputFile(*o.out);
+  const auto rows = study::CompareEstimators(sensor, SingleReadingEstimatorNames(), o.compare);
+  std::string csv =
+      "estimator,condition,alpha_lo_deg,alpha_hi_deg,points,max_err_deg,p95_err_deg\n";
+  std::string table = fmt::format("{:<9} {:<6} {:>15} {:>8} {:>12} {:>12}\n", "estimator", "cond.",
+                                  "alpha band [deg]", "points", "max [deg]", "p95 [deg]");
+  for (const auto& r : rows) {
+    fmt::format_to(std::back_inserter(csv), "{},{},{},{},{},{},{}\n", r.estimator, r.condition,
+                   r.alpha_lo_deg, r.alpha_hi_deg, r.points, r.max_err_deg, r.p95_err_deg);
+    table += fmt::format("{:<9} {:<6} {:>7.2f}-{:<7.2f} {:>8} {:>12.6f} {:>12.6f}\n", r.estimator,
+                         r.condition, r.alpha_lo_deg, r.alpha_hi_deg, r.points, r.max_err_deg,
+                         r.p95_err_deg);
+  }
+  table += fmt::format(
+      "(\"{}\" needs the gyro and a history: for one reading it is \"model\"; see simulate "
+      "and campaign. "
+      "noisy: sigma {} I_max, {}-bit ADC, readings below 3 sigma read 0)\n",
+      kHistoryEstimator, o.compare.noise, o.compare.adc_bits);
+  if (o.out) {
+    WriteFileAtomically(*o.out, csv);
+    fmt::print("{}wrote {}\n", table, *o.out);
+  } else {
+    fmt::print("{}", table);
+  }
+}
+
 }  // namespace
 
 void AddCompareCommand(CLI::App& app) {
@@ -41,34 +69,7 @@ void AddCompareCommand(CLI::App& app) {
       ->check(IntegerIn(0, io::kMaxSeed));
   AddThreadsOption(*command, o->compare.threads);
   command->add_option("--out", o->out, "CSV file to write");
-  command->callback([o] {
-    const sensor::PyramidSensor sensor(Load(o->config).sensor);
-    if (o->out) CheckOutputFile(*o->out);
-    const auto rows = study::CompareEstimators(sensor, {"paper", "model", "wls"}, o->compare);
-    std::string csv =
-        "estimator,condition,alpha_lo_deg,alpha_hi_deg,points,max_err_deg,p95_err_deg\n";
-    std::string table =
-        fmt::format("{:<9} {:<6} {:>15} {:>8} {:>12} {:>12}\n", "estimator", "cond.",
-                    "alpha band [deg]", "points", "max [deg]", "p95 [deg]");
-    for (const auto& r : rows) {
-      fmt::format_to(std::back_inserter(csv), "{},{},{},{},{},{},{}\n", r.estimator, r.condition,
-                     r.alpha_lo_deg, r.alpha_hi_deg, r.points, r.max_err_deg, r.p95_err_deg);
-      table += fmt::format("{:<9} {:<6} {:>7.2f}-{:<7.2f} {:>8} {:>12.6f} {:>12.6f}\n", r.estimator,
-                           r.condition, r.alpha_lo_deg, r.alpha_hi_deg, r.points, r.max_err_deg,
-                           r.p95_err_deg);
-    }
-    table += fmt::format(
-        "(\"tracking\" needs the gyro and a history: for one reading it is \"model\"; see simulate "
-        "and campaign. "
-        "noisy: sigma {} I_max, {}-bit ADC, readings below 3 sigma read 0)\n",
-        o->compare.noise, o->compare.adc_bits);
-    if (o->out) {
-      WriteFileAtomically(*o->out, csv);
-      fmt::print("{}wrote {}\n", table, *o->out);
-    } else {
-      fmt::print("{}", table);
-    }
-  });
+  command->callback([o] { Run(*o); });
 }
 
 }  // namespace heliotrope::cli

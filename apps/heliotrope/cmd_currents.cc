@@ -1,4 +1,5 @@
-// `heliotrope currents`: the four photocell currents for a Sun direction (docs/specification.md §2).
+// `heliotrope currents`: the four photocell currents for a Sun direction (docs/specification.md
+// §2).
 
 #include <fmt/format.h>
 
@@ -6,6 +7,7 @@
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/io/format.h"
+#include "heliotrope/io/json.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 
@@ -56,10 +58,9 @@ void Run(const CurrentsOptions& options) {
     k = alpha >= kHalfPi ? 0.0 : sensor.IlluminationFromCosAlpha(std::cos(alpha));
   }
   if (options.json) {
-    fmt::print("{{\"currents\":[{},{},{},{}],\"alpha_deg\":{},\"phi_deg\":{},\"k\":{}}}\n",
-               io::JsonNumber(currents[0]), io::JsonNumber(currents[1]),
-               io::JsonNumber(currents[2]), io::JsonNumber(currents[3]), io::JsonNumber(alpha_deg),
-               io::JsonNumber(phi_deg), io::JsonNumber(k));
+    const io::Json json = {
+        {"currents", currents}, {"alpha_deg", alpha_deg}, {"phi_deg", phi_deg}, {"k", k}};
+    fmt::print("{}\n", io::WriteJson(json));
     return;
   }
   fmt::print("sun at alpha = {} deg, phi = {} deg; illumination K = {}\n", alpha_deg, phi_deg, k);
@@ -71,7 +72,8 @@ void Run(const CurrentsOptions& options) {
 
 void AddCurrentsCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "currents", "The four photocell currents for a Sun direction (docs/specification.md section 2)");
+      "currents",
+      "The four photocell currents for a Sun direction (docs/specification.md section 2)");
   auto options = std::make_shared<CurrentsOptions>();
   AddConfigOptions(*command, options->config);
   auto* alpha = command->add_option("--alpha", options->alpha_deg,

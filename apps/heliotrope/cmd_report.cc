@@ -4,6 +4,7 @@
 // wrote; every figure names the command that made its data (DIR/manifest.json).
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -13,8 +14,10 @@
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/folder_lock.h"
 #include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/campaign_store.h"
 #include "heliotrope/io/files.h"
 #include "heliotrope/io/format.h"
+#include "heliotrope/io/json.h"
 #include "heliotrope/io/study_csv.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/characteristic.h"
@@ -90,11 +93,102 @@ void Plot(std::vector<std::string> command, const std::string& arg) {
   }
 }
 
+// What the report writes into its folder, and manifest.json's account of it: for each figure
+// the command that makes its data.
+class Report {
+ public:
+  Report(const ReportOptions& o, const io::Config& config)
+      : o_(o), config_(config), sensor_(config.sensor), args_(RerunSuffix(o.config)) {}
+
+  // Figs. 4-5 and 6-7: the characteristic and an error map per estimator.
+  void WriteStudies() {
+    fmt::print("report: the characteristic (Figs. 4-5)\n");
+    WriteFileAtomically(o_.out + "/characteristic.csv",
+                        io::CharacteristicCsv(study::ComputeCharacteristic(sensor_, 0.1)));
+    Figure("fig4", "heliotrope characteristic --step 0.1 --out characteristic.csv");
+    Figure("fig5", "heliotrope characteristic --step 0.1 --out characteristic.csv");
+    fmt::print("report: the error maps (Figs. 6-7), one per estimator\n");
+    for (const std::string& name : error_maps_) {
+      const auto estimator = estimation::MakeEstimator(name, sensor_);
+      WriteFileAtomically(fmt::format("{}/errmap_{}.csv", o_.out, name),
+                          io::ErrorMapCsv(study::ComputeErrorMap(
+                              sensor_, *estimator, study::ErrorMapGrid{}, o_.threads)));
+    }
+    const std::string errmaps =
+        fmt::format("heliotrope errmap --estimator E --out errmap_E.csv for E = {}",
+                    fmt::join(error_maps_, ", "));
+    Figure("fig6", errmaps);
+    Figure("fig7", errmaps);
+  }
+
+  // Figs. 9-11: the test turn, with the paper's estimator and with tracking.
+  void WriteTurns() {
+    fmt::print(
+        "report: the test turn (Figs. 9-11), with the paper's estimator and with tracking\n");
+    for (const std::string& name : turns_) {
+      sim::Scenario s = config_.scenario;
+      s.estimator_name = name;
+      const std::string folder = fmt::format("{}/turn_{}", o_.out, name);
+      EnsureFolder(folder);
+      RunTraced(s, folder + "/trace.csv");
+    }
+    const std::string turns = fmt::format(
+        "heliotrope simulate --estimator E --out turn_E for E = {}", fmt::join(turns_, ", "));
+    Figure("fig9", turns);
+    Figure("fig10", turns);
+    Figure("fig11", "heliotrope simulate --estimator paper --out turn_paper");
+  }
+
+  // The campaign figures, from DIR/campaign (a rerun report finishes or reuses it).
+  void RunReportCampaign(long cases) {
+    CampaignOptions c;
+    c.config = o_.config;
+    c.cases = o_.cases;
+    c.threads = o_.threads;
+    c.out = o_.out + "/campaign";
+    c.resume = true;  // a report rerun into the same folder finishes or reuses its campaign
+    c.finish_hint = "rerun the same report command to finish";
+    fmt::print("report: the campaign\n");
+    RunCampaign(c);
+    const std::string campaign =
+        fmt::format("heliotrope campaign --cases {} --out campaign", cases);
+    for (const char* name :
+         {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
+      Figure(name, campaign);
+    }
+  }
+
+  void WriteManifest(long cases) {
+    io::Json parameters = io::Json::array();
+    for (const io::ResolvedKey& key : config_.resolved)
+      parameters.push_back({key.key, key.value, key.origin});
+    const io::Json manifest = {
+        {"figures", figures_},
+        {"parameters", parameters},
+        {"command", fmt::format("heliotrope report --out {} --cases {}{}", o_.out, cases, args_)},
+        {"estimators", {{"error_maps", error_maps_}, {"turns", turns_}}}};
+    WriteFileAtomically(o_.out + "/manifest.json", io::WriteJson(manifest) + "\n");
+  }
+
+ private:
+  void Figure(const std::string& name, const std::string& command) {
+    figures_[name] = command + args_;
+  }
+
+  const ReportOptions& o_;
+  const io::Config& config_;
+  const sensor::PyramidSensor sensor_;
+  const std::string args_;  // the --config/--set/--estimator arguments every command repeats
+  const std::vector<std::string> error_maps_ = SingleReadingEstimatorNames();
+  const std::vector<std::string> turns_ = {"paper", "tracking"};  // the paper's; the default
+  io::Json figures_ = io::Json::object();
+};
+
 void Run(const ReportOptions& o) {
   const io::Config config = Load(o.config);
   const long cases = o.cases.value_or(config.cases);
   CheckCases(cases);  // before the studies, not after them
-  const std::string fingerprint = CampaignFingerprint(config, cases, config.campaign_seed);
+  const std::string fingerprint = io::CampaignFingerprint(config, cases, config.campaign_seed);
   EnsureFolder(o.out);
   const FolderLock lock(o.out, "report.lock");  // one report per folder at a time
   CheckReportFolder(o.out, fingerprint);
@@ -105,74 +199,11 @@ void Run(const ReportOptions& o) {
   const std::vector<std::string> plot = {python ? python : "/usr/bin/python3",
                                          HELIOTROPE_PLOT_SCRIPT};
   Plot(plot, "--check");  // matplotlib is there, before the work
-  const sensor::PyramidSensor sensor(config.sensor);
-  const std::string args = RerunSuffix(o.config);
-  std::string manifest = "{\"figures\":{";
-  bool first = true;
-  const auto figure = [&](const std::string& name, const std::string& command) {
-    manifest +=
-        fmt::format("{}{}:{}", first ? "" : ",", io::JsonString(name), io::JsonString(command));
-    first = false;
-  };
-
-  fmt::print("report: the characteristic (Figs. 4-5)\n");
-  WriteFileAtomically(o.out + "/characteristic.csv",
-                      io::CharacteristicCsv(study::ComputeCharacteristic(sensor, 0.1)));
-  figure("fig4", "heliotrope characteristic --step 0.1 --out characteristic.csv" + args);
-  figure("fig5", "heliotrope characteristic --step 0.1 --out characteristic.csv" + args);
-
-  fmt::print("report: the error maps (Figs. 6-7), one per estimator\n");
-  for (const char* name : {"paper", "model", "wls"}) {
-    const auto estimator = estimation::MakeEstimator(name, sensor);
-    WriteFileAtomically(fmt::format("{}/errmap_{}.csv", o.out, name),
-                        io::ErrorMapCsv(study::ComputeErrorMap(sensor, *estimator,
-                                                               study::ErrorMapGrid{}, o.threads)));
-  }
-  const std::string errmaps =
-      "heliotrope errmap --estimator E --out errmap_E.csv for E = paper, model, wls" + args;
-  figure("fig6", errmaps);
-  figure("fig7", errmaps);
-
-  fmt::print("report: the test turn (Figs. 9-11), with the paper's estimator and with tracking\n");
-  for (const char* name : {"paper", "tracking"}) {
-    sim::Scenario s = config.scenario;
-    s.estimator_name = name;
-    const std::string folder = fmt::format("{}/turn_{}", o.out, name);
-    EnsureFolder(folder);
-    RunTraced(s, folder + "/trace.csv");
-  }
-  const std::string turns =
-      "heliotrope simulate --estimator E --out turn_E for E = paper, tracking" + args;
-  figure("fig9", turns);
-  figure("fig10", turns);
-  figure("fig11", "heliotrope simulate --estimator paper --out turn_paper" + args);
-
-  CampaignOptions c;
-  c.config = o.config;
-  c.cases = o.cases;
-  c.threads = o.threads;
-  c.out = o.out + "/campaign";
-  c.resume = true;  // a report rerun into the same folder finishes or reuses its campaign
-  c.finish_hint = "rerun the same report command to finish";
-  fmt::print("report: the campaign\n");
-  RunCampaign(c);
-  const std::string campaign =
-      fmt::format("heliotrope campaign --cases {} --out campaign{}", cases, args);
-  for (const char* name :
-       {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
-    figure(name, campaign);
-  }
-  manifest += "},\"parameters\":[";
-  for (std::size_t k = 0; k < config.resolved.size(); ++k) {
-    const auto& key = config.resolved[k];
-    manifest += fmt::format("{}[{},{},{}]", k == 0 ? "" : ",", io::JsonString(key.key),
-                            io::JsonString(key.value), io::JsonString(key.origin));
-  }
-  manifest += fmt::format(
-      "],\"command\":{}}}\n",
-      io::JsonString(fmt::format("heliotrope report --out {} --cases {}{}", o.out, cases, args)));
-  WriteFileAtomically(o.out + "/manifest.json", manifest);
-
+  Report report(o, config);
+  report.WriteStudies();
+  report.WriteTurns();
+  report.RunReportCampaign(cases);
+  report.WriteManifest(cases);
   fmt::print("report: drawing the figures ({})\n", Shown({plot[0], plot[1], o.out}));
   Plot(plot, o.out);
   fmt::print("report: {}/report.html\n", o.out);

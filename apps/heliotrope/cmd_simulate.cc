@@ -1,5 +1,6 @@
-// `heliotrope simulate`: one run of the CSO mode (docs/specification.md §4-5), by default the paper's test
-// turn (Figs. 9-11): the Sun first seen at α = 85°, φ = 30°; with --case K, a campaign's case.
+// `heliotrope simulate`: one run of the CSO mode (docs/specification.md §4-5), by default the
+// paper's test turn (Figs. 9-11): the Sun first seen at α = 85°, φ = 30°; with --case K, a
+// campaign's case.
 
 #include <fmt/format.h>
 
@@ -11,7 +12,7 @@
 #include "apps/heliotrope/common.h"
 #include "heliotrope/campaign/runner.h"
 #include "heliotrope/io/cases_csv.h"
-#include "heliotrope/io/format.h"
+#include "heliotrope/io/json.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sim/simulation.h"
 
@@ -26,47 +27,24 @@ struct SimulateOptions {
   bool json = false;
 };
 
-std::string SummaryJson(const sim::RunResult& r) {
-  return fmt::format(
-      "{{\"success\":{},\"acquisition_time_s\":{},\"fuel_kg\":{},\"pulses\":{},\"max_alpha_err_"
-      "deg\":{},"
-      "\"max_phi_err_deg\":{},\"max_angle_err_deg\":{},\"max_angle_err_after_10s_deg\":{},\"final_"
-      "pointing_err_deg\":{},\"final_rate_deg_s\":{},\"sim_time_s\":"
-      "{},\"inconsistent_readings\":{},\"failure\":{}}}\n",
-      r.success ? "true" : "false",
-      r.acquisition_time_s ? io::JsonNumber(*r.acquisition_time_s) : std::string("null"),
-      io::JsonNumber(r.fuel_kg), r.pulses, io::JsonNumber(RadToDeg(r.max_alpha_err_rad)),
-      io::JsonNumber(RadToDeg(r.max_phi_err_rad)), io::JsonNumber(RadToDeg(r.max_angle_err_rad)),
-      io::JsonNumber(RadToDeg(r.max_angle_err_after_10s_rad)),
-      io::JsonNumber(RadToDeg(r.final_pointing_err_rad)),
-      io::JsonNumber(RadToDeg(r.final_rate_rad_s)), io::JsonNumber(r.sim_time_s),
-      r.inconsistent_readings, r.failure.empty() ? std::string("null") : io::JsonString(r.failure));
+io::Json SummaryJson(const sim::RunResult& r) {
+  return {{"success", r.success},
+          {"acquisition_time_s", io::ValueOrNull(r.acquisition_time_s)},
+          {"fuel_kg", r.fuel_kg},
+          {"pulses", r.pulses},
+          {"max_alpha_err_deg", RadToDeg(r.max_alpha_err_rad)},
+          {"max_phi_err_deg", RadToDeg(r.max_phi_err_rad)},
+          {"max_angle_err_deg", RadToDeg(r.max_angle_err_rad)},
+          {"max_angle_err_after_10s_deg", RadToDeg(r.max_angle_err_after_10s_rad)},
+          {"final_pointing_err_deg", RadToDeg(r.final_pointing_err_rad)},
+          {"final_rate_deg_s", RadToDeg(r.final_rate_rad_s)},
+          {"sim_time_s", r.sim_time_s},
+          {"inconsistent_readings", r.inconsistent_readings},
+          {"failure", r.failure.empty() ? io::Json(nullptr) : io::Json(r.failure)}};
 }
 
-void Run(const SimulateOptions& options) {
-  const io::Config config = Load(options.config);
-  const std::uint64_t campaign_seed = options.seed.value_or(config.campaign_seed);
-  if (options.seed && !options.case_index)
-    throw UsageError("--seed goes with --case K (a campaign's case)");
-  if (options.case_index && *options.case_index < 0) {
-    throw UsageError(
-        fmt::format("--case {} is not allowed: a case number >= 0", *options.case_index));
-  }
-  const sim::Scenario scenario = options.case_index
-                                     ? campaign::MakeCase(config.scenario, config.dispersion,
-                                                          campaign_seed, *options.case_index)
-                                     : config.scenario;
-  sim::ValidateScenario(scenario);  // a scenario that cannot run makes no folder
-  if (options.out) EnsureFolder(*options.out);
-  const auto start = std::chrono::steady_clock::now();
-  const sim::RunResult result =
-      options.out ? RunTraced(scenario, *options.out + "/trace.csv") : sim::RunSimulation(scenario);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (options.json) {
-    fmt::print("{}", SummaryJson(result));
-    return;
-  }
+// The run in words: the outcome, fuel, errors and the first mode changes.
+void PrintRun(const io::Config& config, const sim::RunResult& result, double wall_s) {
   fmt::print("{} after {} s simulated ({:.3f} s wall, {:.3g} simulated s per wall s)\n",
              result.success ? "SUCCESS" : "FAILURE", result.sim_time_s, wall_s,
              result.sim_time_s / wall_s);
@@ -96,6 +74,33 @@ void Run(const SimulateOptions& options) {
   }
   if (result.modes.size() > kShown) fmt::print(" ... (all in trace.csv, column mode)");
   fmt::print("\n");
+}
+
+void Run(const SimulateOptions& options) {
+  const io::Config config = Load(options.config);
+  const std::uint64_t campaign_seed = options.seed.value_or(config.campaign_seed);
+  if (options.seed && !options.case_index)
+    throw UsageError("--seed goes with --case K (a campaign's case)");
+  if (options.case_index && *options.case_index < 0) {
+    throw UsageError(
+        fmt::format("--case {} is not allowed: a case number >= 0", *options.case_index));
+  }
+  const sim::Scenario scenario = options.case_index
+                                     ? campaign::MakeCase(config.scenario, config.dispersion,
+                                                          campaign_seed, *options.case_index)
+                                     : config.scenario;
+  sim::ValidateScenario(scenario);  // a scenario that cannot run makes no folder
+  if (options.out) EnsureFolder(*options.out);
+  const auto start = std::chrono::steady_clock::now();
+  const sim::RunResult result =
+      options.out ? RunTraced(scenario, *options.out + "/trace.csv") : sim::RunSimulation(scenario);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.json) {
+    fmt::print("{}\n", io::WriteJson(SummaryJson(result)));
+    return;
+  }
+  PrintRun(config, result, wall_s);
   if (options.out) fmt::print("wrote {}/trace.csv\n", *options.out);
   if (options.case_index) {
     fmt::print("cases.csv row:\n{}\n{}", io::kCasesHeader,
@@ -107,9 +112,10 @@ void Run(const SimulateOptions& options) {
 }  // namespace
 
 void AddSimulateCommand(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "simulate",
-      "One simulated turn to the Sun and hold (docs/specification.md sections 4-5; the paper's Figs. 9-11)");
+  auto* command =
+      app.add_subcommand("simulate",
+                         "One simulated turn to the Sun and hold (docs/specification.md sections "
+                         "4-5; the paper's Figs. 9-11)");
   auto options = std::make_shared<SimulateOptions>();
   AddConfigOptions(*command, options->config);
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");

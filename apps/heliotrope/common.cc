@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -42,10 +43,18 @@ void AddConfigOptions(CLI::App& command, ConfigOptions& options) {
 void AddEstimatorOption(CLI::App& command, ConfigOptions& options) {
   command
       .add_option("--estimator", options.estimator,
-                  "Sun-direction estimator, the config key estimator.name (default tracking): "
-                  "paper, model, wls, "
-                  "tracking")
+                  fmt::format("Sun-direction estimator, the config key estimator.name (default "
+                              "tracking): {}",
+                              fmt::join(estimation::EstimatorNames(), ", ")))
       ->check(EstimatorValidator());
+}
+
+std::vector<std::string> SingleReadingEstimatorNames() {
+  std::vector<std::string> names;
+  for (const std::string_view name : estimation::EstimatorNames()) {
+    if (name != kHistoryEstimator) names.emplace_back(name);
+  }
+  return names;
 }
 
 CLI::Validator EstimatorValidator() {

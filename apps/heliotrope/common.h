@@ -41,6 +41,14 @@ void AddConfigOptions(CLI::App& command, ConfigOptions& options);
 /// Adds --estimator NAME (the config key estimator.name) to `command`.
 void AddEstimatorOption(CLI::App& command, ConfigOptions& options);
 
+/// The estimator that needs a history (the gyro, earlier readings): for one reading it is
+/// "model" (see estimation::MakeEstimator), so the studies of single readings leave it out.
+inline constexpr std::string_view kHistoryEstimator = "tracking";
+
+/// The registry's estimators (estimation::EstimatorNames) but kHistoryEstimator, in its
+/// order: those the studies of single readings (errmap, compare, report) set side by side.
+std::vector<std::string> SingleReadingEstimatorNames();
+
 /// The check of an --estimator option: one of the estimators' names. The error names the
 /// option as typed ("--estimator: 'kalman' is not allowed: one of: ...").
 CLI::Validator EstimatorValidator();
@@ -145,10 +153,6 @@ void RunCampaign(const CampaignOptions& options);
 
 /// The --config/--set/--estimator arguments that a rerun command must repeat.
 std::string RerunSuffix(const ConfigOptions& config);
-
-/// What a campaign's results depend on (configuration, cases, seed), as its campaign.txt
-/// holds it; a campaign resumes only into a folder whose campaign.txt matches.
-std::string CampaignFingerprint(const io::Config& config, long cases, std::uint64_t seed);
 
 // Each subcommand registers itself on the application.
 void AddConfigCommand(CLI::App& app);

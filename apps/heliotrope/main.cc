@@ -8,6 +8,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -37,23 +38,16 @@ std::string FilesystemErrorMessage(const std::filesystem::filesystem_error& e) {
   return message;
 }
 
-}  // namespace
+// "heliotrope: error: <line>" on stderr (rank 0's alone under mpirun: every rank meets the
+// same errors in the options and the configuration); the status of a usage error.
+int UsageErrorStatus(const std::string& line) {
+  if (!heliotrope::cli::IsSecondaryMpiRank())
+    heliotrope::cli::Note("heliotrope: error: " + heliotrope::io::OneLine(line) + "\n");
+  return 2;
+}
 
-int main(int argc, char** argv) {
+void AddCommands(CLI::App& app) {
   using namespace heliotrope::cli;
-  InstallSignalHandlers();  // before anything else: no moment where a signal kills silently
-  // Errors in the options or the configuration are the same on every MPI rank: rank 0 says.
-  const bool quiet = IsSecondaryMpiRank();
-  const auto usage_error = [quiet](const std::string& line) {
-    if (!quiet) Note("heliotrope: error: " + heliotrope::io::OneLine(line) + "\n");
-    return 2;
-  };
-  CLI::App app{
-      "heliotrope: a four-cell pyramid sun sensor, its Sun recovery and the studies of "
-      "Zhukov & Yaroshevsky (2019), Luna-Glob.",
-      "heliotrope"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "heliotrope 0.1.0");
   AddConfigCommand(app);
   AddCurrentsCommand(app);
   AddRecoverCommand(app);
@@ -64,19 +58,26 @@ int main(int argc, char** argv) {
   AddCampaignCommand(app);
   AddCompareCommand(app);
   AddReportCommand(app);
-  // CLI11 would call an unknown command a missing one; say what was typed instead.
-  if (argc > 1 && argv[1][0] != '-') {
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
-    if (!known) {
-      std::string names;
-      for (const CLI::App* sub : app.get_subcommands({})) {
-        names += (names.empty() ? "" : ", ") + sub->get_name();
-      }
-      return usage_error(fmt::format("unknown command '{}'; commands: {}",
-                                     heliotrope::io::Shorten(argv[1]), names));
-    }
+}
+
+// CLI11 would call an unknown command a missing one; say what was typed instead.
+std::optional<int> RefuseUnknownCommand(const CLI::App& app, int argc, char** argv) {
+  if (argc <= 1 || argv[1][0] == '-') return std::nullopt;
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
+  if (known) return std::nullopt;
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
   }
+  return UsageErrorStatus(
+      fmt::format("unknown command '{}'; commands: {}", heliotrope::io::Shorten(argv[1]), names));
+}
+
+// Parses and runs the command; the exit status of an error or a request to stop, nothing
+// when the command succeeded.
+std::optional<int> ParseAndRun(CLI::App& app, int argc, char** argv) {
+  using namespace heliotrope::cli;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -88,28 +89,28 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // CLI11's own message may quote a whole argument (an unexpected one, a number it cannot
     // convert): cut as a whole.
-    return usage_error(heliotrope::io::Shorten(e.what(), 4 * heliotrope::io::kEchoBytes) +
-                       " (see --help)");
+    return UsageErrorStatus(heliotrope::io::Shorten(e.what(), 4 * heliotrope::io::kEchoBytes) +
+                            " (see --help)");
   } catch (const ExitRequest& e) {
     if (e.remove_outputs) RemoveCreatedOutputs();
     return e.code;
   } catch (const UsageError& e) {
     RemoveCreatedOutputs();
-    return usage_error(e.what());
+    return UsageErrorStatus(e.what());
   } catch (const heliotrope::ParameterError& e) {
     RemoveCreatedOutputs();
-    return usage_error(e.what());
+    return UsageErrorStatus(e.what());
   } catch (const std::filesystem::filesystem_error& e) {
     // The OS refused (a name too long, an immutable file, a full disk): the user's to fix.
     RemoveCreatedOutputs();
-    return usage_error(FilesystemErrorMessage(e));
+    return UsageErrorStatus(FilesystemErrorMessage(e));
   } catch (const std::system_error& e) {
     // stdout or stderr closed early (a pipe into `head`): the files are written; end as a
     // process killed by SIGPIPE would, 128 + 13.
     if (e.code() == std::errc::broken_pipe) return 141;
     RemoveCreatedOutputs();
     if (std::string_view(e.what()).starts_with("cannot write to file"))  // fmt, on stdout
-      return usage_error(fmt::format("cannot write the output: {}", e.code().message()));
+      return UsageErrorStatus(fmt::format("cannot write the output: {}", e.code().message()));
     Note(fmt::format("heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what())));
     return 1;
   } catch (const std::exception& e) {
@@ -117,10 +118,26 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "heliotrope: internal error: {}\n", heliotrope::io::OneLine(e.what()));
     return 1;
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  heliotrope::cli::InstallSignalHandlers();  // first: no moment where a signal kills silently
+  CLI::App app{
+      "heliotrope: a four-cell pyramid sun sensor, its Sun recovery and the studies of "
+      "Zhukov & Yaroshevsky (2019), Luna-Glob.",
+      "heliotrope"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "heliotrope 0.1.0");
+  AddCommands(app);
+  if (const auto status = RefuseUnknownCommand(app, argc, argv)) return *status;
+  if (const auto status = ParseAndRun(app, argc, argv)) return *status;
   // What is still buffered for stdout: a pipe closed early, or a full disk, is not success.
   if (std::fflush(stdout) != 0) {
     if (errno == EPIPE) return 141;
-    return usage_error(fmt::format("cannot write the output: {}", std::strerror(errno)));
+    return UsageErrorStatus(fmt::format("cannot write the output: {}", std::strerror(errno)));
   }
   return 0;
 }

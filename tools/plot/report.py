@@ -24,9 +24,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ESTIMATORS = ["paper", "model", "wls"]
-
-
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
@@ -62,11 +59,18 @@ def characteristic(out):
     save(fig, out, "fig5")
 
 
+def estimators(out):
+    """The estimators of the error maps and of the test turns, as manifest.json lists them."""
+    with open(os.path.join(out, "manifest.json")) as f:
+        return json.load(f)["estimators"]
+
+
 def error_maps(out):
-    maps = {e: read_csv(os.path.join(out, f"errmap_{e}.csv")) for e in ESTIMATORS}
+    names = estimators(out)["error_maps"]
+    maps = {e: read_csv(os.path.join(out, f"errmap_{e}.csv")) for e in names}
     for name, key, what in [("fig6", "max_alpha_err_deg", "α"), ("fig7", "max_phi_err_deg", "φ")]:
         fig, ax = plt.subplots(figsize=(7, 4))
-        for e in ESTIMATORS:
+        for e in names:
             ax.plot(column(maps[e], "alpha_deg"), column(maps[e], key), label=e)
         ax.set(xlabel="true off-boresight angle α [deg]", ylabel=f"largest |{what} error| over φ [deg]",
                title=f"Fig. {name[3:]}: largest recovery error in {what}, per estimator")
@@ -76,22 +80,23 @@ def error_maps(out):
 
 
 def turns(out):
-    traces = {e: read_csv(os.path.join(out, f"turn_{e}", "trace.csv")) for e in ["paper", "tracking"]}
+    first, second = estimators(out)["turns"]  # the paper's estimator, then the default
+    traces = {e: read_csv(os.path.join(out, f"turn_{e}", "trace.csv")) for e in (first, second)}
     for name, true_key, est_key, what in [("fig9", "alpha_true_deg", "alpha_est_deg", "α"),
                                           ("fig10", "phi_true_deg", "phi_est_deg", "φ")]:
         fig, ax = plt.subplots(figsize=(7, 4))
-        t = column(traces["paper"], "t_s")
-        ax.plot(t, column(traces["paper"], true_key), color="k", label=f"true {what}")
-        ax.plot(t, column(traces["paper"], est_key), color="C3", ls="--", label=f"recovered {what}, paper")
-        tt = column(traces["tracking"], "t_s")
-        ax.plot(tt, column(traces["tracking"], est_key), color="C2", ls=":", label=f"recovered {what}, tracking")
+        t = column(traces[first], "t_s")
+        ax.plot(t, column(traces[first], true_key), color="k", label=f"true {what}")
+        ax.plot(t, column(traces[first], est_key), color="C3", ls="--", label=f"recovered {what}, {first}")
+        tt = column(traces[second], "t_s")
+        ax.plot(tt, column(traces[second], est_key), color="C2", ls=":", label=f"recovered {what}, {second}")
         ax.set(xlabel="time t [s]", ylabel=f"{what} [deg]",
                title=f"Fig. {name[3:]}: true and recovered {what} during the turn to the Sun")
         ax.legend()
         ax.grid(alpha=0.3)
         save(fig, out, name)
     fig, ax = plt.subplots(figsize=(7, 4))
-    rows = traces["paper"]
+    rows = traces[first]
     t = column(rows, "t_s")
     for key, label in [("sun_b_x", "X"), ("sun_b_y", "Y"), ("sun_b_z", "Z")]:
         ax.plot(t, column(rows, key), label=f"Sun in body frame, {label}")
