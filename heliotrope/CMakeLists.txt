@@ -10,8 +10,8 @@ add_library(heliotrope
   control/cso_guidance.cc
   control/controller.cc
   sim/simulation.cc
+  stats/statistics.cc
   campaign/dispersion.cc
-  campaign/statistics.cc
   campaign/runner.cc
   campaign/summary.cc
   estimation/sun_estimate.cc
@@ -37,11 +37,25 @@ add_library(heliotrope_io
   io/config.cc
   io/files.cc
   io/format.cc
+  io/json.cc
   io/study_csv.cc
   io/trace_csv.cc
   io/cases_csv.cc
+  io/campaign_store.cc
 )
 add_library(heliotrope::io ALIAS heliotrope_io)
 set_target_properties(heliotrope_io PROPERTIES EXPORT_NAME io)
-target_link_libraries(heliotrope_io PUBLIC heliotrope PRIVATE fmt::fmt tomlplusplus::tomlplusplus
+# nlohmann_json is public: io/json.h hands its documents to the callers.
+target_link_libraries(heliotrope_io PUBLIC heliotrope nlohmann_json::nlohmann_json
+                      PRIVATE fmt::fmt tomlplusplus::tomlplusplus
                       $<BUILD_INTERFACE:heliotrope_warnings>)
+
+# A campaign across the processes of an `mpirun` launch: with MPI when it was found (at the
+# top level, for the CLI), otherwise a world of one process. Not installed: the CLI's.
+add_library(heliotrope_mpi mpi/world.cc)
+target_link_libraries(heliotrope_mpi PUBLIC heliotrope PRIVATE heliotrope_io
+                      $<BUILD_INTERFACE:heliotrope_warnings>)
+if(MPI_CXX_FOUND)
+  target_link_libraries(heliotrope_mpi PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(heliotrope_mpi PRIVATE HELIOTROPE_HAVE_MPI=1)
+endif()
