@@ -9,6 +9,7 @@ add_library(heliotrope
   control/cso_guidance.cc
   control/controller.cc
   sim/simulation.cc
+  sim/parameters.cc
   campaign/dispersion.cc
   campaign/statistics.cc
   campaign/runner.cc
@@ -30,6 +31,8 @@ target_link_libraries(heliotrope PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
 # Configuration (TOML) and writers: a layer on top of the core.
 add_library(heliotrope_io
   io/config.cc
+  io/config_builder.cc
+  io/toml_screen.cc
   io/files.cc
   io/format.cc
   io/study_csv.cc

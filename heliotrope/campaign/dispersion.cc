@@ -9,43 +9,15 @@
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
+#include "heliotrope/sim/parameters.h"
 
 namespace heliotrope::campaign {
 
 void ValidateDispersion(const DispersionParams& p) {
-  // Each spread in its config key's unit, with what makes every draw a valid case.
-  const double deg = RadToDeg(1.0);
-  const auto spread = [](const char* field, double v, double scale, double max, bool max_open,
-                         const char* unit) {
-    const double shown = v * scale;
-    if (!std::isfinite(v) || v < 0.0 || (max_open ? shown >= max : shown > max)) {
-      throw ParameterError(field, fmt::format("{}", shown),
-                           std::isinf(max) ? fmt::format("a finite value{} >= 0", unit)
-                                           : fmt::format("a finite value{}, 0 <= {} {} {}", unit,
-                                                         field, max_open ? "<" : "<=", max));
-    }
-  };
-  const double inf = std::numeric_limits<double>::infinity();
-  spread("rate_max_deg_s", p.rate_max_rad_s, deg, sim::kMaxRateRadS * deg, false, " in deg/s");
-  spread("sensor_scale_sigma", p.sensor_scale_sigma, 1.0, 0.3, true, "");
-  spread("sensor_bias_sigma", p.sensor_bias_sigma, 1.0, 1.0, false, " in I_max");
-  spread("sensor_noise_max", p.sensor_noise_max, 1.0, 1.0, false, " in I_max");
-  spread("dark_threshold", p.dark_threshold, 1.0, 1.0, true, " in I_max");
-  spread("sensor_misalignment_sigma_deg", p.sensor_misalignment_sigma_rad, deg, 180.0, false,
-         " in deg");
-  spread("gyro_bias_sigma_deg_h", p.gyro_bias_sigma_rad_s, deg * 3600.0, inf, false, " in deg/h");
-  spread("gyro_arw_max_deg_sqrt_h", p.gyro_arw_max_rad_sqrt_s, deg * 60.0, inf, false,
-         " in deg/sqrt(h)");
-  spread("inertia_sigma", p.inertia_sigma, 1.0, 0.3, true, "");
-  spread("thrust_sigma", p.thrust_sigma, 1.0, inf, false, "");
-  // A couple's torque turns by the misalignment; the thruster groups need it within 25 deg.
-  // Above about 5 deg some cases lose an axis: they are recorded as failed with that reason.
-  spread("thruster_misalignment_sigma_deg", p.thruster_misalignment_sigma_rad, deg, 30.0, false,
-         " in deg");
-  if (p.adc_bits_min < 0 || p.adc_bits_min > 24) {
-    throw ParameterError("adc_bits_min", fmt::format("{}", p.adc_bits_min),
-                         "an integer 0..24 (0 and 0: no ADC)");
-  }
+  // A couple's torque turns by the thrusters' misalignment; the thruster groups need it within
+  // 25 deg. Above about 5 deg some cases lose an axis: they are recorded as failed with that
+  // reason (hence the 30 deg limit of the table's row).
+  sim::CheckRanges(sim::Group::kDispersion, &p);
   if (p.adc_bits_max < p.adc_bits_min || p.adc_bits_max > 24) {
     throw ParameterError("adc_bits_max", fmt::format("{}", p.adc_bits_max),
                          fmt::format("an integer adc_bits_min..24 ({}..24)", p.adc_bits_min));

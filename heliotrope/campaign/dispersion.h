@@ -30,8 +30,8 @@ struct DispersionParams {
       0.008726646259971648;  ///< [rad] per thruster direction (0.5°)
 };
 
-/// Throws ParameterError naming the field (its config key leaf), with the value in that key's
-/// unit, unless every spread is finite and >= 0, with: rate_max at most sim::kMaxRateRadS;
+/// Throws ParameterError naming the member, with its value and range in SI, unless every
+/// spread is in the range of its row of sim::Parameters(): finite and >= 0, with: rate_max at most sim::kMaxRateRadS;
 /// sensor_scale_sigma and inertia_sigma below 0.3; sensor bias and noise at most 1 I_max;
 /// dark_threshold below 1 I_max; the sensor's misalignment at most 180 deg, the thrusters'
 /// at most 30 deg (above about 5 deg some cases lose every thruster within 25 deg of an axis,

@@ -8,6 +8,7 @@
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/rotation.h"
+#include "heliotrope/sim/parameters.h"
 
 namespace heliotrope::control {
 
@@ -26,59 +27,27 @@ std::string_view ModeName(Mode mode) {
 }
 
 void ValidateControllerParams(const ControllerParams& p) {
-  const auto positive = [](const char* field, double value, double scale, const char* unit) {
-    if (!std::isfinite(value) || !(value > 0.0)) {
-      throw ParameterError(field, fmt::format("{}", value * scale),
-                           fmt::format("a finite value > 0 in {}", unit));
-    }
-  };
-  const double deg = RadToDeg(1.0);
-  positive("period_s", p.period_s, 1.0, "s");
-  positive("bandwidth_rad_s", p.bandwidth_rad_s, 1.0, "rad/s");
-  positive("damping", p.damping, 1.0, "(dimensionless)");
-  positive("rate_limit_deg_s", p.rate_limit_rad_s, deg, "deg/s");
-  positive("rate_deadband_deg_s", p.rate_deadband_rad_s, deg, "deg/s");
-  positive("rate_damping_enter_deg_s", p.rate_damping_enter_rad_s, deg, "deg/s");
-  positive("rate_damping_exit_deg_s", p.rate_damping_exit_rad_s, deg, "deg/s");
-  positive("search_rate_deg_s", p.search_rate_rad_s, deg, "deg/s");
-  positive("hold_enter_deg", p.hold_enter_rad, deg, "deg");
-  positive("hold_exit_deg", p.hold_exit_rad, deg, "deg");
-  if (!std::isfinite(p.hysteresis) || p.hysteresis < 0.0 || p.hysteresis >= 1.0) {
-    throw ParameterError("hysteresis", fmt::format("{}", p.hysteresis),
-                         "a fraction with 0 <= hysteresis < 1");
-  }
+  sim::CheckRanges(sim::Group::kControl, &p);
+  // The rules between members (the ranges are the table's); messages name members in SI.
   if (p.rate_damping_exit_rad_s > p.rate_damping_enter_rad_s) {
     throw ParameterError(
-        "rate_damping_exit_deg_s", fmt::format("{}", p.rate_damping_exit_rad_s * deg),
-        fmt::format("at most rate_damping_enter_deg_s = {}", p.rate_damping_enter_rad_s * deg));
+        "rate_damping_exit_rad_s", fmt::format("{}", p.rate_damping_exit_rad_s),
+        fmt::format("at most rate_damping_enter_rad_s = {}", p.rate_damping_enter_rad_s));
   }
   if (p.hold_exit_rad < p.hold_enter_rad) {
-    throw ParameterError("hold_exit_deg", fmt::format("{}", p.hold_exit_rad * deg),
-                         fmt::format("at least hold_enter_deg = {}", p.hold_enter_rad * deg));
-  }
-  for (const auto& [field, angle] : {std::pair{"hold_enter_deg", p.hold_enter_rad},
-                                     std::pair{"hold_exit_deg", p.hold_exit_rad}}) {
-    if (angle > kPi) {
-      throw ParameterError(field, fmt::format("{}", angle * deg),
-                           fmt::format("a finite angle in deg, 0 < {} <= 180", field));
-    }
+    throw ParameterError("hold_exit_rad", fmt::format("{}", p.hold_exit_rad),
+                         fmt::format("at least hold_enter_rad = {}", p.hold_enter_rad));
   }
   if (!IsProperRotation(p.R_BS)) {
-    throw ParameterError("r_bs",
+    throw ParameterError("R_BS",
                          fmt::format("[{}]", fmt::join(p.R_BS.reshaped<Eigen::RowMajor>(), ", ")),
                          "an orthonormal matrix with determinant +1 (row by row)");
-  }
-  if (!TryNormalize(p.e_target_B)) {
-    throw ParameterError(
-        "e_target_b",
-        fmt::format("[{}, {}, {}]", p.e_target_B.x(), p.e_target_B.y(), p.e_target_B.z()),
-        "a non-zero finite vector in the body frame");
   }
   const auto axis = TryNormalize(p.search_axis_B);
   const Eigen::Vector3d boresight_B = p.R_BS.col(0);
   if (!axis || std::abs(axis->dot(boresight_B)) > 1e-9) {
     throw ParameterError(
-        "search_axis_b",
+        "search_axis_B",
         fmt::format("[{}, {}, {}]", p.search_axis_B.x(), p.search_axis_B.y(), p.search_axis_B.z()),
         fmt::format("a non-zero body axis perpendicular to the sensor boresight [{}, {}, {}]",
                     boresight_B.x(), boresight_B.y(), boresight_B.z()));

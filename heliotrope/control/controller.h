@@ -25,6 +25,7 @@
 #include "heliotrope/control/cso_guidance.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/math/angles.h"
 
 namespace heliotrope::control {
 
@@ -45,14 +46,15 @@ struct ControllerParams {
   double search_rate_rad_s = 0.008726646259971648;           ///< [rad/s] 0.5°/s
   Eigen::Vector3d search_axis_B = Eigen::Vector3d::UnitX();  ///< [-] ⟂ to the boresight in B
   double hold_enter_rad = 0.017453292519943295;  ///< [rad] α_c below which the mode is hold (1°)
-  double hold_exit_rad = 0.05235987755982988;  ///< [rad] α_c above which hold returns to turn (3°)
+  double hold_exit_rad = DegToRad(3.0);  ///< [rad] α_c above which hold returns to turn (3°)
   Eigen::Vector3d e_target_B{0.0, 0.0, -1.0};  ///< [-] eq. (8): the commanded Sun direction in B
   Eigen::Matrix3d R_BS = DefaultMounting();    ///< eq. (7): sensor frame to body frame
 };
 
-/// Throws ParameterError naming the field (as its config key leaf) when a value is out of
-/// range: positive gains and periods, 0 ≤ hysteresis < 1, exit ≤ enter thresholds, a proper
-/// rotation R_BS, unit-able target and search axis, the search axis ⟂ the boresight.
+/// Throws ParameterError naming the member (value and range in SI) when a value is out of
+/// the range of its row of sim::Parameters() (positive gains and periods, 0 ≤ hysteresis < 1,
+/// unit-able target and search axis), or breaks a rule between members: exit ≤ enter
+/// thresholds, a proper rotation R_BS, the search axis ⟂ the boresight.
 void ValidateControllerParams(const ControllerParams& params);
 
 /// What the controller knows in a cycle.

@@ -14,8 +14,9 @@ struct GyroParams {
   double sample_period_s = 0.1;  ///< [s] > 0
 };
 
-/// Throws ParameterError (bias_deg_h, arw_deg_sqrt_h, quantisation_deg_s, sample_period_s)
-/// unless every value is finite, ARW and quantum ≥ 0 and the period > 0.
+/// Throws ParameterError naming the member, its value and range in SI unless every value is
+/// in the range of its row of sim::Parameters(): finite, ARW and quantum ≥ 0, the period in
+/// (0, sim::kMaxTimeS].
 void ValidateGyroParams(const GyroParams& params);
 
 /// The measured rate for the true body rate `w_B` and one standard-normal draw per axis.

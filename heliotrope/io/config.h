@@ -2,8 +2,10 @@
 /// The configuration: an embedded default TOML document (what `heliotrope config` prints),
 /// overlaid by a file (--config) and then by `key=value` settings (--set), in that order.
 ///
-/// The default document is the schema: a key it does not have is unknown, and a value must
-/// have the type of the default (an integer is accepted where a number is expected). Every
+/// The keys, their units, ranges, documentation and defaults are the parameter table of
+/// heliotrope/sim/parameters.cc (sim::Parameters()); the default document is generated from
+/// it and is the schema: a key it does not have is unknown, and a value must have the type of
+/// the default (an integer is accepted where a number is expected). Every
 /// error names where the value came from (file and line, or the --set argument), the key,
 /// the value and what is allowed.
 
@@ -18,6 +20,7 @@
 
 #include "heliotrope/campaign/dispersion.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/sim/parameters.h"
 #include "heliotrope/sim/simulation.h"
 
 namespace heliotrope::io {
@@ -38,10 +41,10 @@ struct ResolvedKey {
 };
 
 /// The most cases a campaign may have (campaign.cases, campaign --cases).
-inline constexpr long kMaxCases = 100000000;
+inline constexpr long kMaxCases = sim::kMaxCases;
 
 /// Seeds are 0..kMaxSeed (sim.seed, campaign.seed, --seed): TOML's integers are 64-bit signed.
-inline constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
+inline constexpr std::int64_t kMaxSeed = sim::kMaxSeed;
 
 /// What is read of a configuration, far beyond any real one (the default document is 8 KB,
 /// its keys have two parts, table.key, and its deepest array, thrusters.custom, is two deep):
@@ -62,7 +65,8 @@ struct Config {
   std::vector<ResolvedKey> resolved;      ///< every key, in document order
 };
 
-/// The embedded default configuration, commented with units.
+/// The default configuration document, generated from sim::Parameters() (sim::DefaultDocument):
+/// every key commented with its unit and range.
 std::string_view DefaultConfigToml();
 
 /// Loads the default, then `path` (if given), then each `sets` entry ("key=value", the value

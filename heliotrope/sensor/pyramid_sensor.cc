@@ -7,23 +7,13 @@
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/sim/parameters.h"
 
 namespace heliotrope::sensor {
 namespace {
 
 // cos 90° as the double computes it (6.1e-17, not 0): X ≤ this ⇔ arccos X ≥ 90° in double.
 const double kCosHalfPi = std::cos(kHalfPi);
-
-void CheckAngle(const char* field, double value_rad, bool allow_right_angle) {
-  const double deg = RadToDeg(value_rad);
-  const bool ok = std::isfinite(value_rad) && value_rad > 0.0 &&
-                  (allow_right_angle ? value_rad <= kHalfPi : value_rad < kHalfPi);
-  if (!ok) {
-    throw ParameterError(field, fmt::format("{}", deg),
-                         fmt::format("a finite angle in degrees with 0 < {} {} 90", field,
-                                     allow_right_angle ? "<=" : "<"));
-  }
-}
 
 }  // namespace
 
@@ -34,13 +24,7 @@ PyramidSensorParams DefaultPyramidSensorParams() {
 }
 
 void ValidatePyramidSensorParams(const PyramidSensorParams& params) {
-  CheckAngle("beta_deg", params.beta, false);
-  CheckAngle("alpha_m_deg", params.alpha_m, false);
-  CheckAngle("eps_pr_deg", params.eps_pr, true);
-  if (!std::isfinite(params.i_max) || !(params.i_max > 0.0)) {
-    throw ParameterError("i_max", fmt::format("{}", params.i_max),
-                         "a finite current with 0 < i_max");
-  }
+  sim::CheckRanges(sim::Group::kSensor, &params);
 }
 
 double AlphaGr(double beta) { return std::atan(std::tan(beta) / std::sqrt(2.0)); }

@@ -30,8 +30,9 @@ double DefaultBeta();
 /// The defaults of docs/specification.md §2: β = arctan √6, α_M = 70°, ε_PR = 85°, I_max = 1.
 PyramidSensorParams DefaultPyramidSensorParams();
 
-/// Throws ParameterError (naming the field in the user's units: beta_deg, alpha_m_deg,
-/// eps_pr_deg, i_max) unless every value is finite and in its range.
+/// Throws ParameterError (naming the member, beta, alpha_m, eps_pr or i_max, with its value
+/// and range in SI) unless every value is finite and in the range of its row of
+/// sim::Parameters().
 void ValidatePyramidSensorParams(const PyramidSensorParams& params);
 
 /// α_gr = arccot(√2 cot β) = arctan(tan β / √2): up to this off-boresight angle the paper's

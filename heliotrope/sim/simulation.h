@@ -38,15 +38,43 @@ struct SuccessCriteria {
   double window_s = 100.0;                   ///< [s]
 };
 
+/// The default thruster layout (dynamics::CouplesLayout) that the [thrusters] keys describe.
+struct CouplesParams {
+  double thrust_n = 5.0;         ///< [N] thrust of each thruster
+  double lever_arm_m = 1.0;      ///< [m] lever arm of each couple's thrusters
+  double min_on_time_s = 0.02;   ///< [s] shortest pulse
+  double isp_s = 220.0;          ///< [s] specific impulse
+};
+
+/// Where the Sun is first seen in the sensor frame, from which the initial attitude follows
+/// (AttitudeFromSunAngles); the default is the test turn of `heliotrope simulate`.
+struct InitialSunAngles {
+  double alpha_rad = DegToRad(85.0);  ///< [rad] off-boresight angle
+  double phi_rad = DegToRad(30.0);    ///< [rad] azimuth from +Y towards +Z
+};
+
+/// The attitude at which the Sun (sun_N) is seen at off-boresight α and azimuth φ in S,
+/// for the mounting R_BS: the smallest rotation taking the Sun's body direction to sun_N.
+Eigen::Quaterniond AttitudeFromSunAngles(double alpha, double phi, const Eigen::Matrix3d& R_BS,
+                                         const Eigen::Vector3d& sun_N);
+
+/// The couples layout of `couples`.
+inline std::vector<dynamics::Thruster> CouplesThrusters(const CouplesParams& couples) {
+  return dynamics::CouplesLayout(couples.thrust_n, couples.lever_arm_m, couples.min_on_time_s,
+                                 couples.isp_s);
+}
+
+/// The default scenario is the test turn of `heliotrope simulate`, field by field the
+/// configuration's defaults (the table of heliotrope/sim/parameters.cc).
 struct Scenario {
   sensor::PyramidSensorParams sensor = sensor::DefaultPyramidSensorParams();
   sensor::SensorErrors sensor_errors;  ///< beyond the paper; default ideal
   Eigen::Vector3d sensor_misalignment_rad =
       Eigen::Vector3d::Zero();           ///< [rad] rotation vector
                                          ///< of the true sensor frame from the nominal one
-  std::string estimator_name = "paper";  ///< "tracking" runs estimation::TrackingEstimator
+  std::string estimator_name = "tracking";  ///< estimation's registry name (ValidateEstimatorName)
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Vector3d(700.0, 650.0, 550.0).asDiagonal();
-  std::vector<dynamics::Thruster> thrusters = dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0);
+  std::vector<dynamics::Thruster> thrusters = CouplesThrusters(CouplesParams{});
   /// What the controller believes (gains, couple torques); when unset, the truth above.
   std::optional<Eigen::Matrix3d> model_inertia_kg_m2;
   std::optional<std::vector<dynamics::Thruster>> model_thrusters;
@@ -58,8 +86,10 @@ struct Scenario {
   /// for the estimators that fit the model (beyond it they call the reading inconsistent)
   double consistency_tolerance = 1e-3;
   Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();          ///< [-] Sun direction in N (fixed)
-  Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();  ///< initial attitude
-  Eigen::Vector3d w_NB_B = Eigen::Vector3d::Zero();          ///< [rad/s] initial body rate
+  Eigen::Quaterniond q_NB = AttitudeFromSunAngles(  ///< initial attitude
+      InitialSunAngles{}.alpha_rad, InitialSunAngles{}.phi_rad, control.R_BS, sun_N);
+  Eigen::Vector3d w_NB_B{DegToRad(0.05), DegToRad(-0.03),
+                         DegToRad(0.02)};                   ///< [rad/s] initial body rate
   Eigen::Vector3d disturbance_B = Eigen::Vector3d::Zero();   ///< [N·m] constant disturbance
   double step_s = 0.1;           ///< [s] integration step; divides the control period
   double time_limit_s = 3600.0;  ///< [s]
@@ -68,11 +98,6 @@ struct Scenario {
   double phi_err_min_alpha_rad = 0.08726646259971647;  ///< [rad] φ errors count from α = 5°
   std::uint64_t seed = 1;                              ///< the run's random generator (gyro noise)
 };
-
-/// The attitude at which the Sun (sun_N) is seen at off-boresight α and azimuth φ in S,
-/// for the mounting R_BS: the smallest rotation taking the Sun's body direction to sun_N.
-Eigen::Quaterniond AttitudeFromSunAngles(double alpha, double phi, const Eigen::Matrix3d& R_BS,
-                                         const Eigen::Vector3d& sun_N);
 
 /// One control cycle as the trace records it, at the cycle's start.
 struct TraceRow {
@@ -118,8 +143,9 @@ struct RunResult {
   std::string failure;
 };
 
-/// Throws ParameterError for parameters that cannot run (naming the field as its config key
-/// leaf), before anything is simulated.
+/// Throws ParameterError for parameters that cannot run, before anything is simulated. The
+/// ranges are those of sim::Parameters(), checked in SI and naming the member's path in the
+/// scenario ("step_s", "success.angle_rad", "control.period_s").
 void ValidateScenario(const Scenario& scenario);
 
 /// Runs the scenario; `trace` (optional) receives every cycle's row. Deterministic: the same

@@ -1,5 +1,6 @@
 #include "heliotrope/campaign/dispersion.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -232,7 +233,9 @@ TEST(DispersionTest, EveryCaseOfTheWidestAllowedSpreadsIsValid) {
   }
 }
 
-TEST(DispersionTest, RefusalsNameTheKeyInItsOwnUnit) {
+TEST(DispersionTest, RefusalsNameTheMemberInSi) {
+  // The configuration names the key in its file unit (io/test/config_keys_test.cc); the
+  // library names the member, with its value and range in SI.
   const auto refusal = [](DispersionParams d) {
     try {
       ValidateDispersion(d);
@@ -242,10 +245,10 @@ TEST(DispersionTest, RefusalsNameTheKeyInItsOwnUnit) {
     return std::string("accepted");
   };
   DispersionParams d;
-  d.rate_max_rad_s = DegToRad(-1.0);
-  EXPECT_EQ(refusal(d),
-            "rate_max_deg_s = -1 is not allowed: a finite value in deg/s, 0 <= "
-            "rate_max_deg_s <= 360");
+  d.rate_max_rad_s = -1.0;
+  EXPECT_EQ(refusal(d), fmt::format("rate_max_rad_s = -1 is not allowed: a finite number in "
+                                    "rad/s, 0 <= rate_max_rad_s <= {}",
+                                    360.0 * DegToRad(1.0)));
   d = {};
   d.sensor_scale_sigma = 0.3;
   EXPECT_NE(refusal(d).find("sensor_scale_sigma = 0.3 is not allowed"), std::string::npos);
@@ -254,7 +257,8 @@ TEST(DispersionTest, RefusalsNameTheKeyInItsOwnUnit) {
   EXPECT_NE(refusal(d).find("adc_bits_max = 25 is not allowed"), std::string::npos);
   d = {};
   d.gyro_bias_sigma_rad_s = std::nan("");
-  EXPECT_NE(refusal(d).find("gyro_bias_sigma_deg_h = nan is not allowed: a finite value in deg/h"),
+  EXPECT_NE(refusal(d).find("gyro_bias_sigma_rad_s = nan is not allowed: a finite number in "
+                            "rad/s"),
             std::string::npos);
 }
 

@@ -11,9 +11,11 @@
 namespace heliotrope::sim {
 namespace {
 
-// The default test turn of `heliotrope simulate`: Sun first seen at α = 85°, φ = 30°.
+// The default test turn of `heliotrope simulate`: Sun first seen at α = 85°, φ = 30°, flown
+// with the paper's recovery (these tests are about it; the default estimator is "tracking").
 Scenario TestTurn(double alpha_deg = 85.0, double phi_deg = 30.0) {
   Scenario s;
+  s.estimator_name = "paper";
   s.q_NB = AttitudeFromSunAngles(DegToRad(alpha_deg), DegToRad(phi_deg), s.control.R_BS, s.sun_N);
   s.w_NB_B = Eigen::Vector3d(DegToRad(0.05), DegToRad(-0.03), DegToRad(0.02));
   return s;
