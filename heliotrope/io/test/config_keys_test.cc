@@ -3,20 +3,24 @@
 // item) and one it must take. The keys are enumerated from DefaultConfigToml(), so a key
 // added without a row here fails the test.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "heliotrope/io/config.h"
+#include "heliotrope/sim/parameters.h"
 
 namespace heliotrope::io {
 namespace {
@@ -299,6 +303,47 @@ TEST(ConfigKeysTest, EveryKeyRefusesItsBadValuesByNameValueAndRange) {
     }
   }
   EXPECT_GT(checked, 400);
+}
+
+// Values just beyond each bound declared in the parameter table (sim::Parameters()), or at
+// it where the bound is open: each is refused naming the key, the value and the declared range.
+std::vector<std::string> BeyondTheBounds(const sim::Parameter& p) {
+  const auto beyond = [](double bound, double sign, bool open) {
+    return fmt::format("{}", open ? bound : bound + sign * 1e-6 * std::max(1.0, std::abs(bound)));
+  };
+  std::vector<std::string> bad;
+  const sim::Range& r = p.range;
+  if (p.kind == sim::Kind::kNumber || p.kind == sim::Kind::kVector3) {
+    if (std::isfinite(r.min)) bad.push_back(beyond(r.min, -1.0, r.min_open));
+    if (std::isfinite(r.max)) bad.push_back(beyond(r.max, +1.0, r.max_open));
+    if (p.kind == sim::Kind::kVector3) {
+      for (std::string& value : bad) value = "[" + value + ", 0, 0]";
+    }
+  } else if (p.kind == sim::Kind::kInt || p.kind == sim::Kind::kLong ||
+             p.kind == sim::Kind::kUint64) {
+    bad.push_back(std::to_string(r.int_min - 1));
+    if (r.int_max < std::numeric_limits<std::int64_t>::max()) {
+      bad.push_back(std::to_string(r.int_max + 1));
+    }
+  }
+  return bad;
+}
+
+TEST(ConfigKeysTest, EveryDeclaredBoundIsEnforcedAtItsEdge) {
+  int checked = 0;
+  for (const sim::Parameter& p : sim::Parameters()) {
+    const std::string key(p.key);
+    for (const std::string& value : BeyondTheBounds(p)) {
+      bool threw = false;
+      const std::string setting = key + "=" + value;
+      const std::string error = ErrorOf(std::nullopt, {setting}, &threw);
+      ExpectRefusal(error, threw, "--set '" + setting + "'", key, value);
+      EXPECT_NE(error.find(sim::AllowedInFile(p)), std::string::npos)
+          << error << " does not say " << sim::AllowedInFile(p);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 60);
 }
 
 TEST(ConfigKeysTest, EveryKeyTakesItsGoodValue) {
