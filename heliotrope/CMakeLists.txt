@@ -11,6 +11,7 @@ add_library(heliotrope
   control/controller.cc
   sim/simulation.cc
   stats/statistics.cc
+  sim/parameters.cc
   campaign/dispersion.cc
   campaign/runner.cc
   campaign/summary.cc
@@ -35,6 +36,8 @@ target_link_libraries(heliotrope PUBLIC Eigen3::Eigen Threads::Threads
 # toml++ and fmt stay private (no public header includes them).
 add_library(heliotrope_io
   io/config.cc
+  io/config_builder.cc
+  io/toml_screen.cc
   io/files.cc
   io/format.cc
   io/json.cc
