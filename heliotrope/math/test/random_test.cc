@@ -7,21 +7,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
 
 #include "heliotrope/math/angles.h"
+#include "heliotrope/testing/statistics.h"
 
 namespace heliotrope {
 namespace {
 
-// Upper quantile of χ² with k degrees of freedom at the standard-normal quantile z
-// (Wilson–Hilferty; within 0.1% for k ≥ 10).
-double ChiSquareQuantile(double k, double z) {
-  const double c = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - c + z * std::sqrt(c), 3);
-}
+using heliotrope::testing::ChiSquareQuantile;
 
 constexpr double kZUpper1e4 = 3.719;  // P(Z > 3.719) = 1e-4
 

@@ -17,6 +17,7 @@
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
 #include "heliotrope/sim/simulation.h"
+#include "heliotrope/testing/statistics.h"
 
 namespace heliotrope::sensor {
 namespace {
@@ -29,12 +30,7 @@ PyramidSensor SensorWithFullScale(double i_max) {
   return PyramidSensor(p);
 }
 
-// Upper p-quantile of χ² with k degrees of freedom for the standard-normal quantile z
-// (Wilson–Hilferty; relative error below 1e-4 for k ≥ 100).
-double ChiSquareQuantile(double k, double z) {
-  const double c = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - c + z * std::sqrt(c), 3);
-}
+using heliotrope::testing::ChiSquareQuantile;
 
 // Two-sided significance 1e-4 for each statistical check: z = 3.89.
 constexpr double kZ = 3.89;
