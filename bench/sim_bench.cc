@@ -11,7 +11,7 @@ namespace {
 
 sim::Scenario TestTurn() {
   sim::Scenario s;
-  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.control.R_BS, s.sun_N);
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.sensor_mount.R_BS, s.sun_N);
   s.w_NB_B = Eigen::Vector3d(DegToRad(0.05), DegToRad(-0.03), DegToRad(0.02));
   return s;
 }

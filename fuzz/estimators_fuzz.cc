@@ -111,9 +111,7 @@ const Sensors& All() {
     for (int k = 0; k < 4; ++k) {
       s.sensor[k] = std::make_unique<sensor::PyramidSensor>(params[k]);
       for (int n = 0; n < 3; ++n) s.estimators[k][n] = est::MakeEstimator(names[n], *s.sensor[k]);
-      s.tracking[k] = std::make_unique<est::TrackingEstimator>(
-          *s.sensor[k],
-          Eigen::Matrix3d(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())));
+      s.tracking[k] = std::make_unique<est::TrackingEstimator>(*s.sensor[k]);
     }
     return s;
   }();
@@ -151,7 +149,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   est::TrackingState state;
   for (int cycle = 0; cycle < 2; ++cycle) {
-    const SunEstimate e = all.tracking[which]->Update(currents, w_B, 0.1, &state);
+    const SunEstimate e = all.tracking[which]->Update({currents, w_B, 0.1}, &state);
     CheckEstimate("tracking", e, s, currents, tolerance);
     FUZZ_CHECK(IsUnit(state.sun_S), "tracking: its state is not a finite unit vector");
   }

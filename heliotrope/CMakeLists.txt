@@ -6,9 +6,14 @@ add_library(heliotrope
   dynamics/rigid_body.cc
   dynamics/thrusters.cc
   dynamics/gyro.cc
+  sensor/sensor_mount.cc
   control/cso_guidance.cc
   control/controller.cc
   sim/simulation.cc
+  sim/spacecraft_model.cc
+  sim/stages.cc
+  sim/observers.cc
+  sim/run.cc
   campaign/dispersion.cc
   campaign/statistics.cc
   campaign/runner.cc
@@ -19,6 +24,7 @@ add_library(heliotrope
   estimation/wls_estimator.cc
   estimation/tracking_estimator.cc
   estimation/registry.cc
+  estimation/consistency.cc
   study/characteristic.cc
   study/error_map.cc
   study/compare.cc

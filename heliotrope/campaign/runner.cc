@@ -47,7 +47,7 @@ CaseRecord RunCase(const sim::Scenario& base, const DispersionParams& dispersion
 CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint64_t campaign_seed,
                       long case_index) {
   const Eigen::Vector3d sun_S0 =
-      s.control.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N.normalized());
+      s.sensor_mount.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N.normalized());
   CaseRecord c;
   c.case_index = case_index;
   c.campaign_seed = campaign_seed;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -25,7 +27,7 @@ std::string_view ModeName(Mode mode) {
   return "unknown";
 }
 
-void ValidateControllerParams(const ControllerParams& p) {
+void ValidateControllerParams(const ControllerParams& p, const sensor::SensorMount& mount) {
   const auto positive = [](const char* field, double value, double scale, const char* unit) {
     if (!std::isfinite(value) || !(value > 0.0)) {
       throw ParameterError(field, fmt::format("{}", value * scale),
@@ -63,11 +65,6 @@ void ValidateControllerParams(const ControllerParams& p) {
                            fmt::format("a finite angle in deg, 0 < {} <= 180", field));
     }
   }
-  if (!IsProperRotation(p.R_BS)) {
-    throw ParameterError("r_bs",
-                         fmt::format("[{}]", fmt::join(p.R_BS.reshaped<Eigen::RowMajor>(), ", ")),
-                         "an orthonormal matrix with determinant +1 (row by row)");
-  }
   if (!TryNormalize(p.e_target_B)) {
     throw ParameterError(
         "e_target_b",
@@ -75,7 +72,8 @@ void ValidateControllerParams(const ControllerParams& p) {
         "a non-zero finite vector in the body frame");
   }
   const auto axis = TryNormalize(p.search_axis_B);
-  const Eigen::Vector3d boresight_B = p.R_BS.col(0);
+  sensor::ValidateSensorMount(mount);
+  const Eigen::Vector3d boresight_B = mount.R_BS.col(0);
   if (!axis || std::abs(axis->dot(boresight_B)) > 1e-9) {
     throw ParameterError(
         "search_axis_b",
@@ -85,13 +83,13 @@ void ValidateControllerParams(const ControllerParams& p) {
   }
 }
 
-CsoController::CsoController(const ControllerParams& params, const dynamics::RigidBody& body,
-                             const dynamics::ThrusterSet& thrusters)
-    : params_(params), thrusters_(&thrusters) {
-  ValidateControllerParams(params_);
+CsoController::CsoController(const ControllerParams& params, const sensor::SensorMount& mount,
+                             const dynamics::RigidBody& body, dynamics::ThrusterSet thrusters)
+    : params_(params), R_BS_(mount.R_BS), thrusters_(std::move(thrusters)) {
+  ValidateControllerParams(params_, mount);
   params_.e_target_B.normalize();
   search_B_ = params_.search_axis_B.normalized();
-  search_alt_B_ = params_.R_BS.col(0).cross(search_B_).normalized();
+  search_alt_B_ = R_BS_.col(0).cross(search_B_).normalized();
   // The Sun enters the field of view within half a turn unless it lies near the axis: switch
   // after a little more than half a turn.
   search_turn_s_ = 0.55 * kTwoPi / params_.search_rate_rad_s;
@@ -104,7 +102,7 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
   ControlOutput out;
   CsoError error;
   if (in.sun_valid)
-    error = ComputeCsoError(params_.R_BS * in.sun_S, params_.e_target_B);  // eq. (10)
+    error = ComputeCsoError(R_BS_ * in.sun_S, params_.e_target_B);  // eq. (10)
   const double w_max = in.w_B.cwiseAbs().maxCoeff();
 
   Mode& mode = state->mode;
@@ -148,27 +146,28 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
     }
     out.sign[static_cast<std::size_t>(i)] = firing;
     if (firing == 0) continue;
-    const double torque = thrusters_->group_torque(i, firing);
+    const double torque = thrusters_.group_torque(i, firing);
     const double wanted = kd_[i] * std::abs(e) * params_.period_s / torque;
     out.on_time_s[static_cast<std::size_t>(i)] =
-        std::clamp(wanted, thrusters_->group_min_on_time(i, firing), params_.period_s);
+        std::clamp(wanted, thrusters_.group_min_on_time(i, firing), params_.period_s);
   }
   return out;
 }
 
-int CsoController::Pulses(const ControlOutput& output,
-                          std::span<dynamics::Pulse, dynamics::kMaxPulses> pulses) const {
-  int n = 0;
+int CsoController::Pulses(const ControlOutput& output, std::span<dynamics::Pulse> pulses) const {
+  if (pulses.size() < pulse_capacity()) {
+    throw std::length_error(fmt::format(
+        "CsoController::Pulses: a buffer of {} pulses; the {} thrusters need {}", pulses.size(),
+        thrusters_.size(), pulse_capacity()));
+  }
+  std::size_t n = 0;
   for (int i = 0; i < 3; ++i) {
     const int sign = output.sign[static_cast<std::size_t>(i)];
     if (sign == 0) continue;
-    for (int k : thrusters_->group(i, sign)) {
-      if (n < dynamics::kMaxPulses)
-        pulses[static_cast<std::size_t>(n++)] = {k, 0.0,
-                                                 output.on_time_s[static_cast<std::size_t>(i)]};
-    }
+    for (int k : thrusters_.group(i, sign))
+      pulses[n++] = {k, 0.0, output.on_time_s[static_cast<std::size_t>(i)]};
   }
-  return n;
+  return static_cast<int>(n);
 }
 
 }  // namespace heliotrope::control

@@ -25,6 +25,7 @@
 #include "heliotrope/control/cso_guidance.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/sensor/sensor_mount.h"
 
 namespace heliotrope::control {
 
@@ -47,13 +48,13 @@ struct ControllerParams {
   double hold_enter_rad = 0.017453292519943295;  ///< [rad] α_c below which the mode is hold (1°)
   double hold_exit_rad = 0.05235987755982988;  ///< [rad] α_c above which hold returns to turn (3°)
   Eigen::Vector3d e_target_B{0.0, 0.0, -1.0};  ///< [-] eq. (8): the commanded Sun direction in B
-  Eigen::Matrix3d R_BS = DefaultMounting();    ///< eq. (7): sensor frame to body frame
 };
 
 /// Throws ParameterError naming the field (as its config key leaf) when a value is out of
-/// range: positive gains and periods, 0 ≤ hysteresis < 1, exit ≤ enter thresholds, a proper
-/// rotation R_BS, unit-able target and search axis, the search axis ⟂ the boresight.
-void ValidateControllerParams(const ControllerParams& params);
+/// range: positive gains and periods, 0 ≤ hysteresis < 1, exit ≤ enter thresholds, unit-able
+/// target and search axis; and for the sensor's `mount` (the controller reads the sensor
+/// through it): a proper rotation R_BS ("r_bs"), the search axis ⟂ the boresight R_BS·x_S.
+void ValidateControllerParams(const ControllerParams& params, const sensor::SensorMount& mount);
 
 /// What the controller knows in a cycle.
 struct ControlInput {
@@ -76,24 +77,35 @@ struct ControlOutput {
   std::array<int, 3> sign{};          ///< +1, −1 or 0 per axis
 };
 
+/// The control law of one spacecraft: immutable once built, so one instance serves every run
+/// and thread. It owns what it uses (its copy of the thruster set), so nothing it was built
+/// from needs to outlive it.
 class CsoController {
  public:
-  /// Validates the parameters; gains come from the body's diagonal inertia.
-  CsoController(const ControllerParams& params, const dynamics::RigidBody& body,
-                const dynamics::ThrusterSet& thrusters);
+  /// Validates the parameters; gains come from the body's diagonal inertia; `mount` is where
+  /// the sensor whose estimates Step receives sits.
+  CsoController(const ControllerParams& params, const sensor::SensorMount& mount,
+                const dynamics::RigidBody& body, dynamics::ThrusterSet thrusters);
 
   const ControllerParams& params() const { return params_; }
+  const Eigen::Matrix3d& R_BS() const { return R_BS_; }
+  const dynamics::ThrusterSet& thrusters() const { return thrusters_; }
+  /// The most pulses one cycle's output gives: the number of thrusters (each thruster is in
+  /// at most one signed-axis group, ThrusterSet). A `pulses` buffer of this size never drops one.
+  std::size_t pulse_capacity() const { return static_cast<std::size_t>(thrusters_.size()); }
 
   /// One control cycle. Pure but for `state`; allocation-free.
   ControlOutput Step(const ControlInput& input, ControllerState* state) const;
 
-  /// The thruster pulses of `output`; returns how many were written to `pulses`.
-  int Pulses(const ControlOutput& output,
-             std::span<dynamics::Pulse, dynamics::kMaxPulses> pulses) const;
+  /// The thruster pulses of `output`, written to the front of `pulses`; returns how many.
+  /// Throws std::length_error when `pulses` holds fewer than pulse_capacity(), before writing:
+  /// a pulse is never dropped. Allocation-free.
+  int Pulses(const ControlOutput& output, std::span<dynamics::Pulse> pulses) const;
 
  private:
   ControllerParams params_;
-  const dynamics::ThrusterSet* thrusters_;
+  Eigen::Matrix3d R_BS_;
+  dynamics::ThrusterSet thrusters_;
   Eigen::Vector3d kd_;            // [N·m·s] per axis
   double rate_gain_;              // [1/s] K_p / K_d
   Eigen::Vector3d search_B_;      // unit

@@ -8,12 +8,6 @@
 
 namespace heliotrope::control {
 
-Eigen::Matrix3d DefaultMounting() {
-  Eigen::Matrix3d r;
-  r << 0, 0, 1, 0, 1, 0, -1, 0, 0;
-  return r;
-}
-
 CsoError ComputeCsoError(const Eigen::Vector3d& e_meas_B, const Eigen::Vector3d& e_target_B) {
   const double c = std::clamp(e_meas_B.dot(e_target_B), -1.0, 1.0);  // eq. (12)
   const double half_cos = std::sqrt(0.5 * (1.0 + c));                // cos(α_c/2) ≥ 0
@@ -33,21 +27,6 @@ CsoError ComputeCsoError(const Eigen::Vector3d& e_meas_B, const Eigen::Vector3d&
   out.alpha_c = 2.0 * std::atan2(half_sin, half_cos);
   out.sigma = Mrp(out.q_c);
   return out;
-}
-
-GuidanceVector SelectGuidanceVector(const sensor::PyramidSensor& sensor,
-                                    const sensor::Currents& currents,
-                                    const estimation::SunEstimate& estimate, double tolerance) {
-  const sensor::Currents predicted = sensor::MeasureCurrents(sensor, estimate.sun_S);
-  const double limit = tolerance * sensor.params().i_max;
-  bool consistent = true;
-  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
-  for (int n = 0; n < 4; ++n) {
-    consistent = consistent && std::abs(predicted[n] - currents[n]) <= limit;
-    weighted += currents[n] * sensor.normals()[n];
-  }
-  if (consistent) return {estimate.sun_S, true};
-  return {TryNormalize(weighted).value_or(estimate.sun_S), false};
 }
 
 }  // namespace heliotrope::control

@@ -13,13 +13,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "heliotrope/estimation/sun_estimate.h"
-#include "heliotrope/sensor/pyramid_sensor.h"
 
 namespace heliotrope::control {
-
-/// The default mounting of eq. (7): rows (0 0 1), (0 1 0), (−1 0 0); SF +X is BF −Z.
-Eigen::Matrix3d DefaultMounting();
 
 struct CsoError {
   Eigen::Quaterniond q_c = Eigen::Quaterniond::Identity();  ///< eq. (13): unit, q_0 ≥ 0
@@ -31,26 +26,5 @@ struct CsoError {
 /// (2 cos(α_c/2)) needs no normalisation and is exact as α_c → 0; for α_c = 180° (never the
 /// case in the paper, α_c ≤ 90°) the axis is undefined and any perpendicular is taken.
 CsoError ComputeCsoError(const Eigen::Vector3d& e_meas_B, const Eigen::Vector3d& e_target_B);
-
-/// The sun vector the guidance steers by, and whether it is the estimator's own.
-struct GuidanceVector {
-  Eigen::Vector3d sun_S;  ///< [-] unit, in S
-  bool consistent;        ///< the estimate reproduces all four readings
-};
-
-/// Our guard against the recovery's gross errors (the paper leaves its controller to its
-/// ref. [6]): an estimate is used as it is when the sensor model, fed with it, gives back the
-/// measured currents (each within `tolerance`·I_max) — true wherever the recovery is exact,
-/// and also for the two-fold mirror ambiguity just above α_gr, whose errors shrink as the turn
-/// proceeds. Otherwise (the shaded band above α_M, where the two-face root can land on the
-/// far side of the boresight) the guidance steers by Σ i_n n_n, the current-weighted mean of
-/// the lit faces' normals, which always points into the lit faces' quadrant; the turn is
-/// rate-limited, so only its direction matters until the estimate becomes consistent.
-/// `estimate` must be ok. This is the plain model's miss, not estimation::ModelResidual: a
-/// face that noise put on the other side of its cut-off counts here (the estimate is then
-/// not steered by for that cycle), where the estimators' consistency check lets it fit.
-GuidanceVector SelectGuidanceVector(const sensor::PyramidSensor& sensor,
-                                    const sensor::Currents& currents,
-                                    const estimation::SunEstimate& estimate, double tolerance);
 
 }  // namespace heliotrope::control

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -35,7 +36,9 @@ ThrusterSet::ThrusterSet(std::vector<Thruster> thrusters) : thrusters_(std::move
                          k < 0 ? std::string("the list") : fmt::format("thruster {}", k + 1), what);
   };
   if (thrusters_.empty() || static_cast<int>(thrusters_.size()) > kMaxThrusters) {
-    fail(-1, fmt::format("1 to {} thrusters (got {})", kMaxThrusters, thrusters_.size()));
+    fail(-1, fmt::format("1 to {} thrusters (got {}): a control cycle's pulses are held in a "
+                         "fixed buffer of {}, one per thruster",
+                         kMaxThrusters, thrusters_.size(), kMaxPulses));
   }
   for (int k = 0; k < size(); ++k) {
     Thruster& t = thrusters_[static_cast<std::size_t>(k)];
@@ -87,6 +90,10 @@ BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters,
                          const BodyState& state, std::span<const Pulse> pulses, double span_s,
                          double step_s, const Eigen::Vector3d& disturbance_B,
                          ThrusterTally* tally) {
+  if (pulses.size() > static_cast<std::size_t>(kMaxPulses)) {
+    throw std::length_error(fmt::format("PropagateCycle: {} pulses; a cycle holds at most {}",
+                                        pulses.size(), kMaxPulses));
+  }
   for (const Pulse& p : pulses) {
     const double on = p.end_s - p.start_s;
     if (on <= 0.0) continue;
@@ -107,8 +114,7 @@ BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters,
     int n = 0;
     for (const Pulse& p : pulses) {
       for (double edge : {p.start_s, p.end_s}) {
-        if (edge > t && edge < t_end && n < static_cast<int>(edges.size()) - 1)
-          edges[static_cast<std::size_t>(n++)] = edge;
+        if (edge > t && edge < t_end) edges[static_cast<std::size_t>(n++)] = edge;
       }
     }
     std::sort(edges.begin(), edges.begin() + n);

@@ -78,7 +78,8 @@ struct Pulse {
   double end_s;
 };
 
-/// The most pulses one cycle may hold.
+/// The most pulses one cycle may hold: one per thruster (a thruster fires at most once a
+/// cycle), so a set that ThrusterSet accepts never overflows it.
 inline constexpr int kMaxPulses = kMaxThrusters;
 
 /// Running totals of thruster use.
@@ -91,7 +92,8 @@ struct ThrusterTally {
 /// Propagates `state` over a cycle of span_s with integration steps of step_s (the span need
 /// not be a multiple; the last step is shorter), splitting every step at each pulse edge so
 /// that no torque is smeared. `disturbance_B` [N·m] is added throughout. Adds the pulses'
-/// fuel, count and impulse to `tally`. Pulses must lie in [0, span_s]. Allocation-free.
+/// fuel, count and impulse to `tally`. Pulses must lie in [0, span_s]; more than kMaxPulses
+/// throw std::length_error (none is ever dropped). Allocation-free.
 BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters,
                          const BodyState& state, std::span<const Pulse> pulses, double span_s,
                          double step_s, const Eigen::Vector3d& disturbance_B, ThrusterTally* tally);

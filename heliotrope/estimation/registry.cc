@@ -9,6 +9,7 @@
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/model_estimator.h"
 #include "heliotrope/estimation/paper_estimator.h"
+#include "heliotrope/estimation/tracking_estimator.h"
 #include "heliotrope/estimation/wls_estimator.h"
 
 namespace heliotrope::estimation {
@@ -30,9 +31,8 @@ std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
                                             double consistency_tolerance) {
   ValidateEstimatorName(name);
   ValidateConsistencyTolerance(consistency_tolerance);
-  // "tracking" needs a history; taken one reading at a time it is the model's snapshot.
-  if (name == "model" || name == "tracking")
-    return std::make_unique<ModelEstimator>(sensor, consistency_tolerance);
+  if (name == "model") return std::make_unique<ModelEstimator>(sensor, consistency_tolerance);
+  if (name == "tracking") return std::make_unique<TrackingEstimator>(sensor, consistency_tolerance);
   if (name == "wls") return std::make_unique<WlsEstimator>(sensor);
   return std::make_unique<PaperEstimator>(sensor);
 }

@@ -13,8 +13,9 @@ namespace heliotrope::estimation {
 /// The names MakeEstimator accepts, in the order the docs list them.
 std::span<const std::string_view> EstimatorNames();
 
-/// The estimator called `name` for `sensor`. "tracking" is stateful (TrackingEstimator, used
-/// by the simulation); for a single reading it is the model-inverting snapshot. The estimators
+/// The estimator called `name` for `sensor`, every one behind SunEstimator: a run calls
+/// Update each cycle with its EstimatorState. "tracking" (TrackingEstimator) is stateful; for a
+/// single reading (Estimate) it is the model-inverting snapshot. The estimators
 /// that fit the model (model, tracking) call a reading inconsistent when their best fit misses
 /// it by more than `consistency_tolerance` [× I_max]. Throws ParameterError ("estimator")
 /// naming the allowed names when there is none of that name, or ("consistency_tolerance")

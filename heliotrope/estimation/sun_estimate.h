@@ -115,13 +115,37 @@ bool ReadCurrents(const sensor::Currents& currents, double i_max, SunEstimate* e
 Eigen::Vector3d FourFaceLeastSquares(const sensor::PyramidSensor& sensor,
                                      const std::array<double, 4>& g);
 
-/// A snapshot estimator: four currents in, one estimate out. Implementations are
-/// immutable after construction, so one instance serves many threads.
+/// One control cycle's input to an estimator: the four currents and, for the estimators
+/// that keep a history, the measured body rate expressed in S and the time since the last
+/// reading. The snapshot estimators read the currents alone.
+struct Reading {
+  sensor::Currents currents{};                    ///< [current unit] i1…i4
+  Eigen::Vector3d w_S = Eigen::Vector3d::Zero();  ///< [rad/s] measured rate of B in N, in S
+  double dt_s = 0.0;                              ///< [s] since the previous reading
+};
+
+/// A run's memory of a stateful estimator (tracking: its track); the snapshot estimators
+/// neither read nor write it. One per run, default-constructed at the run's start.
+struct EstimatorState {
+  bool valid = false;                   ///< a track exists
+  Eigen::Vector3d sun_S{1.0, 0.0, 0.0};  ///< [-] the last estimate, unit, in S
+  long resets = 0;  ///< times the track restarted from the snapshot (the first start included)
+};
+
+/// Every sun-direction estimator, stateless (paper, wls, model) or stateful (tracking):
+/// implementations are immutable after construction, so one instance serves many runs and
+/// threads; whatever a run must remember lives in its EstimatorState.
 class SunEstimator {
  public:
   virtual ~SunEstimator() = default;
-  /// Never returns NaN or a non-unit sun_S, whatever the input. Allocation-free.
+  /// One reading with no history (a stateful estimator answers with its snapshot). Never
+  /// returns NaN or a non-unit sun_S, whatever the input. Allocation-free.
   virtual SunEstimate Estimate(const sensor::Currents& currents) const = 0;
+  /// One cycle of a run, `state` the run's. The same guarantees as Estimate. The snapshot
+  /// estimators' is Estimate(reading.currents), leaving `state` as it is.
+  virtual SunEstimate Update(const Reading& reading, EstimatorState* /*state*/) const {
+    return Estimate(reading.currents);
+  }
   /// The name that selects it (`--estimator NAME`).
   virtual std::string_view name() const = 0;
 };

@@ -7,12 +7,15 @@
 namespace heliotrope::estimation {
 
 TrackingEstimator::TrackingEstimator(const sensor::PyramidSensor& sensor,
-                                     const Eigen::Matrix3d& R_BS, double consistency_tolerance,
-                                     double reset_angle_rad, double tolerance)
+                                     double consistency_tolerance, double reset_angle_rad,
+                                     double tolerance)
     : sensor_(sensor),
       model_(sensor, consistency_tolerance, tolerance),
-      R_SB_(R_BS.transpose()),
       reset_angle_(reset_angle_rad) {}
+
+SunEstimate TrackingEstimator::Estimate(const sensor::Currents& currents) const {
+  return model_.Estimate(currents);
+}
 
 Eigen::Vector3d TrackingEstimator::OntoArc(const Eigen::Vector3d& p, int face, double g) const {
   const Eigen::Vector3d& n = sensor_.normals()[static_cast<std::size_t>(face)];
@@ -35,8 +38,40 @@ Eigen::Vector3d TrackingEstimator::OntoArc(const Eigen::Vector3d& p, int face, d
   return s;
 }
 
-SunEstimate TrackingEstimator::Update(const sensor::Currents& currents, const Eigen::Vector3d& w_B,
-                                      double dt_s, TrackingState* state) const {
+// The snapshot's pick nearest the prediction `p`: on an arc of fits (one lit face) the
+// prediction moved onto it when the neighbours stay dark, else the nearer arc end; among
+// mirror candidates, the nearest; a unique fit as it is.
+Eigen::Vector3d TrackingEstimator::Correct(const sensor::Currents& currents,
+                                           const SunEstimate& snap,
+                                           const Eigen::Vector3d& p) const {
+  if (snap.arc) {
+    int face = 0;
+    for (int n = 0; n < 4; ++n) {
+      if (currents[n] > 0.0) face = n;
+    }
+    const Eigen::Vector3d on =
+        OntoArc(p, face, std::min(currents[face] / sensor_.params().i_max, 1.0));
+    const sensor::Currents check = sensor::MeasureCurrents(sensor_, on);
+    bool fits = true;
+    for (int n = 0; n < 4; ++n) fits = fits && ((check[n] > 0.0) == (currents[n] > 0.0));
+    if (fits) return on;
+    return AngleBetween(p, snap.candidates[0]) < AngleBetween(p, snap.candidates[1])
+               ? snap.candidates[0]
+               : snap.candidates[1];
+  }
+  if (snap.unique) return snap.sun_S;
+  int best = 0;
+  for (int k = 1; k < snap.n_candidates; ++k) {
+    if (AngleBetween(p, snap.candidates[static_cast<std::size_t>(k)]) <
+        AngleBetween(p, snap.candidates[static_cast<std::size_t>(best)])) {
+      best = k;
+    }
+  }
+  return snap.candidates[static_cast<std::size_t>(best)];
+}
+
+SunEstimate TrackingEstimator::Update(const Reading& reading, EstimatorState* state) const {
+  const sensor::Currents& currents = reading.currents;
   SunEstimate snap = model_.Estimate(currents);
   if (!snap.ok()) {
     state->valid = false;  // the Sun is lost: the next estimate restarts the track
@@ -49,39 +84,12 @@ SunEstimate TrackingEstimator::Update(const sensor::Currents& currents, const Ei
     return snap;
   }
   // Predict: the Sun turns at −ω_S in S.
-  const Eigen::Vector3d w_S = R_SB_ * w_B;
-  const double angle = w_S.norm() * dt_s;
+  const Eigen::Vector3d& w_S = reading.w_S;
+  const double angle = w_S.norm() * reading.dt_s;
   Eigen::Vector3d p = state->sun_S;
   if (angle > 0.0) p = Eigen::AngleAxisd(-angle, w_S / w_S.norm()) * p;
 
-  Eigen::Vector3d corrected = snap.sun_S;
-  if (snap.arc) {
-    int face = 0;
-    for (int n = 0; n < 4; ++n) {
-      if (currents[n] > 0.0) face = n;
-    }
-    const Eigen::Vector3d on =
-        OntoArc(p, face, std::min(currents[face] / sensor_.params().i_max, 1.0));
-    const sensor::Currents check = sensor::MeasureCurrents(sensor_, on);
-    bool fits = true;
-    for (int n = 0; n < 4; ++n) fits = fits && ((check[n] > 0.0) == (currents[n] > 0.0));
-    if (fits) {
-      corrected = on;
-    } else {
-      corrected = AngleBetween(p, snap.candidates[0]) < AngleBetween(p, snap.candidates[1])
-                      ? snap.candidates[0]
-                      : snap.candidates[1];
-    }
-  } else if (!snap.unique) {
-    int best = 0;
-    for (int k = 1; k < snap.n_candidates; ++k) {
-      if (AngleBetween(p, snap.candidates[static_cast<std::size_t>(k)]) <
-          AngleBetween(p, snap.candidates[static_cast<std::size_t>(best)])) {
-        best = k;
-      }
-    }
-    corrected = snap.candidates[static_cast<std::size_t>(best)];
-  }
+  Eigen::Vector3d corrected = Correct(currents, snap, p);
   if (AngleBetween(p, corrected) > reset_angle_) {
     ++state->resets;
     corrected = snap.arc || !snap.unique ? snap.sun_S : corrected;

@@ -1,7 +1,8 @@
 #pragma once
-/// The gyro-aided tracking estimator (docs/specification.md §3, "beyond the paper"). Each cycle it propagates
-/// its last estimate with the measured body rate (the Sun is fixed in N, so in S it turns at
-/// −ω_S = −R_SB ω_B), then uses the model-inverting snapshot to correct it:
+/// The gyro-aided tracking estimator (docs/specification.md §3, "beyond the paper"). Each cycle it
+/// propagates its last estimate with the measured body rate (the Sun is fixed in N, so in S it
+/// turns at −ω_S; the caller gives ω_S = R_SB ω_B, for the sensor's mount), then uses the
+/// model-inverting snapshot to correct it:
 /// - a unique snapshot replaces the prediction;
 /// - ambiguous candidates (the mirror fits just above α_gr): the one nearest the prediction;
 /// - one lit face (an arc of fits): the prediction moved onto the arc by Newton steps on
@@ -10,36 +11,38 @@
 /// bad currents, or a reading the snapshot finds inconsistent: not steered by, the status is
 /// passed on) or when the correction is further than `reset_angle` from the prediction. A
 /// correction that misses the readings by more than the consistency tolerance (ModelResidual)
-/// gives way to the snapshot's pick, so an ok estimate always fits within it.
+/// gives way to the snapshot's pick, so an ok estimate always fits within it. The estimator is
+/// immutable; the track is the run's EstimatorState.
 
 #include "heliotrope/estimation/model_estimator.h"
 
 namespace heliotrope::estimation {
 
-struct TrackingState {
-  bool valid = false;  ///< a track exists
-  Eigen::Vector3d sun_S{1, 0, 0};
-  long resets = 0;  ///< times the track restarted from the snapshot (the first start included)
-};
+/// The track an EstimatorState holds, under its earlier name.
+using TrackingState = EstimatorState;
 
-class TrackingEstimator {
+class TrackingEstimator final : public SunEstimator {
  public:
   /// `consistency_tolerance` [× I_max]: the snapshot's (ModelEstimator);
   /// `reset_angle_rad`: the largest correction still treated as tracking (default 5°).
-  TrackingEstimator(const sensor::PyramidSensor& sensor, const Eigen::Matrix3d& R_BS,
-                    double consistency_tolerance = kDefaultConsistencyTolerance,
-                    double reset_angle_rad = 0.08726646259971647, double tolerance = 1e-9);
+  explicit TrackingEstimator(const sensor::PyramidSensor& sensor,
+                             double consistency_tolerance = kDefaultConsistencyTolerance,
+                             double reset_angle_rad = 0.08726646259971647, double tolerance = 1e-9);
 
-  /// One cycle: `w_B` [rad/s] the measured body rate over the last `dt_s`. Allocation-free.
-  SunEstimate Update(const sensor::Currents& currents, const Eigen::Vector3d& w_B, double dt_s,
-                     TrackingState* state) const;
+  /// A single reading, no history: the snapshot (ModelEstimator's estimate).
+  SunEstimate Estimate(const sensor::Currents& currents) const override;
+  /// One cycle: the track in `state` propagated by `reading.w_S` [rad/s] over
+  /// `reading.dt_s`, then corrected by the reading. Allocation-free.
+  SunEstimate Update(const Reading& reading, EstimatorState* state) const override;
+  std::string_view name() const override { return "tracking"; }
 
  private:
   Eigen::Vector3d OntoArc(const Eigen::Vector3d& p, int face, double g) const;
+  Eigen::Vector3d Correct(const sensor::Currents& currents, const SunEstimate& snap,
+                          const Eigen::Vector3d& predicted) const;
 
   sensor::PyramidSensor sensor_;
   ModelEstimator model_;
-  Eigen::Matrix3d R_SB_;
   double reset_angle_;
 };
 

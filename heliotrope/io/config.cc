@@ -782,7 +782,7 @@ void ReadScenario(const Builder& b, Config* config) {
   s.sensor = config->sensor;
   s.estimator_name = config->estimator_name;
 
-  s.control.R_BS = b.Matrix3("sensor.r_bs");
+  s.sensor_mount.R_BS = b.Matrix3("sensor.r_bs");
   s.control.period_s = b.Number("control.period_s");
   s.control.bandwidth_rad_s = b.Number("control.bandwidth_rad_s");
   s.control.damping = b.Number("control.damping");
@@ -796,7 +796,7 @@ void ReadScenario(const Builder& b, Config* config) {
   s.control.hold_enter_rad = b.Number("control.hold_enter_deg") * deg;
   s.control.hold_exit_rad = b.Number("control.hold_exit_deg") * deg;
   s.control.e_target_B = b.Direction("control.e_target_b");
-  WithOrigin(b, "control", [&] { control::ValidateControllerParams(s.control); },
+  WithOrigin(b, "control", [&] { control::ValidateControllerParams(s.control, s.sensor_mount); },
              {{"r_bs", "sensor.r_bs"}});
   s.control_enabled = b.Bool("control.enabled");
   s.guard_estimate = b.Bool("control.guard_estimate");
@@ -858,7 +858,7 @@ void ReadScenario(const Builder& b, Config* config) {
     const double phi_deg =
         b.NumberIn("initial.sun_phi_deg", -std::numeric_limits<double>::max(),
                    std::numeric_limits<double>::max(), false, false, "a finite angle in deg");
-    s.q_NB = sim::AttitudeFromSunAngles(alpha_deg * deg, phi_deg * deg, s.control.R_BS,
+    s.q_NB = sim::AttitudeFromSunAngles(alpha_deg * deg, phi_deg * deg, s.sensor_mount.R_BS,
                                         s.sun_N.normalized());
   } else {
     Eigen::Vector4d q = Eigen::Vector4d::Zero();  // Eigen's coefficient order (x, y, z, w)

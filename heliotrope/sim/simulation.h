@@ -1,6 +1,11 @@
 #pragma once
-/// One simulated run of the CSO mode (docs/specification.md §4-5): sensor → estimator → controller →
-/// thrusters → rigid body, from the initial state to success or the time limit.
+/// One simulated run of the CSO mode (docs/specification.md §4-5): sensor → estimator → controller
+/// → thrusters → rigid body, from the initial state to success or the time limit.
+///
+/// RunSimulation is the simple entry point. Underneath, the run is composed
+/// (docs/control.md, "How the loop is composed"): an immutable SpacecraftModel built once from
+/// the scenario (spacecraft_model.h), a SimulationRun holding the run's state that steps one
+/// control cycle at a time through its stages and observers (run.h).
 ///
 /// Time runs in integer nanoseconds: the control period is an integer multiple of the
 /// integration step; pulses are integrated with exact edges (dynamics::PropagateCycle).
@@ -19,6 +24,7 @@
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sensor/sensor_errors.h"
+#include "heliotrope/sensor/sensor_mount.h"
 
 namespace heliotrope::sim {
 
@@ -30,8 +36,8 @@ inline constexpr double kMaxTimeS = 1e7;
 /// of a turn per default 0.1 s step; beyond it the run says nothing about a spacecraft.
 inline constexpr double kMaxRateRadS = kTwoPi;
 
-/// docs/specification.md §5's success: the true angle between e_target and the Sun ≤ angle and every body
-/// rate component ≤ rate, without a break for `window_s`.
+/// docs/specification.md §5's success: the true angle between e_target and the Sun ≤ angle and
+/// every body rate component ≤ rate, without a break for `window_s`.
 struct SuccessCriteria {
   double angle_rad = 0.03490658503988659;    ///< [rad] 2°
   double rate_rad_s = 8.726646259971648e-4;  ///< [rad/s] 0.05°/s per axis
@@ -41,10 +47,11 @@ struct SuccessCriteria {
 struct Scenario {
   sensor::PyramidSensorParams sensor = sensor::DefaultPyramidSensorParams();
   sensor::SensorErrors sensor_errors;  ///< beyond the paper; default ideal
+  sensor::SensorMount sensor_mount;    ///< the nominal mounting R_BS (config key sensor.r_bs)
   Eigen::Vector3d sensor_misalignment_rad =
       Eigen::Vector3d::Zero();           ///< [rad] rotation vector
                                          ///< of the true sensor frame from the nominal one
-  std::string estimator_name = "paper";  ///< "tracking" runs estimation::TrackingEstimator
+  std::string estimator_name = "paper";  ///< estimation::MakeEstimator's name
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Vector3d(700.0, 650.0, 550.0).asDiagonal();
   std::vector<dynamics::Thruster> thrusters = dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0);
   /// What the controller believes (gains, couple torques); when unset, the truth above.
@@ -53,7 +60,7 @@ struct Scenario {
   dynamics::GyroParams gyro;
   control::ControllerParams control;
   bool control_enabled = true;  ///< false: a torque-free body
-  bool guard_estimate = true;   ///< steer by control::SelectGuidanceVector
+  bool guard_estimate = true;   ///< steer by estimation::GuardEstimate
   /// [-] relative to I_max: the largest ModelResidual of a reading that fits, for the guard and
   /// for the estimators that fit the model (beyond it they call the reading inconsistent)
   double consistency_tolerance = 1e-3;
@@ -119,7 +126,9 @@ struct RunResult {
 };
 
 /// Throws ParameterError for parameters that cannot run (naming the field as its config key
-/// leaf), before anything is simulated.
+/// leaf), before anything is simulated: every component's validator (sensor, mount, sensor
+/// errors, estimator, gyro, body and model body, thrusters and model thrusters, controller)
+/// and the cross-checks between them. A scenario that passes runs without a ParameterError.
 void ValidateScenario(const Scenario& scenario);
 
 /// Runs the scenario; `trace` (optional) receives every cycle's row. Deterministic: the same

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
 
@@ -12,6 +16,7 @@ struct Fixture {
   dynamics::RigidBody body{Eigen::Vector3d(700, 650, 550).asDiagonal()};
   dynamics::ThrusterSet thrusters{dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0)};
   ControllerParams params;
+  sensor::SensorMount mount;
 };
 
 ControlInput SunAt(double alpha_deg, double phi_deg,
@@ -23,7 +28,7 @@ ControlInput SunAt(double alpha_deg, double phi_deg,
 
 TEST(ControllerTest, ModesFollowTheSunAndTheRates) {
   Fixture f;
-  const CsoController c(f.params, f.body, f.thrusters);
+  const CsoController c(f.params, f.mount, f.body, f.thrusters);
   ControllerState s;
   EXPECT_EQ(c.Step({.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d::Zero()}, &s).mode,
             Mode::kSearch);
@@ -39,7 +44,7 @@ TEST(ControllerTest, ModesFollowTheSunAndTheRates) {
 
 TEST(ControllerTest, RelayHasADeadBandHysteresisAndMinimumImpulse) {
   Fixture f;
-  const CsoController c(f.params, f.body, f.thrusters);
+  const CsoController c(f.params, f.mount, f.body, f.thrusters);
   ControllerState s;
   s.mode = Mode::kRateDamping;
   const double db = f.params.rate_deadband_rad_s;
@@ -67,11 +72,11 @@ TEST(ControllerTest, RelayHasADeadBandHysteresisAndMinimumImpulse) {
 
 TEST(ControllerTest, TurnRateIsLimited) {
   Fixture f;
-  const CsoController c(f.params, f.body, f.thrusters);
+  const CsoController c(f.params, f.mount, f.body, f.thrusters);
   ControllerState s;
   s.mode = Mode::kTurn;
   // At the rate limit along the commanded direction, a large error asks for no more rate.
-  const Eigen::Vector3d sun_B = f.params.R_BS * SunFromAngles(DegToRad(80.0), 0.0);
+  const Eigen::Vector3d sun_B = f.mount.R_BS * SunFromAngles(DegToRad(80.0), 0.0);
   const CsoError e = ComputeCsoError(sun_B, f.params.e_target_B);
   const Eigen::Vector3d w = -e.sigma.normalized() * f.params.rate_limit_rad_s;
   const ControlOutput out = c.Step(SunAt(80.0, 0.0, w), &s);
@@ -81,16 +86,72 @@ TEST(ControllerTest, TurnRateIsLimited) {
 TEST(ControllerTest, ParametersAreValidated) {
   Fixture f;
   f.params.search_axis_B = Eigen::Vector3d(0, 0, 1);  // along the boresight (body −Z)
-  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+  EXPECT_THROW(ValidateControllerParams(f.params, f.mount), ParameterError);
   f.params = ControllerParams{};
   f.params.hysteresis = 1.0;
-  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+  EXPECT_THROW(ValidateControllerParams(f.params, f.mount), ParameterError);
   f.params = ControllerParams{};
-  f.params.R_BS(0, 0) = 0.5;
-  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+  f.mount.R_BS(0, 0) = 0.5;
+  EXPECT_THROW(ValidateControllerParams(f.params, f.mount), ParameterError);
+  f.mount = sensor::SensorMount{};
   f.params = ControllerParams{};
   f.params.hold_exit_rad = 0.5 * f.params.hold_enter_rad;
-  EXPECT_THROW(ValidateControllerParams(f.params), ParameterError);
+  EXPECT_THROW(ValidateControllerParams(f.params, f.mount), ParameterError);
+}
+
+TEST(ControllerTest, PulsesAreNeverDropped) {
+  // A layout of 24 thrusters (the most a set holds): two couples layouts on top of each other,
+  // so each signed axis fires four thrusters.
+  std::vector<dynamics::Thruster> layout = dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0);
+  const std::vector<dynamics::Thruster> again = dynamics::CouplesLayout(5.0, 2.0, 0.02, 220.0);
+  layout.insert(layout.end(), again.begin(), again.end());
+  Fixture f;
+  const CsoController c(f.params, f.mount, f.body, dynamics::ThrusterSet(layout));
+  EXPECT_EQ(c.pulse_capacity(), 24U);
+  ControlOutput out{
+      .mode = Mode::kRateDamping, .on_time_s = {0.05, 0.06, 0.07}, .sign = {+1, -1, +1}};
+  std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
+  ASSERT_EQ(c.Pulses(out, pulses), 12);
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 12; ++k) {
+    const dynamics::Pulse& p = pulses[static_cast<std::size_t>(k)];
+    torque += c.thrusters().torque(p.thruster);
+  }
+  // Every thruster of the three groups fires: a couple of 10 N·m and one of 20 N·m per axis.
+  EXPECT_TRUE(torque.isApprox(Eigen::Vector3d(30.0, -30.0, 30.0), 1e-12)) << torque.transpose();
+  // A buffer short of the capacity is refused before anything is written, never truncated.
+  std::array<dynamics::Pulse, 11> small{};
+  EXPECT_THROW(c.Pulses(out, small), std::length_error);
+  out.sign = {+1, 0, 0};
+  EXPECT_THROW(c.Pulses(out, small), std::length_error);  // even when these few would fit
+}
+
+TEST(ControllerTest, OwnsItsThrusters) {
+  // Built from a temporary set, the controller still fires the right thrusters: it keeps its
+  // own copy, not a pointer to the caller's.
+  Fixture f;
+  const CsoController c(f.params, f.mount, f.body,
+                        dynamics::ThrusterSet(dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0)));
+  const ControlOutput out{
+      .mode = Mode::kRateDamping, .on_time_s = {0.1, 0.0, 0.0}, .sign = {-1, 0, 0}};
+  std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
+  ASSERT_EQ(c.Pulses(out, pulses), 2);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_LT(c.thrusters().torque(pulses[static_cast<std::size_t>(k)].thruster).x(), 0.0);
+}
+
+TEST(ControllerTest, ThrusterLayoutsBeyondTheBufferAreRefused) {
+  std::vector<dynamics::Thruster> layout;
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<dynamics::Thruster> more = dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0);
+    layout.insert(layout.end(), more.begin(), more.end());
+  }
+  try {
+    const dynamics::ThrusterSet set(layout);
+    FAIL() << "36 thrusters accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("24"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "heliotrope/estimation/paper_estimator.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/rotation.h"
+#include "heliotrope/sensor/sensor_mount.h"
 #include "heliotrope/testing/generators.h"
 
 namespace heliotrope::control {
@@ -16,7 +16,7 @@ namespace {
 const Eigen::Vector3d kTarget(0.0, 0.0, -1.0);
 
 TEST(CsoGuidanceTest, DefaultMountingIsEquationSeven) {
-  const Eigen::Matrix3d r = DefaultMounting();
+  const Eigen::Matrix3d r = sensor::DefaultMounting();
   EXPECT_TRUE(IsProperRotation(r));
   EXPECT_EQ(r * Eigen::Vector3d::UnitX(), kTarget);  // the boresight is body −Z
 }
@@ -56,32 +56,6 @@ RC_GTEST_PROP(CsoGuidanceProperty, TurningAgainstSigmaReducesTheAngle, ()) {
   const Eigen::Vector3d after =
       turn.conjugate() * sun_B;  // the fixed Sun seen from the turned body
   RC_ASSERT(AngleBetween(after, kTarget) < AngleBetween(sun_B, kTarget));
-}
-
-TEST(CsoGuidanceTest, GuardKeepsExactEstimatesAndReplacesInconsistentOnes) {
-  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
-  const estimation::PaperEstimator estimator(sensor);
-  // Below α_gr the estimate is exact and kept as it is.
-  const Eigen::Vector3d good = SunFromAngles(DegToRad(50.0), DegToRad(45.0));
-  const sensor::Currents ig = sensor::MeasureCurrents(sensor, good);
-  const GuidanceVector kept = SelectGuidanceVector(sensor, ig, estimator.Estimate(ig), 1e-3);
-  EXPECT_TRUE(kept.consistent);
-  EXPECT_LT(AngleBetween(kept.sun_S, good), 1e-12);
-  // The mirror ambiguity just above α_gr reproduces all readings: kept, too.
-  const Eigen::Vector3d mirror = SunFromAngles(DegToRad(65.0), DegToRad(45.0));
-  const sensor::Currents im = sensor::MeasureCurrents(sensor, mirror);
-  EXPECT_TRUE(SelectGuidanceVector(sensor, im, estimator.Estimate(im), 1e-3).consistent);
-  // The test turn's start (85°, 30°): the estimate lies across the boresight (φ ≈ 239°) and
-  // is replaced by a vector in the lit faces' quadrant.
-  const Eigen::Vector3d edge = SunFromAngles(DegToRad(85.0), DegToRad(30.0));
-  const sensor::Currents ie = sensor::MeasureCurrents(sensor, edge);
-  const estimation::SunEstimate bad = estimator.Estimate(ie);
-  EXPECT_GT(std::abs(WrapPi(bad.phi() - DegToRad(30.0))), DegToRad(90.0));
-  const GuidanceVector guard = SelectGuidanceVector(sensor, ie, bad, 1e-3);
-  EXPECT_FALSE(guard.consistent);
-  EXPECT_GT(RadToDeg(Azimuth(guard.sun_S)), 0.0);
-  EXPECT_LT(RadToDeg(Azimuth(guard.sun_S)), 90.0);
-  EXPECT_NEAR(guard.sun_S.norm(), 1.0, 1e-15);
 }
 
 }  // namespace

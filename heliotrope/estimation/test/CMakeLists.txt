@@ -1,3 +1,5 @@
 heliotrope_test(paper_estimator_test paper_estimator_test.cc)
 heliotrope_test(sun_estimate_test sun_estimate_test.cc)
 heliotrope_test(model_estimator_test model_estimator_test.cc)
+heliotrope_test(consistency_test consistency_test.cc)
+heliotrope_test(tracking_estimator_test tracking_estimator_test.cc)

@@ -206,7 +206,7 @@ TEST(ModelEstimatorTest,
   for (const auto& params : Sensors()) {
     const PyramidSensor sensor(params);
     const ModelEstimator model(sensor, tolerance);
-    const TrackingEstimator tracking(sensor, Eigen::Matrix3d::Identity(), tolerance);
+    const TrackingEstimator tracking(sensor, tolerance);
     for (int k = 0; k < 30; ++k) {
       sensor::Currents i{};
       if (k % 2 == 0) {
@@ -218,7 +218,7 @@ TEST(ModelEstimatorTest,
       }
       const SunEstimate e = model.Estimate(i);
       TrackingState state;
-      const SunEstimate t = tracking.Update(i, Eigen::Vector3d::Zero(), 0.1, &state);
+      const SunEstimate t = tracking.Update({i, Eigen::Vector3d::Zero(), 0.1}, &state);
       EXPECT_EQ(t.status, e.status);
       if (e.status == EstimateStatus::kNoSun) continue;
       if (e.ok()) {

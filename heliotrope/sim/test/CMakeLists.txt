@@ -1,3 +1,4 @@
 heliotrope_test(simulation_test simulation_test.cc)
 heliotrope_test(allocation_test allocation_test.cc)
 heliotrope_test(edge_cases_test edge_cases_test.cc)
+heliotrope_test(validation_test validation_test.cc)

@@ -1,5 +1,7 @@
-// The per-step path (sensor model, estimator, guidance, control law, propagation) must not
-// allocate: a counting global operator new, armed only around the calls under test.
+// The per-cycle path must not allocate. This test binary replaces malloc, calloc, realloc and
+// the global operator new with counting versions (glibc's own allocator underneath); a test
+// arms the counter around exactly what must not allocate — for the simulation, the whole
+// loop of a real run, between its set-up and its result.
 
 #include <gtest/gtest.h>
 
@@ -7,12 +9,14 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <string>
 
 #include "heliotrope/control/controller.h"
+#include "heliotrope/estimation/consistency.h"
 #include "heliotrope/estimation/registry.h"
-#include "heliotrope/estimation/tracking_estimator.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/sim/run.h"
 
 // The replaced operators pair malloc with free by design; GCC cannot see that through inlining.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
@@ -20,11 +24,55 @@
 namespace {
 std::atomic<bool> g_armed{false};
 std::atomic<long> g_allocations{0};
+
+void CountAllocation() {
+  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+
+void Arm() {
+  g_allocations = 0;
+  g_armed = true;
+}
+long Disarm() {
+  g_armed = false;
+  return g_allocations.load();
+}
 }  // namespace
 
+// The C allocator, through glibc's own entry points. (Under AddressSanitizer, which owns
+// malloc, only operator new is counted.)
+#if !defined(__SANITIZE_ADDRESS__)
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) {
+  CountAllocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  CountAllocation();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  CountAllocation();
+  return __libc_realloc(p, size);
+}
+void free(void* p) { __libc_free(p); }
+}
+#define HELIOTROPE_COUNTS_MALLOC 1
+#endif
+
 void* operator new(std::size_t size) {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  CountAllocation();
+#ifdef HELIOTROPE_COUNTS_MALLOC
+  void* p = __libc_malloc(size == 0 ? 1 : size);  // not counted a second time
+#else
+  void* p = std::malloc(size == 0 ? 1 : size);
+#endif
+  if (p != nullptr) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }
@@ -33,91 +81,97 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace heliotrope {
 namespace {
 
-TEST(AllocationTest, SensorModelAndEstimatorDoNotAllocate) {
-  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
-  const auto estimator = estimation::MakeEstimator("paper", sensor);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  double sink = 0.0;
-  g_allocations = 0;
-  g_armed = true;
-  for (int a = 0; a <= 180; a += 3) {
-    for (int p = 0; p < 360; p += 7) {
-      const sensor::Currents i =
-          sensor::MeasureCurrentsAt(sensor, DegToRad(a * 0.5), DegToRad(static_cast<double>(p)));
-      sink += estimator->Estimate(i).sun_S.x();
+// The test turn of docs/control.md with every effect that draws noise or runs a branch of
+// its own: sensor errors, a misaligned sensor, a noisy, biased gyro.
+sim::Scenario NoisyTurn(const std::string& estimator) {
+  sim::Scenario s;
+  s.estimator_name = estimator;
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.sensor_mount.R_BS, s.sun_N);
+  s.w_NB_B = Eigen::Vector3d(DegToRad(0.05), DegToRad(-0.03), DegToRad(0.02));
+  s.sensor_errors.noise_sigma = 1e-3;
+  s.sensor_misalignment_rad = Eigen::Vector3d(1e-3, -2e-3, 5e-4);
+  s.gyro.arw_rad_sqrt_s = 1e-5;
+  s.gyro.bias_rad_s = Eigen::Vector3d(1e-6, 0.0, -2e-6);
+  s.consistency_tolerance = estimation::kDefaultConsistencyTolerance;
+  s.time_limit_s = 900.0;
+  return s;
+}
+
+class SimulationAllocationTest : public ::testing::TestWithParam<std::string_view> {};
+
+TEST_P(SimulationAllocationTest, NoCycleOfARealRunAllocates) {
+  for (const bool noisy : {false, true}) {
+    sim::Scenario s = NoisyTurn(std::string(GetParam()));
+    if (!noisy) {
+      s.sensor_errors = {};
+      s.sensor_misalignment_rad.setZero();
+      s.gyro = {};
     }
+    s.stop_at_success = false;
+    sim::SimulationRun run(sim::BuildSpacecraftModel(s));  // set-up: allocates
+    long cycles = 0;
+    Arm();
+    while (run.Step()) ++cycles;
+    const long allocations = Disarm();
+    const sim::RunResult r = run.Result();
+    EXPECT_EQ(allocations, 0) << GetParam() << (noisy ? ", noisy" : ", ideal");
+    EXPECT_GT(cycles, 1000);
+    EXPECT_GT(r.pulses, 0);
+    EXPECT_GT(r.modes.size(), 1U);
   }
-  for (const sensor::Currents& bad : {sensor::Currents{nan, 0, 0, 0}, sensor::Currents{-1, 0, 0, 0},
-                                      sensor::Currents{2, 0, 0, 0}, sensor::Currents{0, 0, 0, 0}}) {
-    sink += estimator->Estimate(bad).sun_S.x();
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_GT(sink, 0.0);
 }
 
-TEST(AllocationTest, ControlCycleDoesNotAllocate) {
-  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
-  const auto estimator = estimation::MakeEstimator("paper", sensor);
-  const dynamics::RigidBody body(Eigen::Vector3d(700, 650, 550).asDiagonal());
-  const dynamics::ThrusterSet thrusters(dynamics::CouplesLayout(5.0, 1.0, 0.02, 220.0));
-  const control::CsoController controller(control::ControllerParams{}, body, thrusters);
-  control::ControllerState state;
-  dynamics::BodyState x;
-  x.w_NB_B = Eigen::Vector3d(0.01, -0.02, 0.005);
-  dynamics::ThrusterTally tally;
-  std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};
-  g_allocations = 0;
-  g_armed = true;
-  for (int k = 0; k < 500; ++k) {
-    const Eigen::Vector3d sun_S = SunFromAngles(DegToRad(0.17 * k), DegToRad(7.0 * k));
-    const sensor::Currents i = sensor::MeasureCurrents(sensor, sun_S);
-    const estimation::SunEstimate e = estimator->Estimate(i);
-    const Eigen::Vector3d guide =
-        e.ok() ? control::SelectGuidanceVector(sensor, i, e, 1e-3).sun_S : e.sun_S;
-    const control::ControlOutput out =
-        controller.Step({.sun_valid = e.ok(), .sun_S = guide, .w_B = x.w_NB_B}, &state);
-    const int n = controller.Pulses(out, pulses);
-    x = dynamics::PropagateCycle(body, thrusters, x,
-                                 std::span(pulses.data(), static_cast<std::size_t>(n)), 0.1, 0.05,
-                                 Eigen::Vector3d::Zero(), &tally);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_GT(tally.pulses, 0);
-}
+INSTANTIATE_TEST_SUITE_P(EveryEstimator, SimulationAllocationTest,
+                         ::testing::ValuesIn(estimation::EstimatorNames().begin(),
+                                             estimation::EstimatorNames().end()),
+                         [](const auto& test) { return std::string(test.param); });
 
-TEST(AllocationTest, ModelAndTrackingEstimatorsDoNotAllocate) {
+TEST(AllocationTest, SensorModelAndEstimatorsDoNotAllocate) {
   const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
-  const auto model = estimation::MakeEstimator("model", sensor);
-  const auto wls = estimation::MakeEstimator("wls", sensor);
-  const estimation::TrackingEstimator tracking(sensor, control::DefaultMounting());
-  estimation::TrackingState state;
-  double sink = 0.0;
-  g_allocations = 0;
-  g_armed = true;
-  for (int k = 0; k < 2000; ++k) {
-    sensor::Currents i =
-        sensor::MeasureCurrents(sensor, SunFromAngles(DegToRad(0.045 * k), DegToRad(3.0 * k)));
-    // A few readings off the model: a face lit by noise (the search) or opposite faces lit
-    // (inconsistent).
-    if (k % 50 == 1 && i[1] == 0.0) i[1] = 0.012;
-    if (k % 50 == 3) i = {0.1, 0.1, 0.0, 0.0};
-    sink += model->Estimate(i).sun_S.x() + wls->Estimate(i).sun_S.x();
-    sink += tracking.Update(i, Eigen::Vector3d(0.001, 0.0, -0.002), 0.1, &state).sun_S.x();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const std::string_view name : estimation::EstimatorNames()) {
+    const auto estimator = estimation::MakeEstimator(name, sensor);
+    estimation::EstimatorState state;
+    double sink = 0.0;
+    Arm();
+    for (int k = 0; k < 2000; ++k) {
+      sensor::Currents i =
+          sensor::MeasureCurrents(sensor, SunFromAngles(DegToRad(0.045 * k), DegToRad(3.0 * k)));
+      // A few readings off the model: a face lit by noise (the search), opposite faces lit
+      // (inconsistent), bad currents.
+      if (k % 50 == 1 && i[1] == 0.0) i[1] = 0.012;
+      if (k % 50 == 3) i = {0.1, 0.1, 0.0, 0.0};
+      if (k % 50 == 5) i = {nan, 0.0, 0.0, 0.0};
+      if (k % 50 == 7) i = {-1.0, 0.0, 0.0, 0.0};
+      if (k % 50 == 9) i = {2.0, 0.0, 0.0, 0.0};
+      const estimation::SunEstimate e =
+          estimator->Update({i, Eigen::Vector3d(0.001, 0.0, -0.002), 0.1}, &state);
+      sink += e.sun_S.x() + estimator->Estimate(i).sun_S.x();
+      if (e.ok()) sink += estimation::GuardEstimate(sensor, i, e, 1e-3).sun_S.x();
+    }
+    EXPECT_EQ(Disarm(), 0) << name;
+    EXPECT_GT(sink, 0.0);
   }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_GT(sink, 0.0);
 }
 
 TEST(AllocationTest, TheCounterCounts) {
-  g_allocations = 0;
-  g_armed = true;
+  Arm();
   auto* p = new double(1.0);
-  g_armed = false;
+  EXPECT_EQ(Disarm(), 1);
   delete p;
-  EXPECT_EQ(g_allocations.load(), 1);
+#ifdef HELIOTROPE_COUNTS_MALLOC
+  // Through a volatile pointer, so that the compiler cannot elide the calls.
+  void* (*volatile allocate)(std::size_t) = &std::malloc;
+  void* (*volatile reallocate)(void*, std::size_t) = &std::realloc;
+  void* (*volatile allocate_zeroed)(std::size_t, std::size_t) = &std::calloc;
+  Arm();
+  void* a = allocate(64);
+  a = reallocate(a, 4096);
+  void* b = allocate_zeroed(8, 8);
+  EXPECT_EQ(Disarm(), 3);
+  std::free(a);
+  std::free(b);
+#endif
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ TEST(EdgeCasesTest, TurnNearOneEightyDegrees) {
 
 TEST(EdgeCasesTest, RatesAtTheDispersionLimitAreDampedAndTheRunSucceeds) {
   sim::Scenario s;
-  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(40.0), DegToRad(100.0), s.control.R_BS, s.sun_N);
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(40.0), DegToRad(100.0), s.sensor_mount.R_BS, s.sun_N);
   s.w_NB_B = Eigen::Vector3d::Constant(DegToRad(1.0));  // every axis at ±rate_max
   const sim::RunResult r = sim::RunSimulation(s);
   EXPECT_TRUE(r.success);
@@ -116,7 +116,7 @@ TEST(EdgeCasesTest, MinimumOnTimeEqualToTheControlPeriod) {
   // below: Δω = 2 F L t_min / J per axis (0.104 deg/s about z, twice the 0.05 deg/s success
   // bound, so whether the success window ever completes depends on the cycle's phase).
   sim::Scenario s;  // the test turn of `heliotrope simulate`
-  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.control.R_BS, s.sun_N);
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.sensor_mount.R_BS, s.sun_N);
   s.w_NB_B = Eigen::Vector3d(DegToRad(0.05), DegToRad(-0.03), DegToRad(0.02));
   for (auto& t : s.thrusters) t.min_on_time_s = s.control.period_s;
   const sim::RunResult r = sim::RunSimulation(s);

@@ -14,7 +14,8 @@ namespace {
 // The default test turn of `heliotrope simulate`: Sun first seen at α = 85°, φ = 30°.
 Scenario TestTurn(double alpha_deg = 85.0, double phi_deg = 30.0) {
   Scenario s;
-  s.q_NB = AttitudeFromSunAngles(DegToRad(alpha_deg), DegToRad(phi_deg), s.control.R_BS, s.sun_N);
+  s.q_NB =
+      AttitudeFromSunAngles(DegToRad(alpha_deg), DegToRad(phi_deg), s.sensor_mount.R_BS, s.sun_N);
   s.w_NB_B = Eigen::Vector3d(DegToRad(0.05), DegToRad(-0.03), DegToRad(0.02));
   return s;
 }
@@ -27,7 +28,7 @@ std::vector<TraceRow> Trace(const Scenario& s, RunResult* result) {
 
 TEST(SimulationTest, InitialAttitudeShowsTheSunWhereAsked) {
   const Scenario s = TestTurn();
-  const Eigen::Vector3d sun_S = s.control.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N);
+  const Eigen::Vector3d sun_S = s.sensor_mount.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N);
   EXPECT_NEAR(RadToDeg(OffBoresightAngle(sun_S)), 85.0, 1e-12);
   EXPECT_NEAR(RadToDeg(Azimuth(sun_S)), 30.0, 1e-12);
 }
@@ -44,7 +45,8 @@ TEST(SimulationTest, DefaultTestTurnSucceedsAsFiguresNineToElevenShow) {
   EXPECT_LT(RadToDeg(rows.back().alpha_true_rad), 0.5);
   // Fig. 11: the Sun in B ends at (0, 0, −1).
   EXPECT_LT(AngleBetween(rows.back().sun_B, Eigen::Vector3d(0, 0, -1)), DegToRad(0.5));
-  // Large recovery errors only where docs/specification.md §3 predicts them: above α_gr; exact below.
+  // Large recovery errors only where docs/specification.md §3 predicts them: above α_gr; exact
+  // below.
   const double alpha_gr = sensor::AlphaGr(sensor::DefaultBeta());
   double max_err_below = 0.0, max_err_above = 0.0;
   for (const TraceRow& row : rows) {
@@ -101,7 +103,7 @@ TEST(SimulationTest, SunBehindTheSpacecraftIsFoundBySearch) {
 }
 
 TEST(SimulationTest, WithoutTheGuardThePapersRecoveryTurnsAwayFromTheSun) {
-  // Why SelectGuidanceVector exists: with the default α_M = 70° the two-face root at the
+  // Why estimation::GuardEstimate exists: with the default α_M = 70° the two-face root at the
   // test turn's start lies across the boresight, and steering by it pushes the Sun out of
   // view again and again.
   Scenario s = TestTurn();
@@ -160,8 +162,8 @@ namespace heliotrope::sim {
 namespace {
 
 TEST(SimulationTest, TrackingEstimatorHoldsTheTestTurnWithinTwoDegrees) {
-  // The tracking estimator's claim: after the first 10 s in view the tracking estimate is within 2° of the truth,
-  // where the paper's recovery errs by tens of degrees.
+  // The tracking estimator's claim: after the first 10 s in view the tracking estimate is within 2°
+  // of the truth, where the paper's recovery errs by tens of degrees.
   Scenario s = TestTurn();
   s.estimator_name = "tracking";
   const RunResult tracking = RunSimulation(s);

@@ -1,0 +1,94 @@
+#include "heliotrope/sim/observers.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "heliotrope/math/angles.h"
+
+namespace heliotrope::sim {
+
+bool EstimateStatistics::Observe(const SpacecraftModel& model, const RunState& /*state*/,
+                                 const Cycle& cycle) {
+  const estimation::SunEstimate& estimate = cycle.estimate;
+  const Eigen::Vector3d& sun_S = cycle.sun_S;
+  inconsistent_ += estimate.status == estimation::EstimateStatus::kInconsistent;
+  if (cycle.t_ns == 0) sun_in_view_at_start_ = estimate.ok();
+  if (estimate.ok() && !first_in_view_s_) first_in_view_s_ = cycle.t_s;
+  // An estimate equal to the truth to 1e-15 (the exact cases, all of hold) adds no error:
+  // skip its angles, which are most of a cycle's cost.
+  if (!estimate.ok() || !((estimate.sun_S - sun_S).squaredNorm() > 1e-30)) return false;
+  const double alpha_true = OffBoresightAngle(sun_S);
+  const double angle_err = AngleBetween(estimate.sun_S, sun_S);
+  max_angle_err_rad_ = std::max(max_angle_err_rad_, angle_err);
+  if (cycle.t_s >= *first_in_view_s_ + 10.0)
+    max_angle_err_after_10s_rad_ = std::max(max_angle_err_after_10s_rad_, angle_err);
+  max_alpha_err_rad_ = std::max(max_alpha_err_rad_, std::abs(estimate.alpha() - alpha_true));
+  if (alpha_true >= model.scenario.phi_err_min_alpha_rad) {
+    max_phi_err_rad_ =
+        std::max(max_phi_err_rad_, std::abs(WrapPi(estimate.phi() - Azimuth(sun_S))));
+  }
+  return false;
+}
+
+void EstimateStatistics::Report(RunResult* result) {
+  result->sun_in_view_at_start = sun_in_view_at_start_;
+  result->inconsistent_readings = inconsistent_;
+  result->max_alpha_err_rad = max_alpha_err_rad_;
+  result->max_phi_err_rad = max_phi_err_rad_;
+  result->max_angle_err_rad = max_angle_err_rad_;
+  result->max_angle_err_after_10s_rad = max_angle_err_after_10s_rad_;
+}
+
+ModeLog::ModeLog() { modes_.reserve(kReserved); }
+
+bool ModeLog::Observe(const SpacecraftModel& /*model*/, const RunState& /*state*/,
+                      const Cycle& cycle) {
+  if (cycle.commanded && (modes_.empty() || modes_.back().mode != cycle.mode))
+    modes_.push_back({cycle.t_s, cycle.mode});
+  return false;
+}
+
+void ModeLog::Report(RunResult* result) { result->modes = modes_; }
+
+bool SuccessMonitor::Observe(const SpacecraftModel& model, const RunState& state,
+                             const Cycle& cycle) {
+  const bool good =
+      cycle.sun_B.dot(model.controller.params().e_target_B) >= model.cos_success_angle &&
+      state.x.w_NB_B.cwiseAbs().maxCoeff() <= model.scenario.success.rate_rad_s;
+  if (!good) {
+    window_start_ns_ = -1;
+  } else if (window_start_ns_ < 0) {
+    window_start_ns_ = cycle.t_ns;
+  }
+  if (window_start_ns_ >= 0 && cycle.t_ns - window_start_ns_ >= model.window_ns && !success_) {
+    success_ = true;
+    acquisition_time_s_ = static_cast<double>(window_start_ns_) / 1e9;
+    return model.scenario.stop_at_success;
+  }
+  return false;
+}
+
+void SuccessMonitor::Report(RunResult* result) {
+  result->success = success_;
+  result->acquisition_time_s = acquisition_time_s_;
+}
+
+bool TraceRecorder::Observe(const SpacecraftModel& /*model*/, const RunState& state,
+                            const Cycle& cycle) {
+  const estimation::SunEstimate& estimate = cycle.estimate;
+  trace_({.t_s = cycle.t_s,
+          .alpha_true_rad = OffBoresightAngle(cycle.sun_S),
+          .phi_true_rad = Azimuth(cycle.sun_S),
+          .estimate_valid = estimate.ok(),
+          .alpha_est_rad = estimate.alpha(),
+          .phi_est_rad = estimate.phi(),
+          .sun_B = cycle.sun_B,
+          .w_B = state.x.w_NB_B,
+          .q_NB = state.x.q_NB,
+          .mode = cycle.mode,
+          .lit = estimate.lit,
+          .fuel_kg = state.tally.fuel_kg});
+  return false;
+}
+
+}  // namespace heliotrope::sim

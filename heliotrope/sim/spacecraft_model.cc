@@ -1,0 +1,67 @@
+#include "heliotrope/sim/spacecraft_model.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "heliotrope/dynamics/gyro.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/sensor/sensor_errors.h"
+
+namespace heliotrope::sim {
+namespace {
+
+const Scenario& Validated(const Scenario& scenario) {
+  ValidateScenario(scenario);
+  return scenario;
+}
+
+// B to the sensor's true frame: the nominal mounting, turned by the misalignment.
+Eigen::Matrix3d TrueSensorFrame(const Scenario& s) {
+  const double misalignment = s.sensor_misalignment_rad.norm();
+  return (misalignment > 0.0
+              ? Eigen::AngleAxisd(misalignment, s.sensor_misalignment_rad / misalignment)
+                    .toRotationMatrix()
+              : Eigen::Matrix3d::Identity())
+             .transpose() *
+         s.sensor_mount.R_BS.transpose();
+}
+
+control::CsoController MakeController(const Scenario& s) {
+  // What the controller believes: the model inertia and thrusters, else the truth.
+  const dynamics::RigidBody model_body(s.model_inertia_kg_m2.value_or(s.inertia_kg_m2));
+  return control::CsoController(s.control, s.sensor_mount, model_body,
+                                dynamics::ThrusterSet(s.model_thrusters.value_or(s.thrusters)));
+}
+
+}  // namespace
+
+std::int64_t ToNanoseconds(double s) { return std::llround(s * 1e9); }
+
+SpacecraftModel::SpacecraftModel(const Scenario& s)
+    : scenario(Validated(s)),
+      sensor(s.sensor),
+      R_BS(s.sensor_mount.R_BS),
+      R_SB(R_BS.transpose()),
+      misaligned(s.sensor_misalignment_rad.norm() > 0.0),
+      R_SB_true(TrueSensorFrame(s)),
+      ideal_sensor(sensor::IsIdeal(s.sensor_errors)),
+      ideal_gyro(dynamics::IsIdeal(s.gyro)),
+      estimator(estimation::MakeEstimator(s.estimator_name, sensor, s.consistency_tolerance)),
+      controller(MakeController(s)),
+      body(s.inertia_kg_m2),
+      thrusters(s.thrusters),
+      sun_N(s.sun_N.normalized()),
+      period_ns(ToNanoseconds(s.control.period_s)),
+      limit_ns(ToNanoseconds(s.time_limit_s)),
+      window_ns(ToNanoseconds(s.success.window_s)),
+      gyro_period_ns(std::max<std::int64_t>(1, ToNanoseconds(s.gyro.sample_period_s))),
+      // angle(sun_B, e_target) ≤ θ ⇔ cos ≥ cos θ, for unit vectors and θ ∈ (0, π].
+      cos_success_angle(std::cos(s.success.angle_rad)),
+      max_rate_sq(1.0 / (s.step_s * s.step_s)) {}
+
+std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(const Scenario& scenario) {
+  return std::make_shared<const SpacecraftModel>(scenario);
+}
+
+}  // namespace heliotrope::sim

@@ -1,0 +1,60 @@
+#pragma once
+/// The spacecraft of one scenario, built once: the sensor with its mount (and true, misaligned
+/// frame), the estimator, the guard setting, the controller, the thrusters and the body, and
+/// the run's fixed times. Immutable after construction, so one model serves any number of
+/// runs on any number of threads (each run keeps its own state, run.h).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+
+#include "heliotrope/control/controller.h"
+#include "heliotrope/dynamics/rigid_body.h"
+#include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/estimation/sun_estimate.h"
+#include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/sim/simulation.h"
+
+namespace heliotrope::sim {
+
+struct SpacecraftModel {
+  /// Validates the scenario (ValidateScenario, throws ParameterError) and builds every part.
+  explicit SpacecraftModel(const Scenario& scenario);
+
+  Scenario scenario;  ///< the inputs it was built from (validated)
+
+  // The sensor.
+  sensor::PyramidSensor sensor;
+  Eigen::Matrix3d R_BS;       ///< [-] the nominal mount, S to B (what the software believes)
+  Eigen::Matrix3d R_SB;       ///< [-] its transpose
+  bool misaligned;            ///< the true frame differs from the nominal one
+  Eigen::Matrix3d R_SB_true;  ///< [-] B to the sensor's true frame (nominal turned by the
+                              ///< misalignment)
+  bool ideal_sensor;          ///< no sensor errors: no noise draws
+  bool ideal_gyro;            ///< no gyro errors: no noise draws
+
+  // The flight software.
+  std::shared_ptr<const estimation::SunEstimator> estimator;
+  control::CsoController controller;  ///< gains and couples from the model body and thrusters
+
+  // The plant.
+  dynamics::RigidBody body;         ///< the true body
+  dynamics::ThrusterSet thrusters;  ///< the true thrusters
+  Eigen::Vector3d sun_N;            ///< [-] unit
+
+  // The run's fixed quantities.
+  std::int64_t period_ns;       ///< [ns] control period
+  std::int64_t limit_ns;        ///< [ns] time limit
+  std::int64_t window_ns;       ///< [ns] success window
+  std::int64_t gyro_period_ns;  ///< [ns] gyro sample period, at least 1
+  double cos_success_angle;     ///< cos of the success angle
+  double max_rate_sq;           ///< [rad²/s²] beyond (1 rad per step)² the run has diverged
+};
+
+/// The model shared: what a campaign or several threads hand to each run.
+std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(const Scenario& scenario);
+
+/// [ns] `s` seconds to the nearest nanosecond.
+std::int64_t ToNanoseconds(double s);
+
+}  // namespace heliotrope::sim

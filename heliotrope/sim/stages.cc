@@ -1,0 +1,130 @@
+// The stages of one control cycle (cycle.h): sense, estimate, command, propagate.
+
+#include <fmt/format.h>
+
+#include <array>
+#include <span>
+
+#include "heliotrope/dynamics/gyro.h"
+#include "heliotrope/estimation/consistency.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/sensor/sensor_errors.h"
+#include "heliotrope/sim/cycle.h"
+
+namespace heliotrope::sim {
+namespace {
+
+// The true Sun in B and S, the four currents (through the true, misaligned frame, with the
+// sensor's errors) and the gyro's sample when one is due. Draws sensor noise, then gyro noise.
+class Sense final : public CycleStage {
+ public:
+  void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    const Scenario& s = model.scenario;
+    cycle->sun_B = state->x.q_NB.conjugate() * model.sun_N;
+    cycle->sun_S = model.R_SB * cycle->sun_B;  // where the software believes the sensor is
+    sensor::Currents& currents = cycle->reading.currents;
+    currents = sensor::MeasureCurrents(
+        model.sensor, model.misaligned ? model.R_SB_true * cycle->sun_B : cycle->sun_S);
+    if (!model.ideal_sensor) {
+      Rng& rng = state->rng;
+      const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+      currents = sensor::ApplySensorErrors(model.sensor, s.sensor_errors, currents, z);
+    }
+    if (state->t_ns >= state->next_gyro_ns) {
+      const Eigen::Vector3d draw =
+          model.ideal_gyro ? Eigen::Vector3d::Zero() : state->rng.Normal3();
+      state->w_meas_B = dynamics::MeasureRate(s.gyro, state->x.w_NB_B, draw);
+      state->next_gyro_ns += model.gyro_period_ns;
+    }
+  }
+};
+
+// The estimator's cycle (with the measured rate in S over the control period), then the
+// guard's choice of the vector to steer by.
+class Estimate final : public CycleStage {
+ public:
+  void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    cycle->reading.w_S = model.R_SB * state->w_meas_B;
+    cycle->reading.dt_s = model.scenario.control.period_s;
+    cycle->estimate = model.estimator->Update(cycle->reading, &state->estimator);
+    cycle->guide_S = cycle->estimate.sun_S;
+    if (cycle->estimate.ok() && model.scenario.guard_estimate) {
+      cycle->guide_S =
+          estimation::GuardEstimate(model.sensor, cycle->reading.currents, cycle->estimate,
+                                    model.scenario.consistency_tolerance)
+              .sun_S;
+    }
+  }
+};
+
+// The control law and its thruster pulses; with control off, no pulses.
+class Command final : public CycleStage {
+ public:
+  void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    state->n_pulses = 0;
+    cycle->mode = control::Mode::kRateDamping;
+    cycle->commanded = model.scenario.control_enabled;
+    if (!cycle->commanded) return;
+    const control::ControlOutput out = model.controller.Step(
+        {.sun_valid = cycle->estimate.ok(), .sun_S = cycle->guide_S, .w_B = state->w_meas_B},
+        &state->controller);
+    cycle->mode = out.mode;
+    state->n_pulses = model.controller.Pulses(out, state->pulses);
+  }
+};
+
+[[gnu::cold, gnu::noinline]] std::string DivergedWhy(double t_s, const dynamics::BodyState& last,
+                                                     const dynamics::BodyState& next,
+                                                     double step_s) {
+  return next.q_NB.coeffs().allFinite() && next.w_NB_B.allFinite()
+             ? fmt::format(
+                   "the body rate diverged in the cycle from t = {} s: |w| = {} deg/s turns "
+                   "more than 1 rad per integration step of {} s, beyond what the step resolves",
+                   t_s, RadToDeg(next.w_NB_B.norm()), step_s)
+             : fmt::format(
+                   "the state became non-finite in the cycle from t = {} s (|w| was {} deg/s)", t_s,
+                   RadToDeg(last.w_NB_B.norm()));
+}
+
+// The true body through the cycle under the pulses and the disturbance. Beyond 1 rad per
+// step RK4 no longer follows the motion: the run ends as a failure, with the last state the
+// step resolves.
+class Propagate final : public CycleStage {
+ public:
+  void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    const Scenario& s = model.scenario;
+    const dynamics::BodyState next = dynamics::PropagateCycle(
+        model.body, model.thrusters, state->x,
+        std::span(state->pulses.data(), static_cast<std::size_t>(state->n_pulses)),
+        s.control.period_s, s.step_s, s.disturbance_B, &state->tally);
+    // (A NaN rate fails the comparison; a non-finite attitude needs a non-finite rate.)
+    if (!(next.w_NB_B.squaredNorm() <= model.max_rate_sq) || !std::isfinite(next.q_NB.w()))
+        [[unlikely]] {
+      state->failure = DivergedWhy(cycle->t_s, state->x, next, s.step_s);
+      state->ended = true;
+      return;
+    }
+    state->x = next;
+  }
+};
+
+}  // namespace
+
+const CycleStage& SenseStage() {
+  static const Sense stage;
+  return stage;
+}
+const CycleStage& EstimateStage() {
+  static const Estimate stage;
+  return stage;
+}
+const CycleStage& CommandStage() {
+  static const Command stage;
+  return stage;
+}
+const CycleStage& PropagateStage() {
+  static const Propagate stage;
+  return stage;
+}
+
+}  // namespace heliotrope::sim
