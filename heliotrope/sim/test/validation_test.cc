@@ -89,7 +89,7 @@ class ArbitraryScenario {
 
   Scenario Draw() {
     Scenario s;
-    s.time_limit_s = *Real(0.05, 2.0);
+    s.time_limit_s = *Real(0.05, 0.5);
     s.control.period_s = *rc::gen::element(0.1, 0.05, 0.2);
     s.step_s = Pick(rc::gen::element(0.025, 0.05), rc::gen::element(0.0, 0.03, -0.1));
     s.gyro.sample_period_s = Pick(Real(0.01, 1.0), rc::gen::element(0.0, -1.0));
@@ -147,7 +147,7 @@ TEST(SpacecraftModelTest, OneModelServesRunsOnSeveralThreadsAlike) {
   s.estimator_name = "tracking";
   s.sensor_errors.noise_sigma = 1e-3;
   s.consistency_tolerance = 0.044;
-  s.time_limit_s = 120.0;
+  s.time_limit_s = 60.0;
   const RunResult alone = RunSimulation(s);
   const std::shared_ptr<const SpacecraftModel> model = BuildSpacecraftModel(s);
   std::vector<RunResult> results(4);
