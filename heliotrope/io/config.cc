@@ -904,7 +904,8 @@ void ReadScenario(const Builder& b, Config* config) {
               {"sun_n", "spacecraft.sun_n"},
               {"initial_rate_deg_s", "initial.rate_deg_s"},
               {"consistency_tolerance", "control.consistency_tolerance"},
-              {"min_on_time_s", "thrusters.min_on_time_s"}});
+              {"min_on_time_s", "thrusters.min_on_time_s"},
+              {"estimator", "estimator.name"}});
 }
 
 // The configuration from a document's text (none: the default alone), then `sets`.
