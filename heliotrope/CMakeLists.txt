@@ -7,11 +7,16 @@ add_library(heliotrope
   dynamics/rigid_body.cc
   dynamics/thrusters.cc
   dynamics/gyro.cc
+  sensor/sensor_mount.cc
   control/cso_guidance.cc
   control/controller.cc
   sim/simulation.cc
   stats/statistics.cc
   sim/parameters.cc
+  sim/spacecraft_model.cc
+  sim/stages.cc
+  sim/observers.cc
+  sim/run.cc
   campaign/dispersion.cc
   campaign/runner.cc
   campaign/summary.cc
@@ -21,6 +26,7 @@ add_library(heliotrope
   estimation/wls_estimator.cc
   estimation/tracking_estimator.cc
   estimation/registry.cc
+  estimation/consistency.cc
   study/characteristic.cc
   study/error_map.cc
   study/compare.cc

@@ -138,7 +138,7 @@ void ReadAttitude(const Builder& b, sim::Settings* settings) {
   const auto attitude = b.Numbers("initial.attitude");
   if (attitude.empty()) {
     s.q_NB = sim::AttitudeFromSunAngles(settings->initial_sun.alpha_rad,
-                                        settings->initial_sun.phi_rad, s.control.R_BS, s.sun_N);
+                                        settings->initial_sun.phi_rad, s.sensor_mount.R_BS, s.sun_N);
     return;
   }
   Eigen::Vector4d q = Eigen::Vector4d::Zero();  // Eigen's coefficient order (x, y, z, w)
@@ -156,7 +156,10 @@ void ReadSettings(const Builder& b, sim::Settings* s) {
   for (const Parameter& p : sim::Parameters()) ReadParameter(p, b, s);
   sim::Scenario& scenario = s->scenario;
   WithOrigin(b, *s, "sensor.", [&] { sensor::ValidatePyramidSensorParams(scenario.sensor); });
-  WithOrigin(b, *s, "control.", [&] { control::ValidateControllerParams(scenario.control); });
+  WithOrigin(b, *s, "sensor_mount.", [&] { sensor::ValidateSensorMount(scenario.sensor_mount); });
+  WithOrigin(b, *s, "control.", [&] {
+    control::ValidateControllerParams(scenario.control, scenario.sensor_mount);
+  });
   WithOrigin(b, *s, "", [&] { dynamics::RigidBody check(scenario.inertia_kg_m2); });
   ReadThrusters(b, &scenario, s->couples);
   WithOrigin(b, *s, "gyro.", [&] { dynamics::ValidateGyroParams(scenario.gyro); });

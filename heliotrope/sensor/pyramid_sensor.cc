@@ -7,7 +7,7 @@
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
-#include "heliotrope/sim/parameters.h"
+#include "heliotrope/core/parameter_ranges.h"
 
 namespace heliotrope::sensor {
 namespace {

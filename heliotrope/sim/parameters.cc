@@ -28,6 +28,7 @@ struct MemberTraits<T S::*> {
 template <typename S>
 constexpr Group GroupOf() {
   if constexpr (std::is_same_v<S, sensor::PyramidSensorParams>) return Group::kSensor;
+  if constexpr (std::is_same_v<S, sensor::SensorMount>) return Group::kMount;
   if constexpr (std::is_same_v<S, Scenario>) return Group::kScenario;
   if constexpr (std::is_same_v<S, InitialSunAngles>) return Group::kInitial;
   if constexpr (std::is_same_v<S, CouplesParams>) return Group::kCouples;
@@ -123,8 +124,8 @@ std::vector<Parameter> SensorAndInitialRows() {
       P<&PyramidSensorParams::i_max>("sensor.i_max", "i_max", Unit{"current unit, e.g. mA",
                                      "current unit", 1.0}, Positive(),
                                      "current of a fully lit cell at normal incidence"),
-      // The sensor mount: one row, wherever its member lives.
-      P<&ControllerParams::R_BS>("sensor.r_bs", "R_BS", kNone, Any(),
+      // The sensor mount (Scenario::sensor_mount), in the [sensor] table.
+      P<&sensor::SensorMount::R_BS>("sensor.r_bs", "R_BS", kNone, Any(),
                                  "sensor-to-body rotation R_BS, row by row (eq. 7); a proper "
                                  "rotation. SF +X is BF -Z"),
       P<&S::estimator_name>(
@@ -583,6 +584,8 @@ std::string_view GroupPrefix(Group group) {
   switch (group) {
     case Group::kSensor:
       return "sensor.";
+    case Group::kMount:
+      return "sensor_mount.";
     case Group::kScenario:
       return "";
     case Group::kInitial:
@@ -607,6 +610,8 @@ void* GroupObject(Settings& s, Group group) {
   switch (group) {
     case Group::kSensor:
       return &s.scenario.sensor;
+    case Group::kMount:
+      return &s.scenario.sensor_mount;
     case Group::kScenario:
       return &s.scenario;
     case Group::kInitial:

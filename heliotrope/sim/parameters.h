@@ -18,6 +18,7 @@
 #include <string_view>
 
 #include "heliotrope/campaign/dispersion.h"
+#include "heliotrope/core/parameter_ranges.h"
 #include "heliotrope/sim/simulation.h"
 
 namespace heliotrope::sim {
@@ -43,18 +44,6 @@ struct Settings {
   CampaignParams campaign;
 };
 
-/// The struct a parameter is a member of, and so which validator checks it.
-enum class Group : std::uint8_t {
-  kSensor,      ///< sensor::PyramidSensorParams (Scenario::sensor)
-  kScenario,    ///< sim::Scenario's own members
-  kInitial,     ///< InitialSunAngles
-  kCouples,     ///< CouplesParams
-  kGyro,        ///< dynamics::GyroParams (Scenario::gyro)
-  kControl,     ///< control::ControllerParams (Scenario::control)
-  kSuccess,     ///< SuccessCriteria (Scenario::success)
-  kDispersion,  ///< campaign::DispersionParams
-  kCampaign,    ///< CampaignParams
-};
 
 /// The C++ type of the member, and so the TOML type of the key.
 enum class Kind : std::uint8_t {
@@ -129,9 +118,6 @@ std::string AllowedInSi(const Parameter& parameter);
 /// True when `value` (file units) is finite and in the range.
 bool InRange(const Parameter& parameter, double value);
 
-/// Checks each member of `group` in `object` against its range (in SI) and throws
-/// ParameterError naming `prefix` + the member, its value in SI and what is allowed.
-void CheckRanges(Group group, const void* object, std::string_view prefix = "");
 
 /// The default configuration document: every table and key with its documentation, unit,
 /// range and the default of Settings{} in file units.

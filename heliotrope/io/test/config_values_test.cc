@@ -35,7 +35,7 @@ void ExpectVector(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected
 
 // Where the Sun is seen in S at the start of the run.
 Eigen::Vector3d InitialSunS(const sim::Scenario& s) {
-  return s.control.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N.normalized());
+  return s.sensor_mount.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N.normalized());
 }
 
 std::vector<ValueRow> SensorToThrusterRows() {
@@ -50,7 +50,7 @@ std::vector<ValueRow> SensorToThrusterRows() {
        [](const Config& c) {
          Eigen::Matrix3d r;
          r << 0, 0, 1, 0, -1, 0, 1, 0, 0;
-         EXPECT_EQ(c.scenario.control.R_BS, r);
+         EXPECT_EQ(c.scenario.sensor_mount.R_BS, r);
        }},
       {"estimator.name", "\"paper\"",
        [](const Config& c) { EXPECT_EQ(c.scenario.estimator_name, "paper"); }},

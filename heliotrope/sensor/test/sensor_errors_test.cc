@@ -294,7 +294,7 @@ TEST_P(MisalignmentTest, CellsSeeTheSunInTheRotatedFrame) {
   s.time_limit_s = 0.5;
   s.sensor_misalignment_rad = m;
   const double alpha = DegToRad(30.0), phi = DegToRad(20.0);
-  s.q_NB = sim::AttitudeFromSunAngles(alpha, phi, s.control.R_BS, s.sun_N);
+  s.q_NB = sim::AttitudeFromSunAngles(alpha, phi, s.sensor_mount.R_BS, s.sun_N);
   const Eigen::Vector3d nominal_S = SunFromAngles(alpha, phi);
   const Eigen::Vector3d true_S = RotationFromVector(m).transpose() * nominal_S;
   const Eigen::Vector3d wrong_way_S = RotationFromVector(m) * nominal_S;
