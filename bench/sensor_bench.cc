@@ -93,13 +93,11 @@ BENCHMARK_CAPTURE(BM_Estimator, wls, std::string("wls"))->Args({0, 90});
 // 3σ dark threshold (those of `heliotrope compare`), with a gyro that measures the true rate.
 void BM_TrackingUpdate(benchmark::State& state) {
   const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
-  const Eigen::Matrix3d R_BS = control::ControllerParams().R_BS;
-  const estimation::TrackingEstimator tracker(sensor, R_BS);
+  const estimation::TrackingEstimator tracker(sensor);
   constexpr int kCycles = 3600;
   constexpr double kPeriodS = 0.1;
   const Eigen::Vector3d axis_S = SunFromAngles(DegToRad(45.0), DegToRad(10.0));
   const Eigen::Vector3d w_S = DegToRad(1.0) * axis_S;  // [rad/s]
-  const Eigen::Vector3d w_B = R_BS * w_S;
   // The Sun at 40° from the axis, in the plane of the axis and the boresight.
   const Eigen::Vector3d sun0_S =
       Eigen::AngleAxisd(DegToRad(40.0), axis_S.cross(Eigen::Vector3d::UnitX()).normalized()) *
@@ -122,7 +120,8 @@ void BM_TrackingUpdate(benchmark::State& state) {
   estimation::TrackingState track;
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(tracker.Update(readings[k], w_B, kPeriodS, &track));
+    benchmark::DoNotOptimize(
+        tracker.Update({.currents = readings[k], .w_S = w_S, .dt_s = kPeriodS}, &track));
     if (++k == readings.size()) k = 0;
   }
   state.counters["resets"] = static_cast<double>(track.resets);

@@ -264,7 +264,6 @@ void ExpectSameControl(const control::ControllerParams& a, const control::Contro
   EXPECT_EQ(a.hold_enter_rad, b.hold_enter_rad);
   EXPECT_EQ(a.hold_exit_rad, b.hold_exit_rad);
   EXPECT_EQ(a.e_target_B, b.e_target_B);
-  EXPECT_EQ(a.R_BS, b.R_BS);
 }
 
 TEST(ConfigValuesTest, TheLibrarysDefaultScenarioIsTheConfigurationsDefault) {
@@ -281,6 +280,7 @@ TEST(ConfigValuesTest, TheLibrarysDefaultScenarioIsTheConfigurationsDefault) {
   EXPECT_EQ(s.sensor_errors.adc_bits, lib.sensor_errors.adc_bits);
   EXPECT_EQ(s.sensor_errors.dark_threshold, lib.sensor_errors.dark_threshold);
   EXPECT_EQ(s.sensor_misalignment_rad, lib.sensor_misalignment_rad);
+  EXPECT_EQ(s.sensor_mount.R_BS, lib.sensor_mount.R_BS);
   EXPECT_EQ(s.estimator_name, lib.estimator_name);
   EXPECT_EQ(s.estimator_name, "tracking");
   EXPECT_EQ(s.inertia_kg_m2, lib.inertia_kg_m2);

@@ -194,7 +194,9 @@ TEST_P(BadParamTest, NamesTheFieldTheValueAndTheRange) {
     EXPECT_EQ(error.field(), GetParam().field);
     const std::string what = error.what();
     EXPECT_NE(what.find(GetParam().field), std::string::npos) << what;
-    EXPECT_NE(what.find("0 <"), std::string::npos) << what;
+    // The range: "0 < beta < ..." for a bounded value, "i_max > 0" for one bounded below.
+    EXPECT_TRUE(what.find("0 <") != std::string::npos || what.find("> 0") != std::string::npos)
+        << what;
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/dynamics/gyro.h"
+#include "heliotrope/sensor/sensor_mount.h"
 
 namespace heliotrope::sim {
 namespace {
@@ -24,7 +25,10 @@ std::function<void()> ValidatorOf(Group group, Settings& s) {
     case Group::kSensor:
       return [&s] { sensor::ValidatePyramidSensorParams(s.scenario.sensor); };
     case Group::kControl:
-      return [&s] { control::ValidateControllerParams(s.scenario.control); };
+      return
+          [&s] { control::ValidateControllerParams(s.scenario.control, s.scenario.sensor_mount); };
+    case Group::kMount:
+      return [&s] { sensor::ValidateSensorMount(s.scenario.sensor_mount); };
     case Group::kGyro:
       return [&s] { dynamics::ValidateGyroParams(s.scenario.gyro); };
     case Group::kDispersion:

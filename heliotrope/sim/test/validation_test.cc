@@ -34,13 +34,13 @@ std::string RejectedField(const Scenario& s) {
 TEST(ValidateScenarioTest, AGyroSamplePeriodOfZeroIsRefused) {
   Scenario s;
   s.gyro.sample_period_s = 0.0;
-  EXPECT_EQ(RejectedField(s), "sample_period_s");
+  EXPECT_EQ(RejectedField(s), "gyro.sample_period_s");
 }
 
 TEST(ValidateScenarioTest, ANegativeFaceTiltIsRefused) {
   Scenario s;
   s.sensor.beta = -1.0;
-  EXPECT_EQ(RejectedField(s), "beta_deg");
+  EXPECT_EQ(RejectedField(s), "sensor.beta");
 }
 
 TEST(ValidateScenarioTest, AnAsymmetricInertiaIsRefused) {
@@ -57,25 +57,25 @@ TEST(ValidateScenarioTest, AnAsymmetricInertiaIsRefused) {
 TEST(ValidateScenarioTest, AnUnknownEstimatorIsRefused) {
   Scenario s;
   s.estimator_name = "kalman";
-  EXPECT_EQ(RejectedField(s), "estimator");
+  EXPECT_EQ(RejectedField(s), "estimator_name");
 }
 
 TEST(ValidateScenarioTest, ANegativeDampingIsRefused) {
   Scenario s;
   s.control.damping = -1.0;
-  EXPECT_EQ(RejectedField(s), "damping");
+  EXPECT_EQ(RejectedField(s), "control.damping");
 }
 
 TEST(ValidateScenarioTest, TheSensorMountAndTheModelThrustersAreChecked) {
   Scenario s;
   s.sensor_mount.R_BS(0, 0) = 0.5;
-  EXPECT_EQ(RejectedField(s), "r_bs");
+  EXPECT_EQ(RejectedField(s), "sensor_mount.R_BS");
   s = Scenario{};
   s.control.search_axis_B = -s.sensor_mount.R_BS.col(0);  // along the boresight
-  EXPECT_EQ(RejectedField(s), "search_axis_b");
+  EXPECT_EQ(RejectedField(s), "control.search_axis_B");
   s = Scenario{};
   s.model_thrusters = dynamics::CouplesLayout(5.0, 1.0, 0.5, 220.0);  // min on-time > period
-  EXPECT_EQ(RejectedField(s), "min_on_time_s");
+  EXPECT_EQ(RejectedField(s), "thrusters.min_on_time_s");
 }
 
 rc::Gen<double> Real(double lo, double hi) { return UniformReal(lo, hi); }
