@@ -9,7 +9,6 @@
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
-#include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/config_builder.h"
 #include "heliotrope/io/files.h"
 #include "heliotrope/io/format.h"
@@ -165,12 +164,8 @@ void ReadSettings(const Builder& b, sim::Settings* s) {
   WithOrigin(b, *s, "gyro.", [&] { dynamics::ValidateGyroParams(scenario.gyro); });
   WithOrigin(b, *s, "dispersion.", [&] { campaign::ValidateDispersion(s->dispersion); });
   ReadAttitude(b, s);
+  // Also the estimator's name, reported under estimator.name (its member, estimator_name).
   WithOrigin(b, *s, "", [&] { sim::ValidateScenario(scenario); });
-  try {
-    estimation::ValidateEstimatorName(scenario.estimator_name);
-  } catch (const ParameterError& error) {
-    b.Fail("estimator.name", error.allowed());
-  }
 }
 
 // The merged document of `text` (none: the default alone), then `sets`.
