@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace heliotrope {
@@ -26,6 +28,9 @@ TEST_P(ParallelForTest, ForwardsTheExceptionAndStopsTakingWork) {
   try {
     ParallelFor(kN, GetParam(), [&](long k) {
       if (k == kThrowing) throw std::runtime_error("index " + std::to_string(k));
+      // The indices after it take 100 µs each: were the worker that throws descheduled on a
+      // loaded machine, the others could not reach kN / 2 in less than seconds.
+      if (k > kThrowing) std::this_thread::sleep_for(std::chrono::microseconds(100));
       done.fetch_add(1);
     });
     FAIL() << "the exception was not forwarded";
