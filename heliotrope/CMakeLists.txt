@@ -30,6 +30,7 @@ add_library(heliotrope
   study/characteristic.cc
   study/error_map.cc
   study/compare.cc
+  study/paper_figures.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>
