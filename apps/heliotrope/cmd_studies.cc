@@ -14,6 +14,7 @@
 #include "heliotrope/io/study_csv.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
+#include "heliotrope/study/paper_figures.h"
 
 namespace heliotrope::cli {
 namespace {
@@ -50,6 +51,23 @@ void Emit(const std::optional<std::string>& out, const std::string& csv,
   }
 }
 
+// The largest errors in the band α_M … α_M + 4°, where the paper puts its peaks (Figs. 6-7),
+// when the map reaches into it.
+std::string BandPeaksText(const sensor::PyramidSensor& sensor,
+                          const std::vector<study::ErrorMapRow>& rows) {
+  const double alpha_m_deg = RadToDeg(sensor.params().alpha_m);
+  const study::BandPeaks band = study::PeaksInBand(rows, alpha_m_deg);
+  if (band.rows_in_band == 0) return "";
+  return fmt::format(
+      "in the band alpha_M .. alpha_M + {} = {} .. {} deg ({} rows): peak alpha error {:.3f} deg "
+      "at alpha = {} deg, phi = {} deg; peak phi error {:.3f} deg at alpha = {} deg, phi = {} deg "
+      "(the paper, Figs. 6-7: up to {} and {} deg)\n",
+      study::kPaperBandWidthDeg, alpha_m_deg, alpha_m_deg + study::kPaperBandWidthDeg,
+      band.rows_in_band, RadToDeg(band.alpha_err.value), band.alpha_err.alpha_deg,
+      band.alpha_err.phi_deg, RadToDeg(band.phi_err.value), band.phi_err.alpha_deg,
+      band.phi_err.phi_deg, study::kPaperBandAlphaErrDeg, study::kPaperBandPhiErrDeg);
+}
+
 struct ErrmapRun {
   std::vector<study::ErrorMapRow> rows;
   std::string summary;
@@ -71,6 +89,7 @@ ErrmapRun RunErrmap(const sensor::PyramidSensor& sensor, std::string_view estima
       grid.alpha_max_deg, grid.alpha_step_deg, grid.phi_step_deg, estimator->name(), threads,
       threads == 1 ? "" : "s", wall_s);
   run.summary += ErrorMapSummaryText(sensor, study::SummarizeErrorMap(run.rows));
+  run.summary += BandPeaksText(sensor, run.rows);
   return run;
 }
 

@@ -165,5 +165,6 @@ void AddSimulateCommand(CLI::App& app);
 void AddCampaignCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
+void AddReproduceCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

@@ -59,6 +59,7 @@ void AddCommands(CLI::App& app) {
   AddCampaignCommand(app);
   AddCompareCommand(app);
   AddReportCommand(app);
+  AddReproduceCommand(app);
 }
 
 // CLI11 would call an unknown command a missing one; say what was typed instead.
