@@ -17,3 +17,8 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(cli_campaign_folder_test PRIVATE
                              HELIOTROPE_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
+heliotrope_test(cli_paper_test cli_paper_test.cc)
+target_compile_definitions(cli_paper_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>"
+                           HELIOTROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(cli_paper_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cli_paper_test heliotrope_cli)
