@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/math/angles.h"
@@ -63,9 +64,6 @@ void PrintTurnFit(const char* what, const study::TurnFit& fit) {
 }
 
 void Run(const ReproduceOptions& options) {
-  if (options.part != "all" && options.part != "sensor" && options.part != "turn") {
-    throw UsageError(fmt::format("--part {}: one of all, sensor, turn", options.part));
-  }
   const io::Config config = Load(options.config);
   sim::Scenario base = config.scenario;
   const auto& s = config.sensor;
@@ -106,6 +104,20 @@ void Run(const ReproduceOptions& options) {
       "  heliotrope simulate --config scenarios/paper2019.toml --estimator paper --json\n");
 }
 
+// The check of a degree option: a finite number in [lo, hi] (CLI11's Range lets NaN through).
+CLI::Validator DegreesIn(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (!text.empty() && *end == '\0' && std::isfinite(value) && value >= lo && value <= hi) {
+          return "";
+        }
+        return fmt::format("'{}' is not allowed: a number of degrees in [{}, {}]", text, lo, hi);
+      },
+      fmt::format("{}..{}", lo, hi));
+}
+
 }  // namespace
 
 void AddReproduceCommand(CLI::App& app) {
@@ -115,19 +127,26 @@ void AddReproduceCommand(CLI::App& app) {
       "prints (Figs. 6-7 and 9-10): the values of scenarios/paper2019.toml");
   auto options = std::make_shared<ReproduceOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--part", options->part,
-                      "all (default), sensor (alpha_M only) or turn (the start only, with the "
-                      "configured alpha_M)");
+  command
+      ->add_option("--part", options->part,
+                   "all (default), sensor (alpha_M only) or turn (the start only, with the "
+                   "configured alpha_M)")
+      ->check(CLI::IsMember({"all", "sensor", "turn"}));
   command->add_option("--band-alpha-step", options->band.alpha_step_deg,
-                      "[deg] alpha step of the band's error map (default 0.01)");
+                      "[deg] alpha step of the band's error map (default 0.01)")
+      ->check(DegreesIn(1e-4, 4.0));
   command->add_option("--band-phi-step", options->band.phi_step_deg,
-                      "[deg] phi step of the band's error map (default 0.05)");
+                      "[deg] phi step of the band's error map (default 0.05)")
+      ->check(DegreesIn(1e-4, 360.0));
   command->add_option("--turn-alpha-min", options->turn.alpha_min_deg,
-                      "[deg] smallest alpha0 searched (default 60)");
+                      "[deg] smallest alpha0 searched (default 60)")
+      ->check(DegreesIn(1e-4, 89.9));
   command->add_option("--turn-coarse-step", options->turn.coarse_alpha_step_deg,
-                      "[deg] coarse alpha0 step (default 1; the phi0 step is 5)");
+                      "[deg] coarse alpha0 step (default 1; the phi0 step is 5)")
+      ->check(DegreesIn(1e-4, 30.0));
   command->add_option("--turn-fine-step", options->turn.fine_step_deg,
-                      "[deg] fine step of both angles around the best coarse start (default 0.1)");
+                      "[deg] fine step of both angles around the best coarse start (default 0.1)")
+      ->check(DegreesIn(1e-4, 5.0));
   AddThreadsOption(*command, options->threads);
   command->callback([options] { Run(*options); });
 }

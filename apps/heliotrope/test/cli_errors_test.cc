@@ -307,6 +307,7 @@ const std::vector<IntegerOption>& IntegerOptions() {
       {"compare", "--seed", "0", "9223372036854775807", "-1", "9223372036854775808"},
       {"compare", "--threads", "1", "1024", "0", "1025"},
       {"errmap", "--threads", "1", "1024", "0", "1025"},
+      {"reproduce", "--threads", "1", "1024", "0", "1025"},
       {"studies", "--threads", "1", "1024", "0", "1025"},
   };
   return options;
