@@ -1,6 +1,7 @@
 # Install rules and the CMake package (heliotropeConfig.cmake): the libraries as
 # heliotrope::heliotrope and heliotrope::io, their headers under include/heliotrope/ with the
-# source tree's paths, and the command as bin/heliotrope.
+# source tree's paths, the command as bin/heliotrope and the scenarios under
+# share/heliotrope/scenarios/.
 #   cmake --install build/release --prefix P
 # then, in a consumer, find_package(heliotrope REQUIRED) with CMAKE_PREFIX_PATH=P
 # (examples/embed).
@@ -50,4 +51,8 @@ install(FILES ${PROJECT_BINARY_DIR}/heliotropeConfig.cmake
 
 if(HELIOTROPE_BUILD_CLI)
   install(TARGETS heliotrope_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The named configurations, for `heliotrope ... --config P/share/heliotrope/scenarios/F.toml`.
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/heliotrope/scenarios
+          FILES_MATCHING PATTERN "*.toml")
 endif()
