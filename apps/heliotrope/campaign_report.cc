@@ -2,7 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 #include "heliotrope/io/json.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/study/paper_figures.h"
 
 namespace heliotrope::cli {
 namespace {
@@ -65,7 +71,138 @@ std::string Row(const char* name, const campaign::Group& g) {
       f.median, f.p95, f.p99, f.max);
 }
 
+// How close ours must be to the paper's figure (docs/report.md): the paper prints α_gr as
+// "≈ 60°", its peaks to the degree and the test turn's errors read off its Figs. 9-10.
+constexpr double kExactUpToToleranceDeg = 0.05;
+constexpr double kBandAlphaToleranceDeg = 1.0;
+constexpr double kBandPhiToleranceDeg = 2.5;
+constexpr double kTurnToleranceDeg = 2.0;
+
+// A row whose figure is an angle [deg]: ours within `tolerance_deg` of the paper's.
+PaperFigureRow AngleRow(std::string figure, double paper_deg, std::string paper_shown,
+                        std::optional<double> ours_deg, double tolerance_deg, std::string command) {
+  const bool within = ours_deg && std::abs(*ours_deg - paper_deg) <= tolerance_deg;
+  return {std::move(figure),
+          paper_deg,
+          ours_deg,
+          "deg",
+          std::move(paper_shown),
+          ours_deg ? fmt::format("{:.2f}°", *ours_deg) : std::string("none"),
+          "",
+          fmt::format("|Δ| ≤ {:g}°", tolerance_deg),
+          within,
+          std::move(command)};
+}
+
+// A band peak's row: its size [deg] and where it is, none when the map has no row in the band.
+PaperFigureRow BandRow(std::string figure, double paper_deg, double tolerance_deg,
+                       const study::ErrorPeak& peak, long rows_in_band, std::string command) {
+  if (rows_in_band == 0) {
+    PaperFigureRow row =
+        AngleRow(std::move(figure), paper_deg, fmt::format("up to {:g}°", paper_deg), std::nullopt,
+                 tolerance_deg, std::move(command));
+    row.ours_shown = "none (no row of the map in the band)";
+    return row;
+  }
+  PaperFigureRow row = AngleRow(std::move(figure), paper_deg, fmt::format("up to {:g}°", paper_deg),
+                                RadToDeg(peak.value), tolerance_deg, std::move(command));
+  row.where = fmt::format("at α = {:g}°, φ = {:g}°", peak.alpha_deg, peak.phi_deg);
+  return row;
+}
+
+// 10000 as "10,000".
+std::string Thousands(long n) {
+  std::string digits = std::to_string(n);
+  for (int k = static_cast<int>(digits.size()) - 3; k > (n < 0 ? 1 : 0); k -= 3)
+    digits.insert(static_cast<std::size_t>(k), ",");
+  return digits;
+}
+
 }  // namespace
+
+std::vector<PaperFigureRow> ErrorMapFigures(const std::vector<study::ErrorMapRow>& rows,
+                                            double alpha_m_deg, const std::string& command) {
+  const study::ErrorMapSummary summary = study::SummarizeErrorMap(rows);
+  PaperFigureRow exact =
+      AngleRow("recovery exact up to α_gr, the paper's estimator (Figs. 6-7)",
+               study::kPaperAlphaGrDeg, fmt::format("≈ {:g}°", study::kPaperAlphaGrDeg),
+               summary.largest_exact_alpha_deg, kExactUpToToleranceDeg, command);
+  if (!summary.largest_exact_alpha_deg) exact.ours_shown = "none (not exact at the map's first α)";
+  const study::BandPeaks band = study::PeaksInBand(rows, alpha_m_deg);
+  const std::string where =
+      fmt::format("over α_M … α_M + {:g}° = {:g}° … {:g}°", study::kPaperBandWidthDeg, alpha_m_deg,
+                  alpha_m_deg + study::kPaperBandWidthDeg);
+  return {std::move(exact),
+          BandRow("band peak of the α error " + where + " (Fig. 6)", study::kPaperBandAlphaErrDeg,
+                  kBandAlphaToleranceDeg, band.alpha_err, band.rows_in_band, command),
+          BandRow("band peak of the φ error " + where + " (Fig. 7)", study::kPaperBandPhiErrDeg,
+                  kBandPhiToleranceDeg, band.phi_err, band.rows_in_band, command)};
+}
+
+std::vector<PaperFigureRow> TurnFigures(const sim::RunResult& turn, const std::string& command) {
+  PaperFigureRow success{"test turn with the paper's estimator ends on the Sun (Fig. 11)",
+                         1.0,
+                         turn.success ? 1.0 : 0.0,
+                         "1 = ends on the Sun",
+                         "yes",
+                         turn.success ? "yes" : "no",
+                         "",
+                         "succeeds",
+                         turn.success,
+                         command};
+  return {
+      AngleRow("test turn: largest α recovery error, the paper's estimator (Fig. 9)",
+               study::kPaperTurnAlphaErrDeg, fmt::format("≈ {:g}°", study::kPaperTurnAlphaErrDeg),
+               RadToDeg(turn.max_alpha_err_rad), kTurnToleranceDeg, command),
+      AngleRow("test turn: largest φ recovery error, the paper's estimator (Fig. 10)",
+               study::kPaperTurnPhiErrDeg, fmt::format("≈ {:g}°", study::kPaperTurnPhiErrDeg),
+               RadToDeg(turn.max_phi_err_rad), kTurnToleranceDeg, command),
+      std::move(success)};
+}
+
+PaperFigureRow CampaignFigure(long successes, long cases, const std::string& estimator,
+                              const std::string& command) {
+  return {fmt::format("campaign: the cases that succeed (ours: {} cases, estimator {}; the "
+                      "paper's: {})",
+                      Thousands(cases), estimator, Thousands(study::kPaperCampaignCases)),
+          1.0,
+          cases > 0 ? static_cast<double>(successes) / static_cast<double>(cases) : 0.0,
+          "share of cases",
+          fmt::format("{0} of {0}, \"confirmed\"", Thousands(study::kPaperCampaignCases)),
+          fmt::format("{} of {}", Thousands(successes), Thousands(cases)),
+          "",
+          "all cases succeed",
+          cases > 0 && successes == cases,
+          command};
+}
+
+io::Json PaperFiguresJson(const std::vector<PaperFigureRow>& rows) {
+  io::Json list = io::Json::array();
+  for (const PaperFigureRow& r : rows) {
+    list.push_back({{"figure", r.figure},
+                    {"paper", r.paper},
+                    {"ours", io::ValueOrNull(r.ours)},
+                    {"unit", r.unit},
+                    {"paper_shown", r.paper_shown},
+                    {"ours_shown", r.ours_shown},
+                    {"where", r.where},
+                    {"acceptance", r.acceptance},
+                    {"within", r.within},
+                    {"command", r.command}});
+  }
+  return list;
+}
+
+std::string PaperFiguresTable(const std::vector<PaperFigureRow>& rows) {
+  std::string out = "the paper's figures beside this run's (docs/report.md):\n";
+  int number = 0;
+  for (const PaperFigureRow& r : rows) {
+    out += fmt::format("{:>3}. {}\n     the paper {} | ours {}{}{} | {}: {}\n     $ {}\n", ++number,
+                       r.figure, r.paper_shown, r.ours_shown, r.where.empty() ? "" : " ", r.where,
+                       r.acceptance, r.within ? "yes" : "NO", r.command);
+  }
+  return out;
+}
 
 std::string RerunCommand(const CampaignRun& run, long case_index) {
   return fmt::format("heliotrope simulate --case {} --seed {}{}", case_index, run.seed,

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/heliotrope/campaign_report.h"
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/folder_lock.h"
 #include "heliotrope/estimation/registry.h"
@@ -19,6 +20,7 @@
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/json.h"
 #include "heliotrope/io/study_csv.h"
+#include "heliotrope/math/angles.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
@@ -110,9 +112,10 @@ class Report {
     fmt::print("report: the error maps (Figs. 6-7), one per estimator\n");
     for (const std::string& name : error_maps_) {
       const auto estimator = estimation::MakeEstimator(name, sensor_);
-      WriteFileAtomically(fmt::format("{}/errmap_{}.csv", o_.out, name),
-                          io::ErrorMapCsv(study::ComputeErrorMap(
-                              sensor_, *estimator, study::ErrorMapGrid{}, o_.threads)));
+      std::vector<study::ErrorMapRow> rows =
+          study::ComputeErrorMap(sensor_, *estimator, study::ErrorMapGrid{}, o_.threads);
+      WriteFileAtomically(fmt::format("{}/errmap_{}.csv", o_.out, name), io::ErrorMapCsv(rows));
+      if (name == kPaper) paper_map_ = std::move(rows);  // for the paper's figures
     }
     const std::string errmaps =
         fmt::format("heliotrope errmap --estimator E --out errmap_E.csv for E = {}",
@@ -130,7 +133,8 @@ class Report {
       s.estimator_name = name;
       const std::string folder = fmt::format("{}/turn_{}", o_.out, name);
       EnsureFolder(folder);
-      RunTraced(s, folder + "/trace.csv");
+      const sim::RunResult result = RunTraced(s, folder + "/trace.csv");
+      if (name == kPaper) paper_turn_ = result;  // for the paper's figures
     }
     const std::string turns = fmt::format(
         "heliotrope simulate --estimator E --out turn_E for E = {}", fmt::join(turns_, ", "));
@@ -156,7 +160,27 @@ class Report {
          {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
       Figure(name, campaign);
     }
+    campaign_command_ = campaign + args_;
   }
+
+  // The paper's figures beside this run's (docs/report.md): the paper estimator's error map
+  // and test turn, both made above, and the campaign's successes, from its summary.json.
+  void ComparePaperFigures() {
+    paper_figures_ = ErrorMapFigures(
+        paper_map_, RadToDeg(config_.sensor.alpha_m),
+        fmt::format("heliotrope errmap --estimator {0} --out errmap_{0}.csv{1}", kPaper, args_));
+    for (PaperFigureRow& row :
+         TurnFigures(paper_turn_,
+                     fmt::format("heliotrope simulate --estimator {} --json{}", kPaper, args_)))
+      paper_figures_.push_back(std::move(row));
+    const std::string path = o_.out + "/campaign/summary.json";
+    const io::Json all = io::Json::parse(io::ReadRegularFile(path)).at("all");
+    paper_figures_.push_back(CampaignFigure(all.at("successes").get<long>(),
+                                            all.at("trials").get<long>(),
+                                            config_.scenario.estimator_name, campaign_command_));
+  }
+
+  const std::vector<PaperFigureRow>& paper_figures() const { return paper_figures_; }
 
   void WriteManifest(long cases) {
     io::Json parameters = io::Json::array();
@@ -166,7 +190,8 @@ class Report {
         {"figures", figures_},
         {"parameters", parameters},
         {"command", fmt::format("heliotrope report --out {} --cases {}{}", o_.out, cases, args_)},
-        {"estimators", {{"error_maps", error_maps_}, {"turns", turns_}}}};
+        {"estimators", {{"error_maps", error_maps_}, {"turns", turns_}}},
+        {"paper_figures", PaperFiguresJson(paper_figures_)}};
     WriteFileAtomically(o_.out + "/manifest.json", io::WriteJson(manifest) + "\n");
   }
 
@@ -180,8 +205,13 @@ class Report {
   const sensor::PyramidSensor sensor_;
   const std::string args_;  // the --config/--set/--estimator arguments every command repeats
   const std::vector<std::string> error_maps_ = SingleReadingEstimatorNames();
-  const std::vector<std::string> turns_ = {"paper", "tracking"};  // the paper's; the default
+  static constexpr const char* kPaper = "paper";                 // the paper's estimator
+  const std::vector<std::string> turns_ = {kPaper, "tracking"};  // the paper's; the default
   io::Json figures_ = io::Json::object();
+  std::vector<study::ErrorMapRow> paper_map_;  // the paper estimator's error map
+  sim::RunResult paper_turn_;                  // the test turn with the paper's estimator
+  std::string campaign_command_;
+  std::vector<PaperFigureRow> paper_figures_;
 };
 
 void Run(const ReportOptions& o) {
@@ -203,10 +233,11 @@ void Run(const ReportOptions& o) {
   report.WriteStudies();
   report.WriteTurns();
   report.RunReportCampaign(cases);
+  report.ComparePaperFigures();
   report.WriteManifest(cases);
   fmt::print("report: drawing the figures ({})\n", Shown({plot[0], plot[1], o.out}));
   Plot(plot, o.out);
-  fmt::print("report: {}/report.html\n", o.out);
+  fmt::print("report: {}/report.html\n{}", o.out, PaperFiguresTable(report.paper_figures()));
 }
 
 }  // namespace

@@ -6,7 +6,8 @@ Usage: report.py DIR
                              before its work, so that a missing matplotlib stops it early)
 
 Reads only the CSV and JSON files the C++ wrote (characteristic.csv, errmap_*.csv,
-turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, manifest.json); computes no
+turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, manifest.json, whose
+"paper_figures" holds the paper's figures beside this run's); computes no
 number of its own beyond what drawing needs (histogram bins) and the rounding of the numbers
 it shows (each keeps its exact value beside it). Writes each figure as PNG and
 SVG, and a self-contained report.html with the figures embedded, the summary tables, the
@@ -302,6 +303,26 @@ def parameters_table(manifest):
     return "".join(parts)
 
 
+def paper_figures_table(manifest):
+    """The paper's figures beside this run's, as manifest.json's "paper_figures" lists them."""
+    parts = ["<table><colgroup><col style='width:28%'><col style='width:11%'><col style='width:14%'>"
+             "<col style='width:15%'><col style='width:32%'></colgroup>"
+             "<tr><th>figure</th><th class='n'>the paper</th><th class='n'>ours</th><th>within?</th>"
+             "<th>the command that reproduces ours</th></tr>"]
+    for r in manifest["paper_figures"]:
+        ours = html.escape(r["ours_shown"]) if r["ours"] is None else shown(r["ours"], r["ours_shown"])
+        if r["where"]:
+            ours += f"<br><span class='note'>{html.escape(r['where'])}</span>"
+        mark = ("✓ yes: " if r["within"] else "✗ no: ") + html.escape(r["acceptance"])
+        parts.append(f"<tr><td>{html.escape(r['figure'])}</td><td class='n'>{html.escape(r['paper_shown'])}</td>"
+                     f"<td class='n'>{ours}</td><td>{mark}</td><td><code>{html.escape(r['command'])}</code></td></tr>")
+    parts.append("</table><p class='note'>Ours come from this run: the error map and the test turn with the "
+                 "paper's estimator, the campaign with the configured one. The paper does not publish its "
+                 "α_M, ε_PR or the test turn's start; <code>heliotrope report --config scenarios/paper2019.toml"
+                 "</code> runs the configuration fitted to its figures.</p>")
+    return "".join(parts)
+
+
 CAPTIONS = {
     "fig4": "Fig. 4 — K·cos ε₁ with the Sun in the sensor's XZ plane",
     "fig5": "Fig. 5 — the characteristic i₁ − i₂",
@@ -341,6 +362,7 @@ def report(out, summary):
              "<h2>Campaign summary</h2>", summary_table(summary),
              "<h3>Worst cases</h3><p class='note'>Failures first, by final pointing error; then the slowest "
              "acquisitions.</p>", worst_table(summary),
+             "<h2>The paper's figures beside this run's</h2>", paper_figures_table(manifest),
              figures(out, manifest),
              "<h2>Parameters</h2>", parameters_table(manifest),
              "</body></html>\n"]

@@ -3,6 +3,7 @@ include_directories(${PROJECT_SOURCE_DIR})
 heliotrope_test(cli_test cli_test.cc)
 target_compile_definitions(cli_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
 add_dependencies(cli_test heliotrope_cli)
+target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)  # reads manifest.json
 if(MPI_CXX_FOUND)
   target_compile_definitions(cli_test PRIVATE HELIOTROPE_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()

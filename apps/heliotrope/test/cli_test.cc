@@ -5,11 +5,13 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -20,10 +22,12 @@
 #include "apps/heliotrope/test/cli_run.h"
 #include "heliotrope/estimation/paper_estimator.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/study/paper_figures.h"
 
 namespace {
 
 using namespace heliotrope::cli_test;
+namespace study = heliotrope::study;
 
 // One mention (the shared check takes a list).
 void ExpectUsageError(const std::string& args, const std::string& mention) {
@@ -572,6 +576,55 @@ TEST(CliTest, AReportFolderOfAnotherConfigurationIsRefusedBeforeAnythingIsWritte
   EXPECT_EQ(after, untimed_before);
 }
 
+// manifest.json's "paper_figures": the paper's figures beside this run's, one row each.
+nlohmann::json PaperFigures(const fs::path& dir) {
+  return nlohmann::json::parse(Slurp(dir / "manifest.json")).at("paper_figures");
+}
+
+TEST(CliTest, AReportSetsThePapersFiguresBesideItsOwn) {
+  // With α_M = 72.13°, the fitted sensor's, the band α_M … α_M + 4° of the paper estimator's
+  // map (α on the report's grid 60°, 60.1°, … 89.9°) peaks at the paper's 57° in α.
+  const fs::path dir = TempDir() / "report_paper";
+  const Result r = RunCliArgs({"report", "--cases", "3", "--threads", "2", "--set",
+                               "sensor.alpha_m_deg=72.13", "--out", dir.string()},
+                              {{"HELIOTROPE_PYTHON", FakePlotter("paper").string()}});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json rows = PaperFigures(dir);
+  const std::vector<double> paper = {study::kPaperAlphaGrDeg,
+                                     study::kPaperBandAlphaErrDeg,
+                                     study::kPaperBandPhiErrDeg,
+                                     study::kPaperTurnAlphaErrDeg,
+                                     study::kPaperTurnPhiErrDeg,
+                                     1.0,
+                                     1.0};
+  ASSERT_EQ(rows.size(), paper.size()) << rows.dump();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const nlohmann::json& row = rows[k];
+    EXPECT_EQ(row.at("paper").get<double>(), paper[k]) << row.dump();
+    ASSERT_TRUE(row.at("ours").is_number()) << row.dump();
+    EXPECT_TRUE(std::isfinite(row.at("ours").get<double>())) << row.dump();
+    const std::string command = row.at("command");
+    EXPECT_TRUE(command.ends_with(" --set 'sensor.alpha_m_deg=72.13'")) << command;
+    // The terminal sees each row, with the command that reproduces it.
+    EXPECT_NE(r.out.find(row.at("figure").get<std::string>()), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("$ " + command), std::string::npos) << r.out;
+  }
+  EXPECT_NEAR(rows[1].at("ours").get<double>(), study::kPaperBandAlphaErrDeg, 1.0) << rows[1];
+  EXPECT_TRUE(rows[1].at("within").get<bool>()) << rows[1];
+  EXPECT_NE(rows[1].at("figure").get<std::string>().find("72.13° … 76.13°"), std::string::npos);
+  // The campaign's row holds the campaign's successes of its 3 cases.
+  const auto all = nlohmann::json::parse(Slurp(dir / "campaign" / "summary.json")).at("all");
+  EXPECT_EQ(rows[6].at("ours").get<double>(), all.at("success_rate").get<double>());
+  EXPECT_NE(rows[6].at("ours_shown").get<std::string>().find(" of 3"), std::string::npos);
+  // The turn's rows are what `simulate` prints for the command they name.
+  const Result turn = RunCli("simulate --estimator paper --json --set 'sensor.alpha_m_deg=72.13'");
+  ASSERT_EQ(turn.status, 0) << turn.err;
+  const auto simulated = nlohmann::json::parse(turn.out);
+  EXPECT_EQ(rows[3].at("ours").get<double>(), simulated.at("max_alpha_err_deg").get<double>());
+  EXPECT_EQ(rows[4].at("ours").get<double>(), simulated.at("max_phi_err_deg").get<double>());
+  EXPECT_EQ(rows[5].at("ours").get<double>(), simulated.at("success").get<bool>() ? 1.0 : 0.0);
+}
+
 TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Debian's python3-matplotlib is not installed (tools/deps.sh installs it)";
@@ -588,8 +641,8 @@ TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
     const std::string svg = Slurp(dir / (std::string(name) + ".svg"));
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
   }
-  // Every number in report.html's tables is one that summary.json holds (shown rounded, the
-  // exact value in its <data> element).
+  // Every number in report.html's tables is one that summary.json holds, or one of ours beside
+  // the paper's figures in manifest.json (shown rounded, the exact value in its <data> element).
   const std::string summary = Slurp(dir / "campaign" / "summary.json");
   std::vector<double> known;
   const std::regex number(R"((-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?))");
@@ -597,7 +650,21 @@ TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
        it != std::sregex_iterator(); ++it) {
     known.push_back(std::stod(it->str()));
   }
+  const nlohmann::json paper_figures = PaperFigures(dir);
+  for (const auto& row : paper_figures) {
+    if (row.at("ours").is_number()) known.push_back(row.at("ours").get<double>());
+  }
   const std::string report = Slurp(dir / "report.html");
+  // The paper's figures: one row each, marked within its acceptance or not.
+  EXPECT_NE(report.find("<h2>The paper's figures beside this run's</h2>"), std::string::npos);
+  std::size_t marks = 0;
+  for (const char* mark : {"✓ yes: ", "✗ no: "}) {
+    for (std::size_t at = report.find(mark); at != std::string::npos;
+         at = report.find(mark, at + 1)) {
+      ++marks;
+    }
+  }
+  EXPECT_EQ(marks, paper_figures.size());
   const std::regex cell(R"(<data value='([^']+)')");
   int checked = 0;
   for (auto it = std::sregex_iterator(report.begin(), report.end(), cell);
