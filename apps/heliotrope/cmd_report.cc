@@ -1,7 +1,8 @@
 // `heliotrope report --out DIR [--cases N]`: runs the studies, the test turn and a campaign,
 // writes their data into DIR, then draws the figures and report.html with
 // tools/plot/report.py (Debian's python3-matplotlib). The script only draws what the C++
-// wrote; every figure names the command that made its data (DIR/manifest.json).
+// wrote; every figure names the command that made its data (DIR/manifest.json). Last, the
+// paper's figures beside this run's, each with the command that reproduces ours.
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
