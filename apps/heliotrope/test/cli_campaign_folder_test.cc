@@ -299,7 +299,12 @@ TEST(CampaignFolderTest, AFullDiskStopsTheRunWithOneLineAndResumeFinishesIt) {
   ASSERT_EQ(RunCli(options + "--out " + whole.string()).status, 0);
   const Result r = RunCli(options + "--out " + dir.string(), "ulimit -f 16; ");  // 8 KiB
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  // One line says why; on a loaded machine the run may last past the 5 s after which a
+  // campaign not on a terminal prints its progress ("[###---] k/N ..."), which is not an error.
+  int error_lines = 0;
+  for (const std::string& line : Split(r.err)) error_lines += line.rfind('[', 0) != 0;
+  EXPECT_EQ(error_lines, 1) << r.err;
+  EXPECT_NE(r.err.find("heliotrope: error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find((dir / "cases.csv").string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
   ASSERT_LT(Slurp(dir / "cases.csv").size(), Slurp(whole / "cases.csv").size());
