@@ -15,6 +15,10 @@
 /// The status is never kInconsistent (and `residual` is left 0): the paper's answer is not a
 /// fit of the full model, so its miss (ModelResidual at it) says nothing about whether some
 /// direction fits.
+///
+/// PaperRule holds the other readings of the paper's text that the readings study
+/// (heliotrope/study/paper_readings.h) measures; the default rule is the one above, the
+/// registry's "paper".
 
 #include <Eigen/Core>
 #include <array>
@@ -25,12 +29,44 @@
 
 namespace heliotrope::estimation {
 
+/// Which of the two points of the two-face line on the unit sphere is taken.
+enum class TwoFaceRoot {
+  kNearBoresight,     ///< the larger X: exact for α ≤ α_gr (the default)
+  kFarFromBoresight,  ///< the smaller X: exact where the Sun is past the plane of the two
+                      ///< lit normals and unshaded (α_gr < α ≤ α_M on the diagonal azimuths)
+  /// "A root chosen by continuity": the one nearer the run's previous estimate (Update with
+  /// a previous estimate in the state); the near-boresight root when there is none (Estimate,
+  /// or the first reading of a run). Where the Sun crosses the plane of the normals the two
+  /// roots meet and the mirror branch is the nearer one, so this follows the true branch only
+  /// from where it was already on it (a reading of three or four faces there).
+  kNearestPrevious,
+};
+
+struct PaperRule {
+  TwoFaceRoot root = TwoFaceRoot::kNearBoresight;  ///< which of the two 2-face roots
+  /// Divide the readings by K(α of the estimate) and recover again, repeated until the
+  /// estimate moves by less than 1e-12 (at most kMaxShadingIterations times); readings
+  /// above 1 after the division count as 1. Where that does not settle (the far root's fixed
+  /// point repels: the iteration cycles), the fixed point K = K(α of the estimate from g / K)
+  /// is found by bisection on K. Changes only the one- and two-face answers (the three- and
+  /// four-face ones are normalised, so scale-free) and only estimates above α_M.
+  bool invert_shading = false;
+};
+
 class PaperEstimator final : public SunEstimator {
  public:
-  explicit PaperEstimator(const sensor::PyramidSensor& sensor);
+  /// The most recoveries invert_shading makes after the first.
+  static constexpr int kMaxShadingIterations = 50;
+
+  explicit PaperEstimator(const sensor::PyramidSensor& sensor, PaperRule rule = {});
 
   SunEstimate Estimate(const sensor::Currents& currents) const override;
+  /// kNearestPrevious: the two-face root nearer state->sun_S when state->valid; the state then
+  /// holds this answer (valid while the currents are good; a bad or dark reading clears it,
+  /// and each new start counts in `resets`). The other rules: Estimate, state untouched.
+  SunEstimate Update(const Reading& reading, EstimatorState* state) const override;
   std::string_view name() const override { return "paper"; }
+  const PaperRule& rule() const { return rule_; }
 
  private:
   // Two lit faces a < b: the line {s : n_a·s = i_a, n_b·s = i_b} is p + t·d, with
@@ -42,7 +78,24 @@ class PaperEstimator final : public SunEstimator {
   };
   static int PairIndex(int a, int b);
 
+  // The estimate from readings `g` (≤ 1) of the lit faces `r`, K ignored; `previous` (unit, or
+  // null) decides kNearestPrevious's root. Not normalised.
+  Eigen::Vector3d Solve(const LitReadings& r, const std::array<double, 4>& g,
+                        const Eigen::Vector3d* previous) const;
+  Eigen::Vector3d TwoFaces(int a, int b, const std::array<double, 4>& g,
+                           const Eigen::Vector3d* previous) const;
+  Eigen::Vector3d OneFace(int n, double g) const;
+  // Solve with the readings divided by `shading` (> 0), clamped to 1. Unit.
+  Eigen::Vector3d SolveUnshaded(const LitReadings& r, double shading,
+                                const Eigen::Vector3d* previous) const;
+  // The fixed point of the shading inversion by bisection on K, when iterating does not settle.
+  Eigen::Vector3d BisectShading(const LitReadings& r, const Eigen::Vector3d* previous) const;
+  // Solve, then the shading inversion when the rule asks for it. Unit.
+  Eigen::Vector3d Recover(const LitReadings& r, const Eigen::Vector3d* previous) const;
+  SunEstimate EstimateFrom(const sensor::Currents& currents, const Eigen::Vector3d* previous) const;
+
   sensor::PyramidSensor sensor_;
+  PaperRule rule_;
   std::array<Eigen::Matrix3d, 4> inverse_without_;  // rows: normals of the lit faces, in order
   std::array<FacePair, 6> pairs_;
   std::array<double, 4> face_cos_phi_;  // cos of the azimuth of each face normal

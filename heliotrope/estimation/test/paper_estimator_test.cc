@@ -4,6 +4,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -262,6 +263,189 @@ RC_GTEST_PROP(PaperEstimatorProperty, InRangeCurrentsAlwaysEstimate, ()) {
   const SunEstimate e = PaperEstimator(sensor).Estimate(i);
   RC_ASSERT(e.sun_S.allFinite());
   RC_ASSERT(std::abs(e.sun_S.norm() - 1.0) <= 1e-15);
+}
+
+// --- The other readings of the rule (PaperRule) ---------------------------------------------
+
+PaperEstimator WithRule(const PyramidSensor& sensor, TwoFaceRoot root, bool invert_shading) {
+  return PaperEstimator(sensor, PaperRule{root, invert_shading});
+}
+
+TEST(PaperRuleTest, TheDefaultRuleIsTheSpecifiedOne) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator plain(sensor);
+  const PaperEstimator explicit_rule = WithRule(sensor, TwoFaceRoot::kNearBoresight, false);
+  EXPECT_EQ(plain.rule().root, TwoFaceRoot::kNearBoresight);
+  EXPECT_FALSE(plain.rule().invert_shading);
+  for (double alpha_deg = 0.0; alpha_deg < 90.0; alpha_deg += 0.7) {
+    for (double phi_deg = 0.0; phi_deg < 360.0; phi_deg += 11.0) {
+      const Currents i = MeasureCurrents(sensor, SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg)));
+      EXPECT_EQ(plain.Estimate(i).sun_S, explicit_rule.Estimate(i).sun_S);
+    }
+  }
+}
+
+// On the diagonal φ = 45° (faces 1 and 3 lit, 2 and 4 dark, for α above ~35°) the plane of
+// the two lit normals n1 = (cos β, 0, sin β), n3 = (cos β, sin β, 0) contains their sum, whose
+// off-boresight angle is arctan(√2 sin β / (2 cos β)) = arctan(tan β / √2) = α_gr. The true
+// Sun crosses that plane at α_gr, so above it the Sun is the point of the two-face line on the
+// far side (smaller X) and the near root is its mirror image, α_rec = 2 α_gr − α; with K = 1
+// (α ≤ α_M) the far root is then the Sun itself, and below α_gr it is the mirror instead.
+TEST(PaperRuleTest, FarRootIsExactOnTheDiagonalBetweenAlphaGrAndAlphaM) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator far = WithRule(sensor, TwoFaceRoot::kFarFromBoresight, false);
+  const double alpha_gr = sensor::AlphaGr(sensor.params().beta);
+  for (double phi_deg : {45.0, 135.0, 225.0, 315.0}) {
+    for (double alpha = alpha_gr + DegToRad(0.01); alpha <= sensor.params().alpha_m;
+         alpha += DegToRad(0.37)) {
+      const Eigen::Vector3d sun = SunFromAngles(alpha, DegToRad(phi_deg));
+      const SunEstimate e = far.Estimate(MeasureCurrents(sensor, sun));
+      ASSERT_EQ(e.lit, 2);
+      EXPECT_LE(AngleBetween(e.sun_S, sun), kExact) << RadToDeg(alpha);
+    }
+    // Below α_gr the far root is the mirror: α_rec = 2 α_gr − α.
+    const double below = alpha_gr - DegToRad(5.0);
+    const SunEstimate e = far.Estimate(MeasureCurrents(sensor, SunFromAngles(below, DegToRad(phi_deg))));
+    EXPECT_NEAR(e.alpha(), 2.0 * alpha_gr - below, 1e-9);
+  }
+}
+
+// Sweeps α outward at one azimuth, one reading per step with the state carried over; returns
+// the largest angle error over the α in [from, to].
+double SweepError(const PaperEstimator& estimator, const PyramidSensor& sensor, double phi_deg,
+                  double from_deg, double to_deg) {
+  EstimatorState state;
+  double worst = 0.0;
+  for (double alpha_deg = 30.0; alpha_deg <= to_deg + 1e-9; alpha_deg += 0.05) {
+    const Eigen::Vector3d sun = SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg));
+    Reading reading;
+    reading.currents = MeasureCurrents(sensor, sun);
+    reading.dt_s = 0.05;
+    const SunEstimate e = estimator.Update(reading, &state);
+    EXPECT_TRUE(state.valid);
+    EXPECT_EQ(state.sun_S, e.sun_S);
+    if (alpha_deg >= from_deg) worst = std::max(worst, AngleBetween(e.sun_S, sun));
+  }
+  return worst;
+}
+
+// Continuity across the plane of the normals: there the two roots are p ± |t| d with t the
+// Sun's signed distance along d, which passes through zero. One step before, the estimate is
+// p + t₀ d (t₀ > 0); one step after, the Sun is at p − |t| d and the mirror at p + |t| d, and
+// (t₀ − |t|)² < (t₀ + |t|)²: the mirror is the nearer. So on the diagonal, where two faces
+// are lit on both sides of α_gr, the nearest-previous rule stays on the mirror branch,
+// exactly as the near-boresight rule does.
+TEST(PaperRuleTest, ContinuityStaysOnTheMirrorAcrossAlphaGrOnTheDiagonal) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator continuity = WithRule(sensor, TwoFaceRoot::kNearestPrevious, false);
+  const double alpha_gr_deg = RadToDeg(sensor::AlphaGr(sensor.params().beta));
+  EXPECT_LE(SweepError(continuity, sensor, 45.0, 30.0, alpha_gr_deg - 0.01), kExact);
+  EstimatorState state;
+  for (double alpha_deg = 30.0; alpha_deg <= 70.0 + 1e-9; alpha_deg += 0.05) {
+    Reading reading;
+    reading.currents = MeasureCurrents(sensor, SunFromAngles(DegToRad(alpha_deg), DegToRad(45.0)));
+    const SunEstimate e = continuity.Update(reading, &state);
+    if (alpha_deg > alpha_gr_deg + 0.01) {
+      EXPECT_NEAR(e.alpha(), DegToRad(2.0 * alpha_gr_deg - alpha_deg), 1e-9) << alpha_deg;
+    }
+  }
+  EXPECT_EQ(state.resets, 1);
+}
+
+// Where three faces are lit while the Sun crosses the plane of the two that stay lit, the
+// three-face answer is exact, and when the third face goes dark the previous estimate is the
+// Sun, past the plane: the nearest-previous rule takes the far root and follows it, exact up
+// to α_M. At φ = 2° (default β and ε_PR): the plane is crossed at arctan(tan β / (√2 cos 43°))
+// = 67.1°, face 2 goes dark at ≈ 71.9°; with α_M = 80° the near root is wrong from there on.
+TEST(PaperRuleTest, ContinuityFollowsTheTrueRootFromThreeFacesNearAFaceAzimuth) {
+  PyramidSensorParams params = sensor::DefaultPyramidSensorParams();
+  params.alpha_m = DegToRad(80.0);
+  const PyramidSensor sensor(params);
+  const PaperEstimator continuity = WithRule(sensor, TwoFaceRoot::kNearestPrevious, false);
+  const PaperEstimator near(sensor);
+  const Eigen::Vector3d at75 = SunFromAngles(DegToRad(75.0), DegToRad(2.0));
+  ASSERT_EQ(near.Estimate(MeasureCurrents(sensor, at75)).lit, 2);
+  EXPECT_GT(AngleBetween(near.Estimate(MeasureCurrents(sensor, at75)).sun_S, at75), DegToRad(1.0));
+  EXPECT_LE(SweepError(continuity, sensor, 2.0, 30.0, 80.0), kExact);
+  // Without a previous estimate (Estimate) it is the near root.
+  EXPECT_EQ(continuity.Estimate(MeasureCurrents(sensor, at75)).sun_S,
+            near.Estimate(MeasureCurrents(sensor, at75)).sun_S);
+}
+
+TEST(PaperRuleTest, ContinuityRestartsAfterTheSunIsLost) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator continuity = WithRule(sensor, TwoFaceRoot::kNearestPrevious, false);
+  EstimatorState state;
+  Reading reading;
+  reading.currents = MeasureCurrents(sensor, SunFromAngles(DegToRad(20.0), 0.3));
+  continuity.Update(reading, &state);
+  EXPECT_TRUE(state.valid);
+  reading.currents = {0.0, 0.0, 0.0, 0.0};
+  EXPECT_EQ(continuity.Update(reading, &state).status, EstimateStatus::kNoSun);
+  EXPECT_FALSE(state.valid);
+  reading.currents = MeasureCurrents(sensor, SunFromAngles(DegToRad(20.0), 0.3));
+  continuity.Update(reading, &state);
+  EXPECT_TRUE(state.valid);
+  EXPECT_EQ(state.resets, 2);
+  // The stateless rules leave the state alone.
+  EstimatorState untouched;
+  PaperEstimator(sensor).Update(reading, &untouched);
+  EXPECT_FALSE(untouched.valid);
+  EXPECT_EQ(untouched.resets, 0);
+}
+
+// Inverting K with the far root solves the full model, K included, for a Sun past the plane
+// of the normals: the Sun itself is a fixed point of s = Solve(g / K(s)). Plain iteration
+// does not reach it (it repels; the iteration cycles), the bisection on K does: exact on the
+// diagonal from α_gr up to 89° for both the far and, past its crossing, continuity rules.
+TEST(PaperRuleTest, InvertingKWithTheFarRootIsExactOnTheDiagonalAboveAlphaM) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator far = WithRule(sensor, TwoFaceRoot::kFarFromBoresight, true);
+  const PaperEstimator far_plain = WithRule(sensor, TwoFaceRoot::kFarFromBoresight, false);
+  for (double alpha_deg = 60.5; alpha_deg < 89.0; alpha_deg += 0.29) {
+    const Eigen::Vector3d sun = SunFromAngles(DegToRad(alpha_deg), DegToRad(45.0));
+    const Currents i = MeasureCurrents(sensor, sun);
+    EXPECT_LE(AngleBetween(far.Estimate(i).sun_S, sun), 1e-9) << alpha_deg;
+    if (alpha_deg > 70.5) {
+      EXPECT_GT(AngleBetween(far_plain.Estimate(i).sun_S, sun), DegToRad(1.0));
+    }
+  }
+  // With the near root the estimate is below α_M (K = 1) for α_M < α on the diagonal: no change.
+  const PaperEstimator near = WithRule(sensor, TwoFaceRoot::kNearBoresight, true);
+  for (double alpha_deg = 60.5; alpha_deg < 78.0; alpha_deg += 0.29) {
+    const Currents i = MeasureCurrents(sensor, SunFromAngles(DegToRad(alpha_deg), DegToRad(45.0)));
+    EXPECT_EQ(near.Estimate(i).sun_S, PaperEstimator(sensor).Estimate(i).sun_S) << alpha_deg;
+  }
+}
+
+TEST(PaperRuleTest, InvertingKWithContinuityIsExactAboveAlphaMNearAFaceAzimuth) {
+  PyramidSensorParams params = sensor::DefaultPyramidSensorParams();
+  params.alpha_m = DegToRad(72.0);
+  const PyramidSensor sensor(params);
+  const PaperEstimator continuity = WithRule(sensor, TwoFaceRoot::kNearestPrevious, true);
+  EXPECT_LE(SweepError(continuity, sensor, 2.0, 30.0, 80.0), 1e-9);
+}
+
+RC_GTEST_PROP(PaperRuleProperty, EveryRuleGivesAUnitVectorForAnyInput,
+              (double a, double b, double c, double d)) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const auto root = *rc::gen::element(TwoFaceRoot::kNearBoresight, TwoFaceRoot::kFarFromBoresight,
+                                      TwoFaceRoot::kNearestPrevious);
+  const PaperEstimator estimator = WithRule(sensor, root, *rc::gen::arbitrary<bool>());
+  const auto in_range = rc::gen::oneOf(rc::gen::just(0.0), testing::UniformReal(0.0, 1.0));
+  const bool physical = *rc::gen::arbitrary<bool>();
+  const Currents i = physical ? Currents{*in_range, *in_range, *in_range, *in_range}
+                              : Currents{a, b, c, d};
+  EstimatorState state;
+  state.valid = *rc::gen::arbitrary<bool>();
+  state.sun_S = *testing::SunInBand(0.0, DegToRad(90.0));
+  Reading reading;
+  reading.currents = i;
+  for (const SunEstimate& e : {estimator.Estimate(i), estimator.Update(reading, &state)}) {
+    RC_ASSERT(e.sun_S.allFinite());
+    RC_ASSERT(std::abs(e.sun_S.norm() - 1.0) <= 1e-15);
+  }
+  RC_ASSERT(state.sun_S.allFinite());
 }
 
 }  // namespace
