@@ -31,6 +31,7 @@ add_library(heliotrope
   study/error_map.cc
   study/compare.cc
   study/paper_figures.cc
+  study/paper_readings.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>

@@ -1,3 +1,4 @@
 heliotrope_test(error_map_test error_map_test.cc)
 heliotrope_test(characteristic_test characteristic_test.cc)
 heliotrope_test(compare_test compare_test.cc)
+heliotrope_test(paper_readings_test paper_readings_test.cc)
