@@ -2,10 +2,12 @@
 // The plain-text summaries of the two studies, shared by their commands and `studies`.
 
 #include <string>
+#include <vector>
 
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
+#include "heliotrope/study/paper_readings.h"
 
 namespace heliotrope::cli {
 
@@ -14,5 +16,11 @@ std::string CharacteristicSummaryText(const sensor::PyramidSensor& sensor,
 
 std::string ErrorMapSummaryText(const sensor::PyramidSensor& sensor,
                                 const study::ErrorMapSummary& summary);
+
+/// The readings of the paper's text beside the paper's own figures: one row per reading
+/// (exact up to, the band peaks in α and φ, the largest errors above the band, where the
+/// whole map peaks, whether both peaks lie in the band), in degrees, then the paper's row.
+/// `alpha_m_deg` is the sensor's α_M, which places the band.
+std::string ReadingsText(const std::vector<study::ReadingResult>& readings, double alpha_m_deg);
 
 }  // namespace heliotrope::cli
