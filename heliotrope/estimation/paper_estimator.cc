@@ -60,6 +60,16 @@ Eigen::Vector3d PaperEstimator::TwoFaces(int a, int b, const std::array<double, 
       if (previous != nullptr && (far - *previous).squaredNorm() < (near - *previous).squaredNorm())
         return far;
       return near;
+    case TwoFaceRoot::kConsistentWithDarkFaces: {
+      const auto agrees = [&](const Eigen::Vector3d& s) {
+        bool dark = s.x() > 0.0;
+        for (int n = 0; n < 4; ++n) {
+          if (n != a && n != b) dark = dark && normals[n].dot(s) <= sensor_.cos_eps_pr() * s.norm();
+        }
+        return dark;
+      };
+      return agrees(far) && !agrees(near) ? far : near;
+    }
     case TwoFaceRoot::kNearBoresight:
       break;
   }

@@ -40,6 +40,10 @@ enum class TwoFaceRoot {
   /// roots meet and the mirror branch is the nearer one, so this follows the true branch only
   /// from where it was already on it (a reading of three or four faces there).
   kNearestPrevious,
+  /// The root that agrees with the whole reading: in view (X > 0) with the two other faces
+  /// dark (n·s ≤ cos ε_PR) where the other root is not; the near-boresight root when both or
+  /// neither agree.
+  kConsistentWithDarkFaces,
 };
 
 struct PaperRule {

@@ -69,7 +69,8 @@ ReadingResult SummarizeReading(std::string name, std::vector<ErrorMapRow> rows,
 
 /// The readings, in this order: "as specified" (near-boresight root, K ignored), "other root"
 /// (far root), "continuity" (nearest-previous root), "inverting K, near root", "inverting K,
-/// other root", "inverting K, continuity", "modulus of the largest signed difference" (the
+/// other root", "inverting K, continuity", "root agreeing with the dark faces", "inverting K,
+/// root agreeing with the dark faces", "modulus of the largest signed difference" (the
 /// specified rule), "map cut at alpha_M + 4 deg" (the specified rule's rows up to α_M + 4°).
 std::vector<ReadingResult> ExploreReadings(const sensor::PyramidSensor& sensor,
                                            const ReadingsGrid& grid, int threads);

@@ -17,3 +17,6 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(cli_campaign_folder_test PRIVATE
                              HELIOTROPE_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
+# The readings' table, from the CLI's summaries source.
+heliotrope_test(summaries_test summaries_test.cc)
+target_sources(summaries_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/heliotrope/summaries.cc)

@@ -426,11 +426,33 @@ TEST(PaperRuleTest, InvertingKWithContinuityIsExactAboveAlphaMNearAFaceAzimuth) 
   EXPECT_LE(SweepError(continuity, sensor, 2.0, 30.0, 80.0), 1e-9);
 }
 
+// The root that agrees with the dark faces: near a face azimuth, just past the plane of the two
+// lit normals, the near root (the mirror, nearer the boresight) would light a third face that
+// reads dark, and the far root is the Sun. On the diagonal both roots leave faces 2 and 4 dark
+// (the mirror at 2 α_gr − α ≥ 50° for α ≤ 70°), so the rule cannot choose and keeps the near root.
+TEST(PaperRuleTest, TheRootAgreeingWithTheDarkFaces) {
+  const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const PaperEstimator agreeing = WithRule(sensor, TwoFaceRoot::kConsistentWithDarkFaces, false);
+  const PaperEstimator near(sensor);
+  for (double phi_deg : {4.4, 85.6, 184.4, 355.6}) {
+    const Eigen::Vector3d sun = SunFromAngles(DegToRad(66.5), DegToRad(phi_deg));
+    const Currents i = MeasureCurrents(sensor, sun);
+    ASSERT_EQ(near.Estimate(i).lit, 2);
+    EXPECT_GT(AngleBetween(near.Estimate(i).sun_S, sun), DegToRad(0.1));
+    EXPECT_LE(AngleBetween(agreeing.Estimate(i).sun_S, sun), kExact) << phi_deg;
+  }
+  for (double alpha_deg = 60.5; alpha_deg <= 70.0; alpha_deg += 0.5) {
+    const Currents i = MeasureCurrents(sensor, SunFromAngles(DegToRad(alpha_deg), DegToRad(45.0)));
+    EXPECT_EQ(agreeing.Estimate(i).sun_S, near.Estimate(i).sun_S) << alpha_deg;
+  }
+}
+
 RC_GTEST_PROP(PaperRuleProperty, EveryRuleGivesAUnitVectorForAnyInput,
               (double a, double b, double c, double d)) {
   const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
-  const auto root = *rc::gen::element(TwoFaceRoot::kNearBoresight, TwoFaceRoot::kFarFromBoresight,
-                                      TwoFaceRoot::kNearestPrevious);
+  const auto root =
+      *rc::gen::element(TwoFaceRoot::kNearBoresight, TwoFaceRoot::kFarFromBoresight,
+                        TwoFaceRoot::kNearestPrevious, TwoFaceRoot::kConsistentWithDarkFaces);
   const PaperEstimator estimator = WithRule(sensor, root, *rc::gen::arbitrary<bool>());
   const auto in_range = rc::gen::oneOf(rc::gen::just(0.0), testing::UniformReal(0.0, 1.0));
   const bool physical = *rc::gen::arbitrary<bool>();
