@@ -58,12 +58,13 @@ namespace {
 std::string ReadingRow(const study::ReadingResult& r) {
   const auto deg = [](double rad) { return fmt::format("{:.1f}", RadToDeg(rad)); };
   const std::string exact = r.exact_up_to_deg ? fmt::format("{:.1f}", *r.exact_up_to_deg) : "none";
-  const std::string above = r.rows_above_band == 0 ? "-" : deg(r.above_alpha_err_rad) + " / " + deg(r.above_phi_err_rad);
-  return fmt::format("{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", r.name, exact,
-                     deg(r.band.alpha_err.value) + " / " + deg(r.band.phi_err.value), above,
-                     fmt::format("{:.1f} / {:.1f}", r.map_alpha_err.alpha_deg,
-                                 r.map_phi_err.alpha_deg),
-                     r.peaks_in_band ? "yes" : "no");
+  const std::string above =
+      r.rows_above_band == 0 ? "-" : deg(r.above_alpha_err_rad) + " / " + deg(r.above_phi_err_rad);
+  return fmt::format(
+      "{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", r.name, exact,
+      deg(r.band.alpha_err.value) + " / " + deg(r.band.phi_err.value), above,
+      fmt::format("{:.1f} / {:.1f}", r.map_alpha_err.alpha_deg, r.map_phi_err.alpha_deg),
+      r.peaks_in_band ? "yes" : "no");
 }
 
 }  // namespace
@@ -73,15 +74,14 @@ std::string ReadingsText(const std::vector<study::ReadingResult>& readings, doub
       "Readings of the paper's recovery, error maps swept outward in alpha at each azimuth; "
       "band = alpha_M ... alpha_M + {:g} deg = {:.2f} ... {:.2f} deg (degrees throughout)\n",
       study::kPaperBandWidthDeg, alpha_m_deg, alpha_m_deg + study::kPaperBandWidthDeg);
-  out += fmt::format("{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", "reading",
-                     "exact up to", "band alpha/phi", "above alpha/phi", "peaks at alpha/phi",
-                     "peaks in band?");
+  out += fmt::format("{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", "reading", "exact up to",
+                     "band alpha/phi", "above alpha/phi", "peaks at alpha/phi", "peaks in band?");
   for (const study::ReadingResult& r : readings) out += ReadingRow(r);
-  out += fmt::format("{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", "the paper (Figs. 6-7)",
-                     fmt::format("{:g}", study::kPaperAlphaGrDeg),
-                     fmt::format("{:g} / {:g}", study::kPaperBandAlphaErrDeg,
-                                 study::kPaperBandPhiErrDeg),
-                     "lower", "in the band", "yes");
+  out += fmt::format(
+      "{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", "the paper (Figs. 6-7)",
+      fmt::format("{:g}", study::kPaperAlphaGrDeg),
+      fmt::format("{:g} / {:g}", study::kPaperBandAlphaErrDeg, study::kPaperBandPhiErrDeg), "lower",
+      "in the band", "yes");
   return out;
 }
 

@@ -134,7 +134,8 @@ Eigen::Vector3d PaperEstimator::BisectShading(const LitReadings& r,
   return SolveUnshaded(r, low, previous);
 }
 
-Eigen::Vector3d PaperEstimator::Recover(const LitReadings& r, const Eigen::Vector3d* previous) const {
+Eigen::Vector3d PaperEstimator::Recover(const LitReadings& r,
+                                        const Eigen::Vector3d* previous) const {
   Eigen::Vector3d sun = UnitOrBoresight(Solve(r, r.g, previous));
   if (!rule_.invert_shading || sensor_.IlluminationFromCosAlpha(sun.x()) == 1.0) return sun;
   // The fixed point of s = Solve(g / K(s)). K = 0 (an estimate at α ≥ 90°) cannot be divided
@@ -166,7 +167,8 @@ SunEstimate PaperEstimator::Estimate(const sensor::Currents& currents) const {
 
 SunEstimate PaperEstimator::Update(const Reading& reading, EstimatorState* state) const {
   if (rule_.root != TwoFaceRoot::kNearestPrevious) return Estimate(reading.currents);
-  const SunEstimate estimate = EstimateFrom(reading.currents, state->valid ? &state->sun_S : nullptr);
+  const SunEstimate estimate =
+      EstimateFrom(reading.currents, state->valid ? &state->sun_S : nullptr);
   if (!estimate.ok()) {
     state->valid = false;  // the Sun is lost: the next estimate starts afresh
     return estimate;

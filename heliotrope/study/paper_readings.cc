@@ -91,7 +91,9 @@ void SweepAzimuth(const Sweep& sweep, long j, std::vector<RowPeaks>* rows) {
 
 ErrorMapRow ToRow(const RowPeaks& peaks, double alpha_deg, double phi_step_deg) {
   const auto value = [](const Peak& p) { return p.j < 0 ? 0.0 : std::abs(p.value); };
-  const auto where = [&](const Peak& p) { return p.j < 0 ? 0.0 : GridPoint(0.0, p.j, phi_step_deg); };
+  const auto where = [&](const Peak& p) {
+    return p.j < 0 ? 0.0 : GridPoint(0.0, p.j, phi_step_deg);
+  };
   ErrorMapRow row{};
   row.alpha_deg = alpha_deg;
   row.max_alpha_err = value(peaks.alpha);
@@ -114,7 +116,8 @@ bool InBand(double alpha_deg, double alpha_m_deg) {
 
 void ValidateReadingsGrid(const ReadingsGrid& grid) {
   const auto check = [](const char* field, double value, bool ok, const char* allowed) {
-    if (!std::isfinite(value) || !ok) throw ParameterError(field, fmt::format("{}", value), allowed);
+    if (!std::isfinite(value) || !ok)
+      throw ParameterError(field, fmt::format("{}", value), allowed);
   };
   check("alpha_min_deg", grid.alpha_min_deg, grid.alpha_min_deg >= 0.0 && grid.alpha_min_deg < 90.0,
         "a finite angle in degrees with 0 <= alpha_min < 90");
@@ -132,8 +135,8 @@ std::vector<ErrorMapRow> ComputeSweptErrorMap(const sensor::PyramidSensor& senso
   ValidateReadingsGrid(grid);
   if (threads < 1) throw ParameterError("threads", fmt::format("{}", threads), "an integer >= 1");
   const long n_phi = CountBelow(360.0, grid.phi_step_deg);
-  const Sweep sweep{sensor, estimator, grid, measure, CountBelow(90.0 - grid.alpha_min_deg,
-                                                                 grid.alpha_step_deg)};
+  const Sweep sweep{sensor, estimator, grid, measure,
+                    CountBelow(90.0 - grid.alpha_min_deg, grid.alpha_step_deg)};
   const long n_blocks = std::min(n_phi, kBlocks);
   std::vector<std::vector<RowPeaks>> blocks(
       static_cast<std::size_t>(n_blocks),
@@ -190,16 +193,23 @@ std::vector<ReadingResult> ExploreReadings(const sensor::PyramidSensor& sensor,
       {"as specified", {TwoFaceRoot::kNearBoresight, false}, ErrorMeasure::kLargestModulus},
       {"other root", {TwoFaceRoot::kFarFromBoresight, false}, ErrorMeasure::kLargestModulus},
       {"continuity", {TwoFaceRoot::kNearestPrevious, false}, ErrorMeasure::kLargestModulus},
-      {"inverting K, near root", {TwoFaceRoot::kNearBoresight, true}, ErrorMeasure::kLargestModulus},
-      {"inverting K, other root", {TwoFaceRoot::kFarFromBoresight, true},
+      {"inverting K, near root",
+       {TwoFaceRoot::kNearBoresight, true},
        ErrorMeasure::kLargestModulus},
-      {"inverting K, continuity", {TwoFaceRoot::kNearestPrevious, true},
+      {"inverting K, other root",
+       {TwoFaceRoot::kFarFromBoresight, true},
        ErrorMeasure::kLargestModulus},
-      {"root agreeing with the dark faces", {TwoFaceRoot::kConsistentWithDarkFaces, false},
+      {"inverting K, continuity",
+       {TwoFaceRoot::kNearestPrevious, true},
+       ErrorMeasure::kLargestModulus},
+      {"root agreeing with the dark faces",
+       {TwoFaceRoot::kConsistentWithDarkFaces, false},
        ErrorMeasure::kLargestModulus},
       {"inverting K, root agreeing with the dark faces",
-       {TwoFaceRoot::kConsistentWithDarkFaces, true}, ErrorMeasure::kLargestModulus},
-      {"modulus of the largest signed difference", {TwoFaceRoot::kNearBoresight, false},
+       {TwoFaceRoot::kConsistentWithDarkFaces, true},
+       ErrorMeasure::kLargestModulus},
+      {"modulus of the largest signed difference",
+       {TwoFaceRoot::kNearBoresight, false},
        ErrorMeasure::kModulusOfLargestSigned},
   };
   ValidateReadingsGrid(grid);

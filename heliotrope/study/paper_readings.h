@@ -64,8 +64,7 @@ struct ReadingResult {
 };
 
 /// The summary of one map's rows (α_M = the sensor's, in degrees).
-ReadingResult SummarizeReading(std::string name, std::vector<ErrorMapRow> rows,
-                               double alpha_m_deg);
+ReadingResult SummarizeReading(std::string name, std::vector<ErrorMapRow> rows, double alpha_m_deg);
 
 /// The readings, in this order: "as specified" (near-boresight root, K ignored), "other root"
 /// (far root), "continuity" (nearest-previous root), "inverting K, near root", "inverting K,

@@ -27,9 +27,9 @@ study::ReadingResult Reading(const char* name, double band_deg, double above_deg
 }
 
 TEST(ReadingsTextTest, OneRowPerReadingThenThePapers) {
-  const std::string text = ReadingsText(
-      {Reading("as specified", 56.8, 80.7, 139, 80.8, false), Reading("cut", 56.8, 0.0, 0, 76.1, true)},
-      72.13);
+  const std::string text = ReadingsText({Reading("as specified", 56.8, 80.7, 139, 80.8, false),
+                                         Reading("cut", 56.8, 0.0, 0, 76.1, true)},
+                                        72.13);
   EXPECT_NE(text.find("72.13 ... 76.13 deg"), std::string::npos) << text;
   EXPECT_NE(text.find("as specified"), std::string::npos);
   EXPECT_NE(text.find("56.8 / 28.4"), std::string::npos) << text;

@@ -279,7 +279,8 @@ TEST(PaperRuleTest, TheDefaultRuleIsTheSpecifiedOne) {
   EXPECT_FALSE(plain.rule().invert_shading);
   for (double alpha_deg = 0.0; alpha_deg < 90.0; alpha_deg += 0.7) {
     for (double phi_deg = 0.0; phi_deg < 360.0; phi_deg += 11.0) {
-      const Currents i = MeasureCurrents(sensor, SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg)));
+      const Currents i =
+          MeasureCurrents(sensor, SunFromAngles(DegToRad(alpha_deg), DegToRad(phi_deg)));
       EXPECT_EQ(plain.Estimate(i).sun_S, explicit_rule.Estimate(i).sun_S);
     }
   }
@@ -305,7 +306,8 @@ TEST(PaperRuleTest, FarRootIsExactOnTheDiagonalBetweenAlphaGrAndAlphaM) {
     }
     // Below α_gr the far root is the mirror: α_rec = 2 α_gr − α.
     const double below = alpha_gr - DegToRad(5.0);
-    const SunEstimate e = far.Estimate(MeasureCurrents(sensor, SunFromAngles(below, DegToRad(phi_deg))));
+    const SunEstimate e =
+        far.Estimate(MeasureCurrents(sensor, SunFromAngles(below, DegToRad(phi_deg))));
     EXPECT_NEAR(e.alpha(), 2.0 * alpha_gr - below, 1e-9);
   }
 }
@@ -456,8 +458,8 @@ RC_GTEST_PROP(PaperRuleProperty, EveryRuleGivesAUnitVectorForAnyInput,
   const PaperEstimator estimator = WithRule(sensor, root, *rc::gen::arbitrary<bool>());
   const auto in_range = rc::gen::oneOf(rc::gen::just(0.0), testing::UniformReal(0.0, 1.0));
   const bool physical = *rc::gen::arbitrary<bool>();
-  const Currents i = physical ? Currents{*in_range, *in_range, *in_range, *in_range}
-                              : Currents{a, b, c, d};
+  const Currents i =
+      physical ? Currents{*in_range, *in_range, *in_range, *in_range} : Currents{a, b, c, d};
   EstimatorState state;
   state.valid = *rc::gen::arbitrary<bool>();
   state.sun_S = *testing::SunInBand(0.0, DegToRad(90.0));

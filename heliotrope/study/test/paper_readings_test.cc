@@ -61,7 +61,8 @@ TEST(PaperReadingsTest, AsSpecifiedIsTheErrorMapOfThePaperEstimator) {
 TEST(PaperReadingsTest, TheResultDoesNotDependOnTheThreadCount) {
   const ReadingsGrid grid{40.0, 1.0, 5.0};
   const PaperEstimator continuity(DefaultSensor(), PaperRule{TwoFaceRoot::kNearestPrevious, true});
-  for (ErrorMeasure measure : {ErrorMeasure::kLargestModulus, ErrorMeasure::kModulusOfLargestSigned}) {
+  for (ErrorMeasure measure :
+       {ErrorMeasure::kLargestModulus, ErrorMeasure::kModulusOfLargestSigned}) {
     const auto one = ComputeSweptErrorMap(DefaultSensor(), continuity, grid, measure, 1);
     ExpectSameRows(one, ComputeSweptErrorMap(DefaultSensor(), continuity, grid, measure, 2));
     ExpectSameRows(one, ComputeSweptErrorMap(DefaultSensor(), continuity, grid, measure, 5));
@@ -125,7 +126,8 @@ TEST(PaperReadingsTest, OtherRootIsExactOnTheDiagonalsBetweenAlphaGrAndAlphaM) {
 TEST(PaperReadingsTest, SignedMeasureIsBoundedByTheModulusAndEqualOnOneAzimuth) {
   const PaperEstimator paper(DefaultSensor(), PaperRule{TwoFaceRoot::kFarFromBoresight, false});
   const ReadingsGrid grid{40.0, 0.5, 5.0};
-  const auto modulus = ComputeSweptErrorMap(DefaultSensor(), paper, grid, ErrorMeasure::kLargestModulus, 2);
+  const auto modulus =
+      ComputeSweptErrorMap(DefaultSensor(), paper, grid, ErrorMeasure::kLargestModulus, 2);
   const auto signed_rows =
       ComputeSweptErrorMap(DefaultSensor(), paper, grid, ErrorMeasure::kModulusOfLargestSigned, 2);
   ASSERT_EQ(modulus.size(), signed_rows.size());
@@ -138,8 +140,9 @@ TEST(PaperReadingsTest, SignedMeasureIsBoundedByTheModulusAndEqualOnOneAzimuth) 
   }
   EXPECT_TRUE(some_smaller);  // the measure makes a difference somewhere
   const ReadingsGrid one{55.0, 0.5, 360.0};
-  ExpectSameRows(ComputeSweptErrorMap(DefaultSensor(), paper, one, ErrorMeasure::kLargestModulus, 1),
-                 ComputeSweptErrorMap(DefaultSensor(), paper, one, ErrorMeasure::kModulusOfLargestSigned, 1));
+  ExpectSameRows(
+      ComputeSweptErrorMap(DefaultSensor(), paper, one, ErrorMeasure::kLargestModulus, 1),
+      ComputeSweptErrorMap(DefaultSensor(), paper, one, ErrorMeasure::kModulusOfLargestSigned, 1));
 }
 
 TEST(PaperReadingsTest, SummaryPlacesThePeaksAgainstTheBand) {
