@@ -23,3 +23,6 @@ target_compile_definitions(cli_paper_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:
                            HELIOTROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cli_paper_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_paper_test heliotrope_cli)
+# The readings' table, from the CLI's summaries source.
+heliotrope_test(summaries_test summaries_test.cc)
+target_sources(summaries_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/heliotrope/summaries.cc)
