@@ -1,7 +1,8 @@
 // `heliotrope reproduce`: fits what the paper leaves unpublished to the figures it prints
 // (docs/studies.md, "Reproducing the paper"): α_M from its error maps' band peaks (Figs. 6-7),
 // then its test turn's start from the turn's largest errors (Figs. 9-10), and prints the values
-// that scenarios/paper2019.toml holds.
+// that scenarios/paper2019.toml holds; then measures the readings of the paper's recovery
+// against the shape of its Figs. 6-7.
 
 #include <fmt/format.h>
 
@@ -10,8 +11,10 @@
 #include <cstdlib>
 
 #include "apps/heliotrope/common.h"
+#include "apps/heliotrope/summaries.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/study/paper_fit.h"
+#include "heliotrope/study/paper_readings.h"
 
 namespace heliotrope::cli {
 namespace {
@@ -22,6 +25,7 @@ struct ReproduceOptions {
   int threads = DefaultThreads();
   study::BandGrid band;
   study::TurnFitGrid turn;
+  study::ReadingsGrid readings;
   double edge_alpha_min_deg = 85.0;
 };
 
@@ -63,6 +67,52 @@ void PrintTurnFit(const char* what, const study::TurnFit& fit) {
       fit.phi_err_per_alpha0, fit.alpha_err_per_phi0, fit.phi_err_per_phi0, fit.runs);
 }
 
+bool Runs(const ReproduceOptions& options, const char* part) {
+  return options.part == "all" || options.part == part;
+}
+
+// Fits α_M; returns it as the scenario holds it, to 0.01°.
+double RunSensorFit(const ReproduceOptions& options, const sensor::PyramidSensorParams& sensor) {
+  const auto start = std::chrono::steady_clock::now();
+  const study::AlphaMFit fit = study::FitAlphaM(sensor, DegToRad(study::kPaperBandAlphaErrDeg),
+                                                options.band, options.threads);
+  PrintSensorFit(fit, options.band, Seconds(start));
+  return std::round(fit.alpha_m_deg * 100.0) / 100.0;
+}
+
+void RunTurnFit(const ReproduceOptions& options, const sim::Scenario& base) {
+  const auto start = std::chrono::steady_clock::now();
+  fmt::print("2. the test turn's start, from Figs. 9-10 (the paper: largest errors ~{} deg in "
+             "alpha, ~{} deg in phi), alpha_M = {} deg, the paper's recovery\n",
+             study::kPaperTurnAlphaErrDeg, study::kPaperTurnPhiErrDeg,
+             RadToDeg(base.sensor.alpha_m));
+  PrintTurnFit("best start",
+               study::FitTestTurn(base, study::kPaperTurnAlphaErrDeg, study::kPaperTurnPhiErrDeg,
+                                  options.turn, options.threads));
+  study::TurnFitGrid edge = options.turn;
+  edge.alpha_min_deg = std::max(edge.alpha_min_deg, options.edge_alpha_min_deg);
+  PrintTurnFit(fmt::format("best start with alpha0 >= {} deg (the Sun entering the field, as "
+                           "after a search)",
+                           edge.alpha_min_deg)
+                   .c_str(),
+               study::FitTestTurn(base, study::kPaperTurnAlphaErrDeg, study::kPaperTurnPhiErrDeg,
+                                  edge, options.threads));
+  fmt::print("   ({:.1f} s wall)\n\n", Seconds(start));
+}
+
+void RunReadings(const ReproduceOptions& options, const sensor::PyramidSensorParams& sensor) {
+  const auto start = std::chrono::steady_clock::now();
+  const double alpha_m_deg = RadToDeg(sensor.alpha_m);
+  fmt::print("3. readings of the paper's recovery against its Figs. 6-7 (docs/studies.md, "
+             "\"Readings of the paper\"), alpha_M = {} deg; maps swept outward over alpha {} .. "
+             "90 deg by {} deg, phi by {} deg\n",
+             alpha_m_deg, options.readings.alpha_min_deg, options.readings.alpha_step_deg,
+             options.readings.phi_step_deg);
+  const auto results =
+      study::ExploreReadings(sensor::PyramidSensor(sensor), options.readings, options.threads);
+  fmt::print("{}   ({:.1f} s wall)\n\n", ReadingsText(results, alpha_m_deg), Seconds(start));
+}
+
 void Run(const ReproduceOptions& options) {
   const io::Config config = Load(options.config);
   sim::Scenario base = config.scenario;
@@ -72,32 +122,11 @@ void Run(const ReproduceOptions& options) {
              RadToDeg(s.beta), RadToDeg(s.alpha_m), RadToDeg(s.eps_pr),
              RadToDeg(base.w_NB_B.x()), RadToDeg(base.w_NB_B.y()), RadToDeg(base.w_NB_B.z()),
              options.threads, options.threads == 1 ? "" : "s");
-  if (options.part != "turn") {
-    const auto start = std::chrono::steady_clock::now();
-    const study::AlphaMFit fit = study::FitAlphaM(
-        s, DegToRad(study::kPaperBandAlphaErrDeg), options.band, options.threads);
-    PrintSensorFit(fit, options.band, Seconds(start));
-    // The turn is fitted with α_M as the scenario holds it, to 0.01°.
-    base.sensor.alpha_m = DegToRad(std::round(fit.alpha_m_deg * 100.0) / 100.0);
-  }
-  if (options.part != "sensor") {
-    const auto start = std::chrono::steady_clock::now();
-    fmt::print("2. the test turn's start, from Figs. 9-10 (the paper: largest errors ~{} deg in "
-               "alpha, ~{} deg in phi), alpha_M = {} deg, the paper's recovery\n",
-               study::kPaperTurnAlphaErrDeg, study::kPaperTurnPhiErrDeg,
-               RadToDeg(base.sensor.alpha_m));
-    PrintTurnFit("best start",
-                 study::FitTestTurn(base, study::kPaperTurnAlphaErrDeg, study::kPaperTurnPhiErrDeg,
-                                    options.turn, options.threads));
-    study::TurnFitGrid edge = options.turn;
-    edge.alpha_min_deg = std::max(edge.alpha_min_deg, options.edge_alpha_min_deg);
-    PrintTurnFit(fmt::format("best start with alpha0 >= {} deg (the Sun entering the field, as "
-                             "after a search)", edge.alpha_min_deg)
-                     .c_str(),
-                 study::FitTestTurn(base, study::kPaperTurnAlphaErrDeg, study::kPaperTurnPhiErrDeg,
-                                    edge, options.threads));
-    fmt::print("   ({:.1f} s wall)\n\n", Seconds(start));
-  }
+  // The turn and the readings take the fitted α_M when the sensor is fitted too.
+  if (Runs(options, "sensor")) base.sensor.alpha_m = DegToRad(RunSensorFit(options, s));
+  if (Runs(options, "turn")) RunTurnFit(options, base);
+  if (Runs(options, "readings")) RunReadings(options, base.sensor);
+  if (options.part == "readings") return;
   fmt::print(
       "scenarios/paper2019.toml holds these values, rounded; check them with\n"
       "  heliotrope errmap --config scenarios/paper2019.toml --estimator paper\n"
@@ -124,14 +153,16 @@ void AddReproduceCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
       "reproduce",
       "Fit alpha_M and the test turn's start, which the paper does not publish, to the figures it "
-      "prints (Figs. 6-7 and 9-10): the values of scenarios/paper2019.toml");
+      "prints (Figs. 6-7 and 9-10): the values of scenarios/paper2019.toml; and measure the "
+      "readings of its recovery against Figs. 6-7");
   auto options = std::make_shared<ReproduceOptions>();
   AddConfigOptions(*command, options->config);
   command
       ->add_option("--part", options->part,
-                   "all (default), sensor (alpha_M only) or turn (the start only, with the "
-                   "configured alpha_M)")
-      ->check(CLI::IsMember({"all", "sensor", "turn"}));
+                   "all (default), sensor (alpha_M only), turn (the start only, with the "
+                   "configured alpha_M) or readings (the readings of the paper's recovery, with "
+                   "the configured alpha_M)")
+      ->check(CLI::IsMember({"all", "sensor", "turn", "readings"}));
   command->add_option("--band-alpha-step", options->band.alpha_step_deg,
                       "[deg] alpha step of the band's error map (default 0.01)")
       ->check(DegreesIn(1e-4, 4.0));
@@ -147,6 +178,12 @@ void AddReproduceCommand(CLI::App& app) {
   command->add_option("--turn-fine-step", options->turn.fine_step_deg,
                       "[deg] fine step of both angles around the best coarse start (default 0.1)")
       ->check(DegreesIn(1e-4, 5.0));
+  command->add_option("--readings-alpha-step", options->readings.alpha_step_deg,
+                      "[deg] alpha step of the readings' maps (default 0.1)")
+      ->check(DegreesIn(1e-4, 10.0));
+  command->add_option("--readings-phi-step", options->readings.phi_step_deg,
+                      "[deg] phi step of the readings' maps (default 0.1)")
+      ->check(DegreesIn(1e-4, 360.0));
   AddThreadsOption(*command, options->threads);
   command->callback([options] { Run(*options); });
 }
