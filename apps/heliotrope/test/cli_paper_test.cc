@@ -96,5 +96,33 @@ TEST(PaperScenario, EveryCampaignCaseSucceeds) {
   EXPECT_EQ(j.at("all").at("successes").get<long>(), cases);
 }
 
+// The scenario holds what `heliotrope reproduce` finds, rounded as its comments say.
+TEST(PaperScenario, HoldsTheFittedAlphaM) {
+  const Result r = RunCli("reproduce --part sensor --band-alpha-step 0.05 --band-phi-step 0.5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string key = "   alpha_M = ";
+  const std::size_t at = r.out.find(key);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double fitted_deg = std::stod(r.out.substr(at + key.size()));
+  EXPECT_NEAR(fitted_deg, 72.13, 0.005) << r.out;
+  EXPECT_NE(Slurp(kScenario).find("\nalpha_m_deg = 72.13\n"), std::string::npos);
+  EXPECT_NE(Slurp(kScenario).find("\nsun_alpha_deg = 76.3\nsun_phi_deg = 216.0\n"),
+            std::string::npos);
+}
+
+TEST(PaperScenario, TheReadingsTableEndsWithThePapersRow) {
+  const Result r = RunCli("reproduce --part readings --readings-alpha-step 0.5 "
+                          "--readings-phi-step 1 --config " + kScenario);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* row : {"as specified", "other root", "continuity", "inverting K, near root",
+                          "modulus of the largest signed difference", "map cut at alpha_M + 4 deg",
+                          "the paper (Figs. 6-7)"}) {
+    EXPECT_NE(r.out.find(std::string("\n") + row), std::string::npos) << row << "\n" << r.out;
+  }
+  ExpectErrorLine(RunCli("reproduce --part fit"), "reproduce --part fit", {"--part", "fit"});
+  ExpectErrorLine(RunCli("reproduce --band-alpha-step nan"), "reproduce --band-alpha-step nan",
+                  {"--band-alpha-step", "nan"});
+}
+
 }  // namespace
 }  // namespace heliotrope::cli_test
