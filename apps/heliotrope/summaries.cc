@@ -17,7 +17,7 @@ std::string CharacteristicSummaryText(const sensor::PyramidSensor& sensor,
       s.first_lit_alpha_deg, s.jump_value, RadToDeg(p.beta - p.eps_pr), std::cos(p.eps_pr));
   out += fmt::format(
       "K*cos(eps1): largest {:.6f} at alpha = {:.2f} deg (theory: 1 at alpha = beta = {:.4f} deg "
-      "when beta <= alpha_M = {:.1f} deg)\n",
+      "when beta <= alpha_M = {:.6g} deg)\n",
       s.peak_value, s.peak_alpha_deg, RadToDeg(p.beta), RadToDeg(p.alpha_m));
   out += fmt::format(
       "i1 - i2: largest {:.6f} at alpha = {:.2f} deg; odd in alpha to {:.1e} (max |f(a) + "
@@ -44,7 +44,7 @@ std::string ErrorMapSummaryText(const sensor::PyramidSensor& sensor,
   const auto peak = [&](const char* what, const study::ErrorPeak& e) {
     out += fmt::format(
         "peak {} error {:.3f} deg at alpha = {} deg, phi = {} deg "
-        "(alpha_M = {:.1f} deg)\n",
+        "(alpha_M = {:.6g} deg)\n",
         what, RadToDeg(e.value), e.alpha_deg, e.phi_deg, RadToDeg(p.alpha_m));
   };
   peak("alpha", s.alpha_err);
