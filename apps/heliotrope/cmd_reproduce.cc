@@ -12,6 +12,7 @@
 
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/summaries.h"
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/study/paper_fit.h"
 #include "heliotrope/study/paper_readings.h"
@@ -60,11 +61,14 @@ void PrintTurnFit(const char* what, const study::TurnFit& fit) {
   fmt::print(
       "   {}: alpha0 = {} deg, phi0 = {} deg: largest recovery errors {:.2f} deg in alpha, {:.2f} "
       "deg in phi; {} (acquisition {} s); misfit {:.2f} (<= 1: within 2 deg of both)\n"
-      "      sharpness: per degree of alpha0 the errors move {:+.2f} (alpha) {:+.2f} (phi) deg, "
-      "per degree of phi0 {:+.2f} (alpha) {:+.2f} (phi) deg; {} turns flown\n",
+      "      sharpness: {}per degree of phi0 {:+.2f} (alpha) {:+.2f} (phi) deg; {} turns flown\n",
       what, fit.alpha0_deg, fit.phi0_deg, f.alpha_err_deg, f.phi_err_deg,
-      f.success ? "succeeds" : "fails", f.acquisition_s, fit.misfit, fit.alpha_err_per_alpha0,
-      fit.phi_err_per_alpha0, fit.alpha_err_per_phi0, fit.phi_err_per_phi0, fit.runs);
+      f.success ? "succeeds" : "fails", f.acquisition_s, fit.misfit,
+      fit.alpha_err_per_alpha0
+          ? fmt::format("per degree of alpha0 the errors move {:+.2f} (alpha) {:+.2f} (phi) deg, ",
+                        *fit.alpha_err_per_alpha0, *fit.phi_err_per_alpha0)
+          : std::string("per degree of alpha0 not measured (one alpha0 in the grid), "),
+      fit.alpha_err_per_phi0, fit.phi_err_per_phi0, fit.runs);
 }
 
 bool Runs(const ReproduceOptions& options, const char* part) {
@@ -74,8 +78,17 @@ bool Runs(const ReproduceOptions& options, const char* part) {
 // Fits α_M; returns it as the scenario holds it, to 0.01°.
 double RunSensorFit(const ReproduceOptions& options, const sensor::PyramidSensorParams& sensor) {
   const auto start = std::chrono::steady_clock::now();
-  const study::AlphaMFit fit = study::FitAlphaM(sensor, DegToRad(study::kPaperBandAlphaErrDeg),
-                                                options.band, options.threads);
+  study::AlphaMFit fit;
+  try {
+    fit = study::FitAlphaM(sensor, DegToRad(study::kPaperBandAlphaErrDeg), options.band,
+                           options.threads);
+  } catch (const ParameterError& e) {
+    if (e.field() != "target_alpha_err_rad" && e.field() != "alpha_m") throw;
+    throw UsageError(fmt::format(
+        "alpha_M cannot be fitted for this sensor (beta = {} deg, eps_PR = {} deg): no alpha_M "
+        "between alpha_gr + 0.5 deg and 85 deg gives the paper's {} deg band peak in alpha ({})",
+        RadToDeg(sensor.beta), RadToDeg(sensor.eps_pr), study::kPaperBandAlphaErrDeg, e.what()));
+  }
   PrintSensorFit(fit, options.band, Seconds(start));
   return std::round(fit.alpha_m_deg * 100.0) / 100.0;
 }
@@ -128,7 +141,8 @@ void Run(const ReproduceOptions& options) {
   if (Runs(options, "readings")) RunReadings(options, base.sensor);
   if (options.part == "readings") return;
   fmt::print(
-      "scenarios/paper2019.toml holds these values, rounded; check them with\n"
+      "scenarios/paper2019.toml holds the values of `heliotrope reproduce` with the default "
+      "configuration and grids, rounded; check them with\n"
       "  heliotrope errmap --config scenarios/paper2019.toml --estimator paper\n"
       "  heliotrope simulate --config scenarios/paper2019.toml --estimator paper --json\n");
 }
@@ -164,26 +178,26 @@ void AddReproduceCommand(CLI::App& app) {
                    "the configured alpha_M)")
       ->check(CLI::IsMember({"all", "sensor", "turn", "readings"}));
   command->add_option("--band-alpha-step", options->band.alpha_step_deg,
-                      "[deg] alpha step of the band's error map (default 0.01)")
-      ->check(DegreesIn(1e-4, 4.0));
+                      "[deg] alpha step of the band's error map, dividing 4 (default 0.01)")
+      ->check(DegreesIn(1e-3, 1.0));
   command->add_option("--band-phi-step", options->band.phi_step_deg,
                       "[deg] phi step of the band's error map (default 0.05)")
-      ->check(DegreesIn(1e-4, 360.0));
+      ->check(DegreesIn(1e-2, 45.0));
   command->add_option("--turn-alpha-min", options->turn.alpha_min_deg,
                       "[deg] smallest alpha0 searched (default 60)")
       ->check(DegreesIn(1e-4, 89.9));
   command->add_option("--turn-coarse-step", options->turn.coarse_alpha_step_deg,
                       "[deg] coarse alpha0 step (default 1; the phi0 step is 5)")
-      ->check(DegreesIn(1e-4, 30.0));
+      ->check(DegreesIn(0.1, 30.0));
   command->add_option("--turn-fine-step", options->turn.fine_step_deg,
-                      "[deg] fine step of both angles around the best coarse start (default 0.1)")
-      ->check(DegreesIn(1e-4, 5.0));
+                      "[deg] fine step of both angles around the best coarse starts (default 0.1)")
+      ->check(DegreesIn(0.01, 5.0));
   command->add_option("--readings-alpha-step", options->readings.alpha_step_deg,
                       "[deg] alpha step of the readings' maps (default 0.1)")
-      ->check(DegreesIn(1e-4, 10.0));
+      ->check(DegreesIn(0.01, 10.0));
   command->add_option("--readings-phi-step", options->readings.phi_step_deg,
                       "[deg] phi step of the readings' maps (default 0.1)")
-      ->check(DegreesIn(1e-4, 360.0));
+      ->check(DegreesIn(0.01, 360.0));
   AddThreadsOption(*command, options->threads);
   command->callback([options] { Run(*options); });
 }

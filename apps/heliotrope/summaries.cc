@@ -60,9 +60,11 @@ std::string ReadingRow(const study::ReadingResult& r) {
   const std::string exact = r.exact_up_to_deg ? fmt::format("{:.1f}", *r.exact_up_to_deg) : "none";
   const std::string above =
       r.rows_above_band == 0 ? "-" : deg(r.above_alpha_err_rad) + " / " + deg(r.above_phi_err_rad);
+  const std::string band = r.band.rows_in_band == 0
+                               ? "-"
+                               : deg(r.band.alpha_err.value) + " / " + deg(r.band.phi_err.value);
   return fmt::format(
-      "{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", r.name, exact,
-      deg(r.band.alpha_err.value) + " / " + deg(r.band.phi_err.value), above,
+      "{:<46} | {:>11} | {:>13} | {:>15} | {:>17} | {}\n", r.name, exact, band, above,
       fmt::format("{:.1f} / {:.1f}", r.map_alpha_err.alpha_deg, r.map_phi_err.alpha_deg),
       r.peaks_in_band ? "yes" : "no");
 }

@@ -17,6 +17,9 @@ namespace {
 
 constexpr double kAlphaMToleranceDeg = 1e-4;
 constexpr double kSharpnessStepDeg = 0.25;
+// The coarse starts refined: the sensor's symmetry (90° turns and mirror images) makes eight
+// copies of each good start, which the spacecraft's unequal inertia tells apart only slightly.
+constexpr std::size_t kRefinedCells = 8;
 
 void CheckThreads(int threads) {
   if (threads < 1) throw ParameterError("threads", fmt::format("{}", threads), "an integer >= 1");
@@ -64,6 +67,13 @@ BandPeaks PaperBandPeaks(const sensor::PyramidSensorParams& params, const BandGr
   if (!(alpha_m_deg + kPaperBandWidthDeg < 90.0)) {
     throw ParameterError("alpha_m", fmt::format("{}", params.alpha_m),
                          "an angle with alpha_m + 4 deg below 90 deg, so the band is in view");
+  }
+  const double n_steps = std::round(kPaperBandWidthDeg / grid.alpha_step_deg);
+  if (!(grid.alpha_step_deg >= kMinStepDeg) ||
+      std::abs(n_steps * grid.alpha_step_deg - kPaperBandWidthDeg) > 1e-9) {
+    throw ParameterError("alpha_step_deg", fmt::format("{}", grid.alpha_step_deg),
+                         "a step in degrees of at least 0.0001 that divides the band's 4 deg, so "
+                         "that the band's grid ends on alpha_M + 4 deg");
   }
   ErrorMapGrid map;
   map.alpha_min_deg = alpha_m_deg;
@@ -148,29 +158,47 @@ void ValidateTurnFitGrid(const TurnFitGrid& g) {
     check(field, step, step >= kMinStepDeg && step <= 360.0,
           "a step in degrees with 0.0001 <= step <= 360");
   }
+  // The cost is bounded, so that no accepted grid runs for hours: at most kMaxStarts coarse
+  // starts, and as many in each refined cell.
+  constexpr double kMaxStarts = 200000.0;
+  const double span = g.alpha_max_deg - g.alpha_min_deg;
+  check("coarse_alpha_step_deg", g.coarse_alpha_step_deg,
+        span / g.coarse_alpha_step_deg * 360.0 / g.coarse_phi_step_deg <= kMaxStarts,
+        "coarse steps giving at most 200000 starts");
+  check("fine_step_deg", g.fine_step_deg,
+        4.0 * g.coarse_alpha_step_deg * g.coarse_phi_step_deg / (g.fine_step_deg * g.fine_step_deg) <=
+            kMaxStarts,
+        "a fine step giving at most 200000 starts within one coarse step of a coarse start");
 }
 
 struct Start {
   double alpha0_deg, phi0_deg;
 };
 
-// Flies every start; the best is the first of least misfit in the list's order, so the
-// answer does not depend on the number of threads.
-std::pair<Start, TurnFigures> BestOf(const sim::Scenario& base, const std::vector<Start>& starts,
-                                     double target_alpha, double target_phi, int threads) {
+std::vector<TurnFigures> FlyAll(const sim::Scenario& base, const std::vector<Start>& starts,
+                                int threads) {
   std::vector<TurnFigures> figures(starts.size());
   ParallelFor(static_cast<long>(starts.size()), threads, [&](long k) {
     const Start& s = starts[static_cast<std::size_t>(k)];
     figures[static_cast<std::size_t>(k)] = FlyPaperTurn(base, s.alpha0_deg, s.phi0_deg);
   });
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < starts.size(); ++k) {
-    if (TurnMisfit(figures[k], target_alpha, target_phi) <
-        TurnMisfit(figures[best], target_alpha, target_phi)) {
-      best = k;
-    }
+  return figures;
+}
+
+// The indices of the `n` starts of least misfit, best first; ties in the list's order, so the
+// answer does not depend on the number of threads. Failed turns (infinite misfit) are left out.
+std::vector<std::size_t> Best(const std::vector<TurnFigures>& figures, std::size_t n,
+                              double target_alpha, double target_phi) {
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < figures.size(); ++k) {
+    if (std::isfinite(TurnMisfit(figures[k], target_alpha, target_phi))) order.push_back(k);
   }
-  return {starts[best], figures[best]};
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return TurnMisfit(figures[a], target_alpha, target_phi) <
+           TurnMisfit(figures[b], target_alpha, target_phi);
+  });
+  if (order.size() > n) order.resize(n);
+  return order;
 }
 
 // α0 from `alpha_lo` in `step`s below `alpha_hi` (and within the grid's α range); φ0 from
@@ -201,16 +229,27 @@ TurnFit FitTestTurn(const sim::Scenario& base, double target_alpha_err_deg,
   const std::vector<Start> coarse =
       Starts(grid, grid.alpha_min_deg, grid.alpha_max_deg, grid.coarse_alpha_step_deg, 0.0, 360.0,
              grid.coarse_phi_step_deg);
-  const auto [coarse_best, coarse_figures] =
-      BestOf(base, coarse, target_alpha_err_deg, target_phi_err_deg, threads);
-  if (!coarse_figures.success) {
+  const std::vector<TurnFigures> coarse_figures = FlyAll(base, coarse, threads);
+  const std::vector<std::size_t> cells =
+      Best(coarse_figures, kRefinedCells, target_alpha_err_deg, target_phi_err_deg);
+  if (cells.empty()) {
     throw ParameterError("grid", "every start", "a grid with at least one start whose turn succeeds");
   }
+  // Each refined cell: its coarse start first, then the fine grid within one coarse step.
+  std::vector<Start> fine;
   const double da = grid.coarse_alpha_step_deg, dp = grid.coarse_phi_step_deg;
-  const std::vector<Start> fine =
-      Starts(grid, coarse_best.alpha0_deg - da, coarse_best.alpha0_deg + da, grid.fine_step_deg,
-             coarse_best.phi0_deg - dp, coarse_best.phi0_deg + dp, grid.fine_step_deg);
-  const auto [best, figures] = BestOf(base, fine, target_alpha_err_deg, target_phi_err_deg, threads);
+  for (const std::size_t c : cells) {
+    const Start& s = coarse[c];
+    fine.push_back(s);
+    const std::vector<Start> cell =
+        Starts(grid, s.alpha0_deg - da, s.alpha0_deg + da, grid.fine_step_deg, s.phi0_deg - dp,
+               s.phi0_deg + dp, grid.fine_step_deg);
+    fine.insert(fine.end(), cell.begin(), cell.end());
+  }
+  const std::vector<TurnFigures> fine_figures = FlyAll(base, fine, threads);
+  const std::size_t at = Best(fine_figures, 1, target_alpha_err_deg, target_phi_err_deg).front();
+  const Start best = fine[at];
+  const TurnFigures figures = fine_figures[at];
 
   TurnFit fit;
   fit.alpha0_deg = best.alpha0_deg;
@@ -230,7 +269,7 @@ TurnFit FitTestTurn(const sim::Scenario& base, double target_alpha_err_deg,
   if (span_a > 0.0) {
     fit.alpha_err_per_alpha0 = (up_a.alpha_err_deg - down_a.alpha_err_deg) / span_a;
     fit.phi_err_per_alpha0 = (up_a.phi_err_deg - down_a.phi_err_deg) / span_a;
-  }
+  }  // else the grid holds one α0 only: not measured (left empty)
   fit.alpha_err_per_phi0 = (up_p.alpha_err_deg - down_p.alpha_err_deg) / (2.0 * h);
   fit.phi_err_per_phi0 = (up_p.phi_err_deg - down_p.phi_err_deg) / (2.0 * h);
   fit.runs = static_cast<long>(coarse.size() + fine.size()) + 4;

@@ -8,6 +8,7 @@
 /// the paper allows (β − ε_PR < 0, and no single lit face up to α_gr) it does not move the
 /// band peaks enough to be fitted.
 
+#include <optional>
 #include <vector>
 
 #include "heliotrope/sensor/pyramid_sensor.h"
@@ -66,7 +67,8 @@ sim::Scenario PaperTurnScenario(const sim::Scenario& base, double alpha0_deg, do
 TurnFigures FlyPaperTurn(const sim::Scenario& base, double alpha0_deg, double phi0_deg);
 
 /// The starts searched: α0 over [alpha_min_deg, alpha_max_deg) and φ0 over [0°, 360°) on a
-/// coarse grid, then on a fine one around the best coarse start (± one coarse step).
+/// coarse grid, then on a fine one around each of the eight best coarse starts (± one coarse
+/// step; the sensor's symmetry gives eight copies of a good start), the coarse start included.
 struct TurnFitGrid {
   double alpha_min_deg = 60.0;  ///< [deg] 0 < min < max
   double alpha_max_deg = 90.0;  ///< [deg] ≤ 90: the Sun in the field of view
@@ -82,8 +84,9 @@ struct TurnFit {
   /// of docs/studies.md; a start whose turn fails is never chosen.
   double misfit = 0.0;
   /// [deg per deg] the turn's largest errors per degree of α0 and of φ0 at the fit (central
-  /// difference over ± fine_step): the fit's sharpness.
-  double alpha_err_per_alpha0 = 0.0, phi_err_per_alpha0 = 0.0;
+  /// difference over ± fine_step, one-sided at the grid's α edges): the fit's sharpness. Per
+  /// α0 it is not measured (empty) when the grid holds a single α0 around the fit.
+  std::optional<double> alpha_err_per_alpha0, phi_err_per_alpha0;
   double alpha_err_per_phi0 = 0.0, phi_err_per_phi0 = 0.0;
   long runs = 0;  ///< turns flown
 };

@@ -106,7 +106,7 @@ TEST(PaperScenario, HoldsTheFittedAlphaM) {
   const double fitted_deg = std::stod(r.out.substr(at + key.size()));
   EXPECT_NEAR(fitted_deg, 72.13, 0.005) << r.out;
   EXPECT_NE(Slurp(kScenario).find("\nalpha_m_deg = 72.13\n"), std::string::npos);
-  EXPECT_NE(Slurp(kScenario).find("\nsun_alpha_deg = 76.3\nsun_phi_deg = 216.0\n"),
+  EXPECT_NE(Slurp(kScenario).find("\nsun_alpha_deg = 76.3\nsun_phi_deg = 306.0\n"),
             std::string::npos);
 }
 

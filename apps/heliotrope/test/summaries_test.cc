@@ -17,6 +17,7 @@ study::ReadingResult Reading(const char* name, double band_deg, double above_deg
   r.exact_up_to_deg = 60.0;
   r.band.alpha_err.value = DegToRad(band_deg);
   r.band.phi_err.value = DegToRad(band_deg / 2.0);
+  r.band.rows_in_band = 41;
   r.above_alpha_err_rad = DegToRad(above_deg);
   r.above_phi_err_rad = DegToRad(above_deg / 2.0);
   r.rows_above_band = above_rows;
@@ -45,6 +46,17 @@ TEST(ReadingsTextTest, OneRowPerReadingThenThePapers) {
   int lines = 0;
   for (char c : text) lines += c == '\n';
   EXPECT_EQ(lines, 2 + 2 + 1);  // title, header, two readings, the paper
+}
+
+TEST(ReadingsTextTest, AMapWithNoRowInTheBandShowsADashNotZero) {
+  study::ReadingResult coarse = Reading("coarse", 0.0, 80.7, 9, 80.8, false);
+  coarse.band.rows_in_band = 0;
+  const std::string text = ReadingsText({coarse}, 72.13);
+  const std::size_t at = text.find("coarse ");
+  ASSERT_NE(at, std::string::npos) << text;
+  const std::string line = text.substr(at, text.find('\n', at) - at);
+  EXPECT_EQ(line.find("0.0 / 0.0"), std::string::npos) << line;
+  EXPECT_NE(line.find("|             - |"), std::string::npos) << line;
 }
 
 }  // namespace

@@ -55,6 +55,19 @@ TEST(PaperBandPeaks, AreTheBandOfTheFullErrorMap) {
   EXPECT_NEAR(band.phi_err.value, from_map.phi_err.value, 1e-12);
 }
 
+TEST(PaperBandPeaks, RefuseAStepThatDoesNotEndTheGridOnTheBandsTop) {
+  const auto p = sensor::DefaultPyramidSensorParams();
+  for (const double step : {3.0, 0.3, 0.0, -1.0}) {
+    try {
+      PaperBandPeaks(p, {step, 1.0}, 1);
+      ADD_FAILURE() << step;
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), "alpha_step_deg") << step;
+    }
+  }
+  EXPECT_EQ(PaperBandPeaks(p, {0.25, 1.0}, 1).rows_in_band, 17);
+}
+
 TEST(FitAlphaM, FindsThePlantedAlphaM) {
   sensor::PyramidSensorParams p = sensor::DefaultPyramidSensorParams();
   for (const double planted_deg : {66.0, 71.3, 78.0}) {
@@ -120,17 +133,21 @@ TEST(FitTestTurn, ReturnsTheBestStartItFlewWhateverTheThreads) {
       EXPECT_GE(TurnMisfit(FlyPaperTurn(base, a, p), 57.0, 12.0), one.misfit) << a << " " << p;
     }
   }
-  EXPECT_EQ(one.runs, 5 * 12 + 2 * 60 + 4);  // coarse, fine (alpha0 +-1, phi0 +-30), sharpness
+  // The coarse grid, eight cells (each its coarse start and alpha0 +-1, phi0 +-30 in 1 deg
+  // steps, alpha0 kept in [74, 79)), the four sharpness turns.
+  EXPECT_GE(one.runs, 5 * 12 + 8 * (1 + 60) + 4);
+  EXPECT_LE(one.runs, 5 * 12 + 8 * (1 + 2 * 60) + 4);
+  ASSERT_TRUE(one.alpha_err_per_alpha0.has_value());
   EXPECT_LT(one.misfit, 1.0);  // the paper's figures are reachable on this grid
 }
 
 TEST(FitTestTurn, FliesThePapersRecoveryFromTheGivenStart) {
   sim::Scenario base;
-  const sim::Scenario s = PaperTurnScenario(base, 76.3, 216.0);
+  const sim::Scenario s = PaperTurnScenario(base, 76.3, 306.0);
   EXPECT_EQ(s.estimator_name, "paper");
   const Eigen::Vector3d sun_S = s.sensor_mount.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N);
   EXPECT_NEAR(RadToDeg(OffBoresightAngle(sun_S)), 76.3, 1e-9);
-  EXPECT_NEAR(RadToDeg(Azimuth(sun_S)), 216.0, 1e-9);
+  EXPECT_NEAR(RadToDeg(Azimuth(sun_S)), 306.0, 1e-9);
   EXPECT_EQ(s.w_NB_B, base.w_NB_B);
 }
 
@@ -143,6 +160,13 @@ TEST(FitTestTurn, RefusesABadGrid) {
   grid.fine_step_deg = 0.0;
   EXPECT_THROW(FitTestTurn(base, 57.0, 12.0, grid, 1), ParameterError);
   EXPECT_THROW(FitTestTurn(base, 57.0, 12.0, SmallGrid(), 0), ParameterError);
+  // Grids that would fly more than 200,000 turns, coarse or in one refined cell.
+  grid = SmallGrid();
+  grid.coarse_alpha_step_deg = 1e-4;  // 50,000 x 12 starts
+  EXPECT_THROW(FitTestTurn(base, 57.0, 12.0, grid, 1), ParameterError);
+  grid = SmallGrid();
+  grid.fine_step_deg = 0.01;
+  EXPECT_THROW(FitTestTurn(base, 57.0, 12.0, grid, 1), ParameterError);
 }
 
 }  // namespace
