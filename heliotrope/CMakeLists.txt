@@ -27,6 +27,7 @@ add_library(heliotrope
   estimation/tracking_estimator.cc
   estimation/registry.cc
   estimation/consistency.cc
+  study/grid.cc
   study/characteristic.cc
   study/error_map.cc
   study/compare.cc

@@ -19,17 +19,15 @@ namespace heliotrope::study {
 std::vector<CompareRow> CompareEstimators(const sensor::PyramidSensor& sensor,
                                           const std::vector<std::string>& estimators,
                                           const CompareOptions& o) {
-  const auto check = [](const char* field, double v, bool ok, const char* allowed) {
-    if (!std::isfinite(v) || !ok) throw ParameterError(field, fmt::format("{}", v), allowed);
-  };
-  check("alpha_step_deg", o.alpha_step_deg, o.alpha_step_deg >= 0.01 && o.alpha_step_deg <= 90.0,
-        "a step in degrees, 0.01..90");
-  check("phi_step_deg", o.phi_step_deg, o.phi_step_deg >= 0.01 && o.phi_step_deg <= 360.0,
-        "a step in degrees, 0.01..360");
-  check("noise", o.noise, o.noise >= 0.0 && o.noise < 1.0,
-        "a sigma in units of I_max, 0 <= noise < 1");
-  check("adc_bits", o.adc_bits, o.adc_bits >= 0 && o.adc_bits <= 24, "0..24 (0: no ADC)");
-  check("threads", o.threads, o.threads >= 1, "an integer >= 1");
+  CheckGridValue("alpha_step_deg", o.alpha_step_deg,
+                 o.alpha_step_deg >= 0.01 && o.alpha_step_deg <= 90.0,
+                 "a step in degrees, 0.01..90");
+  CheckGridValue("phi_step_deg", o.phi_step_deg, o.phi_step_deg >= 0.01 && o.phi_step_deg <= 360.0,
+                 "a step in degrees, 0.01..360");
+  CheckGridValue("noise", o.noise, o.noise >= 0.0 && o.noise < 1.0,
+                 "a sigma in units of I_max, 0 <= noise < 1");
+  CheckGridValue("adc_bits", o.adc_bits, o.adc_bits >= 0 && o.adc_bits <= 24, "0..24 (0: no ADC)");
+  CheckThreads(o.threads);
   for (const auto& name : estimators) estimation::ValidateEstimatorName(name);
 
   const auto& p = sensor.params();

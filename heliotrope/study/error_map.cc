@@ -107,29 +107,24 @@ ErrorMapRow ComputeRow(const sensor::PyramidSensor& sensor,
 }  // namespace
 
 void ValidateErrorMapGrid(const ErrorMapGrid& grid) {
-  const auto check = [](const char* field, double value, bool ok, const char* allowed) {
-    if (!std::isfinite(value) || !ok)
-      throw ParameterError(field, fmt::format("{}", value), allowed);
-  };
-  check("alpha_max_deg", grid.alpha_max_deg, grid.alpha_max_deg > 0.0 && grid.alpha_max_deg <= 90.0,
-        "a finite angle in degrees with 0 < alpha_max <= 90");
-  check("alpha_min_deg", grid.alpha_min_deg,
-        grid.alpha_min_deg >= 0.0 && grid.alpha_min_deg < grid.alpha_max_deg,
-        "a finite angle in degrees with 0 <= alpha_min < alpha_max");
-  check("alpha_step_deg", grid.alpha_step_deg, grid.alpha_step_deg >= kMinStepDeg,
-        "a finite step in degrees with alpha_step >= 0.0001");
-  check("phi_step_deg", grid.phi_step_deg,
-        grid.phi_step_deg >= kMinStepDeg && grid.phi_step_deg <= 360.0,
-        "a finite step in degrees with 0.0001 <= phi_step <= 360");
+  CheckGridValue("alpha_max_deg", grid.alpha_max_deg,
+                 grid.alpha_max_deg > 0.0 && grid.alpha_max_deg <= 90.0,
+                 "a finite angle in degrees with 0 < alpha_max <= 90");
+  CheckGridValue("alpha_min_deg", grid.alpha_min_deg,
+                 grid.alpha_min_deg >= 0.0 && grid.alpha_min_deg < grid.alpha_max_deg,
+                 "a finite angle in degrees with 0 <= alpha_min < alpha_max");
+  CheckGridValue("alpha_step_deg", grid.alpha_step_deg, grid.alpha_step_deg >= kMinStepDeg,
+                 "a finite step in degrees with alpha_step >= 0.0001");
+  CheckGridValue("phi_step_deg", grid.phi_step_deg,
+                 grid.phi_step_deg >= kMinStepDeg && grid.phi_step_deg <= 360.0,
+                 "a finite step in degrees with 0.0001 <= phi_step <= 360");
 }
 
 std::vector<ErrorMapRow> ComputeErrorMap(const sensor::PyramidSensor& sensor,
                                          const estimation::SunEstimator& estimator,
                                          const ErrorMapGrid& grid, int threads) {
   ValidateErrorMapGrid(grid);
-  if (threads < 1) {
-    throw ParameterError("threads", fmt::format("{}", threads), "an integer >= 1");
-  }
+  CheckThreads(threads);
   Table table;
   const long n_phi = CountBelow(360.0, grid.phi_step_deg);
   table.cos_phi.resize(static_cast<std::size_t>(n_phi));

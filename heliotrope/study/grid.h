@@ -15,6 +15,16 @@ inline long CountBelow(double span, double step) {
   return n < 1.0 ? 1L : static_cast<long>(n);
 }
 
+/// [deg] What GridPoint rounds to: two grid points within it are the same point.
+inline constexpr double kGridRoundingDeg = 1e-9;
+
+/// The check every study grid makes of each of its values: throws ParameterError(field, the
+/// value, allowed) unless `value` is finite and `ok`.
+void CheckGridValue(const char* field, double value, bool ok, const char* allowed);
+
+/// Throws ParameterError("threads", …, "an integer >= 1") unless `threads` ≥ 1.
+void CheckThreads(int threads);
+
 /// start + k·step, rounded to 1e-9 so that 60 + 3·0.1 is written 60.3, not
 /// 60.300000000000004; far below any step a study uses, and the rounded value is the one
 /// the study evaluates, so what the CSV shows is exactly what was computed.

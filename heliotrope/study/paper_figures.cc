@@ -3,13 +3,9 @@
 namespace heliotrope::study {
 
 BandPeaks PeaksInBand(const std::vector<ErrorMapRow>& rows, double alpha_m_deg) {
-  constexpr double kRoundingDeg = 1e-9;  // GridPoint's
   BandPeaks peaks;
   for (const ErrorMapRow& row : rows) {
-    if (row.alpha_deg < alpha_m_deg - kRoundingDeg ||
-        row.alpha_deg > alpha_m_deg + kPaperBandWidthDeg + kRoundingDeg) {
-      continue;
-    }
+    if (!InPaperBand(row.alpha_deg, alpha_m_deg)) continue;
     ++peaks.rows_in_band;
     if (row.max_alpha_err > peaks.alpha_err.value) {
       peaks.alpha_err = {row.max_alpha_err, row.alpha_deg, row.phi_at_alpha_err_deg};

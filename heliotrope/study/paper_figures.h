@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "heliotrope/study/error_map.h"
+#include "heliotrope/study/grid.h"
 
 namespace heliotrope::study {
 
@@ -22,6 +23,16 @@ inline constexpr double kPaperTurnPhiErrDeg = 12.0;
 /// The campaign: 10,000 arbitrary initial attitudes and rates, all of which the paper says
 /// "confirmed" the sensor can be used (it prints no success rate).
 inline constexpr long kPaperCampaignCases = 10000;
+
+/// Whether a grid row at `alpha_deg` lies in the band [α_M, α_M + kPaperBandWidthDeg], or
+/// above it (to kGridRoundingDeg, the grid's rounding).
+constexpr bool InPaperBand(double alpha_deg, double alpha_m_deg) {
+  return alpha_deg >= alpha_m_deg - kGridRoundingDeg &&
+         alpha_deg <= alpha_m_deg + kPaperBandWidthDeg + kGridRoundingDeg;
+}
+constexpr bool AbovePaperBand(double alpha_deg, double alpha_m_deg) {
+  return alpha_deg > alpha_m_deg + kPaperBandWidthDeg + kGridRoundingDeg;
+}
 
 /// The largest errors of the rows whose α lies in [α_M, α_M + kPaperBandWidthDeg] (to 1e-9°,
 /// the grid's rounding), and where they are. No row in the band: all zero, `rows_in_band` 0.

@@ -21,10 +21,6 @@ constexpr double kSharpnessStepDeg = 0.25;
 // copies of each good start, which the spacecraft's unequal inertia tells apart only slightly.
 constexpr std::size_t kRefinedCells = 8;
 
-void CheckThreads(int threads) {
-  if (threads < 1) throw ParameterError("threads", fmt::format("{}", threads), "an integer >= 1");
-}
-
 sensor::PyramidSensorParams WithAlphaM(sensor::PyramidSensorParams p, double alpha_m_deg) {
   p.alpha_m = DegToRad(alpha_m_deg);
   return p;
@@ -122,8 +118,8 @@ AlphaMFit FitAlphaM(const sensor::PyramidSensorParams& base, double target_alpha
 sim::Scenario PaperTurnScenario(const sim::Scenario& base, double alpha0_deg, double phi0_deg) {
   sim::Scenario s = base;
   s.estimator_name = "paper";
-  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(alpha0_deg), DegToRad(phi0_deg),
-                                      s.sensor_mount.R_BS, s.sun_N);
+  s.q_NB = sim::AttitudeFromSunAngles(DegToRad(alpha0_deg), DegToRad(phi0_deg), s.sensor_mount.R_BS,
+                                      s.sun_N);
   return s;
 }
 
@@ -145,30 +141,29 @@ double TurnMisfit(const TurnFigures& figures, double target_alpha_err_deg,
 namespace {
 
 void ValidateTurnFitGrid(const TurnFitGrid& g) {
-  const auto check = [](const char* field, double value, bool ok, const char* allowed) {
-    if (!std::isfinite(value) || !ok) throw ParameterError(field, fmt::format("{}", value), allowed);
-  };
-  check("alpha_max_deg", g.alpha_max_deg, g.alpha_max_deg > 0.0 && g.alpha_max_deg <= 90.0,
-        "an angle in degrees with 0 < alpha_max <= 90");
-  check("alpha_min_deg", g.alpha_min_deg, g.alpha_min_deg > 0.0 && g.alpha_min_deg < g.alpha_max_deg,
-        "an angle in degrees with 0 < alpha_min < alpha_max");
+  CheckGridValue("alpha_max_deg", g.alpha_max_deg, g.alpha_max_deg > 0.0 && g.alpha_max_deg <= 90.0,
+                 "an angle in degrees with 0 < alpha_max <= 90");
+  CheckGridValue("alpha_min_deg", g.alpha_min_deg,
+                 g.alpha_min_deg > 0.0 && g.alpha_min_deg < g.alpha_max_deg,
+                 "an angle in degrees with 0 < alpha_min < alpha_max");
   for (const auto& [field, step] : {std::pair{"coarse_alpha_step_deg", g.coarse_alpha_step_deg},
                                     std::pair{"coarse_phi_step_deg", g.coarse_phi_step_deg},
                                     std::pair{"fine_step_deg", g.fine_step_deg}}) {
-    check(field, step, step >= kMinStepDeg && step <= 360.0,
-          "a step in degrees with 0.0001 <= step <= 360");
+    CheckGridValue(field, step, step >= kMinStepDeg && step <= 360.0,
+                   "a step in degrees with 0.0001 <= step <= 360");
   }
   // The cost is bounded, so that no accepted grid runs for hours: at most kMaxStarts coarse
   // starts, and as many in each refined cell.
   constexpr double kMaxStarts = 200000.0;
   const double span = g.alpha_max_deg - g.alpha_min_deg;
-  check("coarse_alpha_step_deg", g.coarse_alpha_step_deg,
-        span / g.coarse_alpha_step_deg * 360.0 / g.coarse_phi_step_deg <= kMaxStarts,
-        "coarse steps giving at most 200000 starts");
-  check("fine_step_deg", g.fine_step_deg,
-        4.0 * g.coarse_alpha_step_deg * g.coarse_phi_step_deg / (g.fine_step_deg * g.fine_step_deg) <=
-            kMaxStarts,
-        "a fine step giving at most 200000 starts within one coarse step of a coarse start");
+  CheckGridValue("coarse_alpha_step_deg", g.coarse_alpha_step_deg,
+                 span / g.coarse_alpha_step_deg * 360.0 / g.coarse_phi_step_deg <= kMaxStarts,
+                 "coarse steps giving at most 200000 starts");
+  CheckGridValue(
+      "fine_step_deg", g.fine_step_deg,
+      4.0 * g.coarse_alpha_step_deg * g.coarse_phi_step_deg / (g.fine_step_deg * g.fine_step_deg) <=
+          kMaxStarts,
+      "a fine step giving at most 200000 starts within one coarse step of a coarse start");
 }
 
 struct Start {
@@ -233,7 +228,8 @@ TurnFit FitTestTurn(const sim::Scenario& base, double target_alpha_err_deg,
   const std::vector<std::size_t> cells =
       Best(coarse_figures, kRefinedCells, target_alpha_err_deg, target_phi_err_deg);
   if (cells.empty()) {
-    throw ParameterError("grid", "every start", "a grid with at least one start whose turn succeeds");
+    throw ParameterError("grid", "every start",
+                         "a grid with at least one start whose turn succeeds");
   }
   // Each refined cell: its coarse start first, then the fine grid within one coarse step.
   std::vector<Start> fine;
@@ -260,8 +256,10 @@ TurnFit FitTestTurn(const sim::Scenario& base, double target_alpha_err_deg,
   const auto fly = [&](double a, double p) { return FlyPaperTurn(base, a, p); };
   // One-sided at the grid's edges: a start outside it (α0 ≥ 90°: the Sun not in view) is
   // another kind of run.
-  const double a_hi = best.alpha0_deg + h < grid.alpha_max_deg ? best.alpha0_deg + h : best.alpha0_deg;
-  const double a_lo = best.alpha0_deg - h >= grid.alpha_min_deg ? best.alpha0_deg - h : best.alpha0_deg;
+  const double a_hi =
+      best.alpha0_deg + h < grid.alpha_max_deg ? best.alpha0_deg + h : best.alpha0_deg;
+  const double a_lo =
+      best.alpha0_deg - h >= grid.alpha_min_deg ? best.alpha0_deg - h : best.alpha0_deg;
   const TurnFigures up_a = fly(a_hi, best.phi0_deg), down_a = fly(a_lo, best.phi0_deg);
   const TurnFigures up_p = fly(best.alpha0_deg, best.phi0_deg + h);
   const TurnFigures down_p = fly(best.alpha0_deg, best.phi0_deg - h);

@@ -16,8 +16,7 @@
 namespace heliotrope::study {
 namespace {
 
-constexpr double kRoundingDeg = 1e-9;  // GridPoint's
-constexpr long kBlocks = 64;           // fixed azimuth blocks: the merge order is the grid's
+constexpr long kBlocks = 64;  // fixed azimuth blocks: the merge order is the grid's
 
 // The largest value seen and the azimuth index where; a later index wins only if larger, so
 // merging blocks in order gives the serial answer.
@@ -107,25 +106,17 @@ ErrorMapRow ToRow(const RowPeaks& peaks, double alpha_deg, double phi_step_deg) 
   return row;
 }
 
-bool InBand(double alpha_deg, double alpha_m_deg) {
-  return alpha_deg >= alpha_m_deg - kRoundingDeg &&
-         alpha_deg <= alpha_m_deg + kPaperBandWidthDeg + kRoundingDeg;
-}
-
 }  // namespace
 
 void ValidateReadingsGrid(const ReadingsGrid& grid) {
-  const auto check = [](const char* field, double value, bool ok, const char* allowed) {
-    if (!std::isfinite(value) || !ok)
-      throw ParameterError(field, fmt::format("{}", value), allowed);
-  };
-  check("alpha_min_deg", grid.alpha_min_deg, grid.alpha_min_deg >= 0.0 && grid.alpha_min_deg < 90.0,
-        "a finite angle in degrees with 0 <= alpha_min < 90");
-  check("alpha_step_deg", grid.alpha_step_deg, grid.alpha_step_deg >= kMinStepDeg,
-        "a finite step in degrees with alpha_step >= 0.0001");
-  check("phi_step_deg", grid.phi_step_deg,
-        grid.phi_step_deg >= kMinStepDeg && grid.phi_step_deg <= 360.0,
-        "a finite step in degrees with 0.0001 <= phi_step <= 360");
+  CheckGridValue("alpha_min_deg", grid.alpha_min_deg,
+                 grid.alpha_min_deg >= 0.0 && grid.alpha_min_deg < 90.0,
+                 "a finite angle in degrees with 0 <= alpha_min < 90");
+  CheckGridValue("alpha_step_deg", grid.alpha_step_deg, grid.alpha_step_deg >= kMinStepDeg,
+                 "a finite step in degrees with alpha_step >= 0.0001");
+  CheckGridValue("phi_step_deg", grid.phi_step_deg,
+                 grid.phi_step_deg >= kMinStepDeg && grid.phi_step_deg <= 360.0,
+                 "a finite step in degrees with 0.0001 <= phi_step <= 360");
 }
 
 std::vector<ErrorMapRow> ComputeSweptErrorMap(const sensor::PyramidSensor& sensor,
@@ -133,7 +124,7 @@ std::vector<ErrorMapRow> ComputeSweptErrorMap(const sensor::PyramidSensor& senso
                                               const ReadingsGrid& grid, ErrorMeasure measure,
                                               int threads) {
   ValidateReadingsGrid(grid);
-  if (threads < 1) throw ParameterError("threads", fmt::format("{}", threads), "an integer >= 1");
+  CheckThreads(threads);
   const long n_phi = CountBelow(360.0, grid.phi_step_deg);
   const Sweep sweep{sensor, estimator, grid, measure,
                     CountBelow(90.0 - grid.alpha_min_deg, grid.alpha_step_deg)};
@@ -169,14 +160,14 @@ ReadingResult SummarizeReading(std::string name, std::vector<ErrorMapRow> rows,
   result.map_alpha_err = summary.alpha_err;
   result.map_phi_err = summary.phi_err;
   for (const ErrorMapRow& row : rows) {
-    if (row.alpha_deg <= alpha_m_deg + kPaperBandWidthDeg + kRoundingDeg) continue;
+    if (!AbovePaperBand(row.alpha_deg, alpha_m_deg)) continue;
     ++result.rows_above_band;
     result.above_alpha_err_rad = std::max(result.above_alpha_err_rad, row.max_alpha_err);
     result.above_phi_err_rad = std::max(result.above_phi_err_rad, row.max_phi_err);
   }
   result.peaks_in_band = summary.alpha_err.value > 0.0 && summary.phi_err.value > 0.0 &&
-                         InBand(summary.alpha_err.alpha_deg, alpha_m_deg) &&
-                         InBand(summary.phi_err.alpha_deg, alpha_m_deg);
+                         InPaperBand(summary.alpha_err.alpha_deg, alpha_m_deg) &&
+                         InPaperBand(summary.phi_err.alpha_deg, alpha_m_deg);
   result.rows = std::move(rows);
   return result;
 }
@@ -224,7 +215,7 @@ std::vector<ReadingResult> ExploreReadings(const sensor::PyramidSensor& sensor,
   // The specified rule's map, ending at α_M + 4°.
   std::vector<ErrorMapRow> cut;
   for (const ErrorMapRow& row : results.front().rows) {
-    if (row.alpha_deg <= alpha_m_deg + kPaperBandWidthDeg + kRoundingDeg) cut.push_back(row);
+    if (!AbovePaperBand(row.alpha_deg, alpha_m_deg)) cut.push_back(row);
   }
   results.push_back(SummarizeReading("map cut at alpha_M + 4 deg", std::move(cut), alpha_m_deg));
   return results;
