@@ -24,6 +24,7 @@ enum class Group : std::uint8_t {
   kSuccess,     ///< SuccessCriteria (Scenario::success)
   kDispersion,  ///< campaign::DispersionParams
   kCampaign,    ///< CampaignParams
+  kOrbit,       ///< environment::OrbitParams (Scenario::orbit)
 };
 
 /// Checks each member of `group` in `object` against its range (in SI) and throws

@@ -37,6 +37,7 @@ constexpr Group GroupOf() {
   if constexpr (std::is_same_v<S, SuccessCriteria>) return Group::kSuccess;
   if constexpr (std::is_same_v<S, campaign::DispersionParams>) return Group::kDispersion;
   if constexpr (std::is_same_v<S, CampaignParams>) return Group::kCampaign;
+  if constexpr (std::is_same_v<S, environment::OrbitParams>) return Group::kOrbit;
 }
 
 template <typename T>
@@ -602,6 +603,8 @@ std::string_view GroupPrefix(Group group) {
       return "dispersion.";
     case Group::kCampaign:
       return "campaign.";
+    case Group::kOrbit:
+      return "orbit.";
   }
   return "";
 }
@@ -628,6 +631,8 @@ void* GroupObject(Settings& s, Group group) {
       return &s.dispersion;
     case Group::kCampaign:
       return &s.campaign;
+    case Group::kOrbit:
+      return &s.scenario.orbit;
   }
   return nullptr;
 }

@@ -21,6 +21,7 @@
 #include "heliotrope/control/controller.h"
 #include "heliotrope/dynamics/gyro.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/environment/environment.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sensor/sensor_errors.h"
@@ -92,7 +93,10 @@ struct Scenario {
   /// [-] relative to I_max: the largest ModelResidual of a reading that fits, for the guard and
   /// for the estimators that fit the model (beyond it they call the reading inconsistent)
   double consistency_tolerance = 1e-3;
-  Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();          ///< [-] Sun direction in N (fixed)
+  /// The orbit and epoch; central_body "none" (the default): no orbit, the Sun fixed at sun_N
+  environment::OrbitParams orbit;
+  Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();  ///< [-] Sun direction in N (fixed; with
+                                                     ///< an orbit, the ephemeris' at t = 0)
   Eigen::Quaterniond q_NB = AttitudeFromSunAngles(  ///< initial attitude
       InitialSunAngles{}.alpha_rad, InitialSunAngles{}.phi_rad, sensor_mount.R_BS, sun_N);
   Eigen::Vector3d w_NB_B{DegToRad(0.05), DegToRad(-0.03),

@@ -11,6 +11,7 @@
 #include "heliotrope/control/controller.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/environment/environment.h"
 #include "heliotrope/estimation/sun_estimate.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sim/simulation.h"
@@ -40,7 +41,10 @@ struct SpacecraftModel {
   // The plant.
   dynamics::RigidBody body;         ///< the true body
   dynamics::ThrusterSet thrusters;  ///< the true thrusters
-  Eigen::Vector3d sun_N;            ///< [-] unit
+  Eigen::Vector3d sun_N;            ///< [-] unit: the Sun in N (at t = 0 with an environment)
+  /// The orbit's environment (the moving, distant, eclipsed Sun); nullptr for central body
+  /// "none", when the Sun is fixed at sun_N, 1 AU away and never hidden.
+  std::shared_ptr<const environment::Environment> environment;
 
   // The run's fixed quantities.
   std::int64_t period_ns;       ///< [ns] control period
