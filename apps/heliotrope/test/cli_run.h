@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "heliotrope/testing/scratch.h"
+
 namespace heliotrope::cli_test {
 
 namespace fs = std::filesystem;
@@ -36,16 +38,10 @@ inline std::string Slurp(const fs::path& path) {
   return text.str();
 }
 
-/// A folder of this test process's own: heliotrope_<test program>_<pid>.
+/// A folder of this test process's own: heliotrope_<test program>_<pid>, empty at the start.
 inline fs::path TempDir() {
-  static const fs::path dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / ("heliotrope_" + std::string(program_invocation_short_name) +
-                                     "_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const heliotrope::testing::ScratchFolder dir(program_invocation_short_name);
+  return dir.path();
 }
 
 /// Runs `heliotrope ARGS` with no input, in TempDir()/cwd, so that a default output folder

@@ -21,6 +21,7 @@
 
 #include "heliotrope/io/config.h"
 #include "heliotrope/sim/parameters.h"
+#include "heliotrope/testing/scratch.h"
 
 namespace heliotrope::io {
 namespace {
@@ -243,13 +244,8 @@ void ExpectRefusal(const std::string& message, bool threw, const std::string& or
 }
 
 fs::path TempFile(const std::string& name) {
-  static const fs::path dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / ("heliotrope_config_keys_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
+  static const heliotrope::testing::ScratchFolder dir("config_keys_test");
+  return dir.path() / name;
 }
 
 std::string Write(const std::string& name, const std::string& text) {

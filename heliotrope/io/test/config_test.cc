@@ -14,12 +14,14 @@
 #include <string>
 
 #include "heliotrope/math/angles.h"
+#include "heliotrope/testing/scratch.h"
 
 namespace heliotrope::io {
 namespace {
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("heliotrope_config_test_" + name);
+  static const heliotrope::testing::ScratchFolder scratch("config_test");
+  const auto path = scratch.path() / name;
   std::ofstream(path) << text;
   return path.string();
 }
@@ -323,9 +325,8 @@ TEST(ConfigLimitsTest, DocumentsAndSetValuesOverTheSizeLimitAreRefused) {
 
 TEST(ConfigLimitsTest, OnlyRegularFilesAreRead) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("heliotrope_config_limits_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const heliotrope::testing::ScratchFolder scratch("config_limits");
+  const fs::path& dir = scratch.path();
   const std::string fifo = (dir / "fifo.toml").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string socket_path = (dir / "socket.toml").string();

@@ -11,15 +11,16 @@
 #include <fstream>
 #include <string>
 
+#include "heliotrope/testing/scratch.h"
+
 namespace heliotrope::io {
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path Scratch() {
-  const fs::path d = fs::temp_directory_path() / ("heliotrope_files_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  static const heliotrope::testing::ScratchFolder dir("files");
+  return dir.path();
 }
 
 void ExpectRefused(const std::string& path, const std::string& mention) {
