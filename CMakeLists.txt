@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# cmake/FindERFA.cmake (ERFA has a pkg-config file but no CMake package).
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 # Built on its own, heliotrope builds everything and treats warnings as errors; inside another
 # project (add_subdirectory, FetchContent) it builds only the libraries, without -Werror.
@@ -22,6 +24,8 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# ERFA (Debian's liberfa-dev): time scales and the Sun's and the Moon's ephemerides.
+find_package(ERFA REQUIRED)
 if(HELIOTROPE_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   # Optional: Debian's libopenmpi-dev, for `mpirun -np K heliotrope campaign`.
@@ -74,6 +78,7 @@ if(HELIOTROPE_BUILD_TESTS)
   add_subdirectory(heliotrope/sim/test)
   add_subdirectory(heliotrope/campaign/test)
   add_subdirectory(heliotrope/io/test)
+  add_subdirectory(heliotrope/environment/test)
   if(HELIOTROPE_BUILD_CLI)
     add_subdirectory(apps/heliotrope/test)
   endif()

@@ -45,8 +45,10 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/heliotropeConfig.cmake
 # 0.x: a minor version may change the API, so only the same MAJOR.MINOR is compatible.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/heliotropeConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
+# FindERFA.cmake beside them: a static build's consumer finds ERFA with it.
 install(FILES ${PROJECT_BINARY_DIR}/heliotropeConfig.cmake
               ${PROJECT_BINARY_DIR}/heliotropeConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindERFA.cmake
         DESTINATION ${HELIOTROPE_CMAKE_DIR})
 
 if(HELIOTROPE_BUILD_CLI)

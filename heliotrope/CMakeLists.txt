@@ -1,6 +1,6 @@
 # The core library: sensor model, estimators and the studies built on them.
-# Eigen and fmt only (fmt privately: no public header includes it); no file I/O, no command
-# line, no globals. Installed and exported as heliotrope::heliotrope (cmake/install.cmake).
+# Eigen, fmt and ERFA only (fmt and ERFA privately: no public header includes them); no file
+# I/O, no command line, no globals. Installed and exported as heliotrope::heliotrope (cmake/install.cmake).
 add_library(heliotrope
   sensor/pyramid_sensor.cc
   sensor/sensor_errors.cc
@@ -34,13 +34,15 @@ add_library(heliotrope
   study/paper_figures.cc
   study/paper_fit.cc
   study/paper_readings.cc
+  environment/time_scales.cc
+  environment/ephemeris.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>
                            $<BUILD_INTERFACE:${HELIOTROPE_GENERATED_DIR}>)
 target_compile_features(heliotrope PUBLIC cxx_std_20)
 target_link_libraries(heliotrope PUBLIC Eigen3::Eigen Threads::Threads
-                      PRIVATE fmt::fmt $<BUILD_INTERFACE:heliotrope_warnings>)
+                      PRIVATE fmt::fmt ERFA::ERFA $<BUILD_INTERFACE:heliotrope_warnings>)
 
 # Configuration (TOML) and writers: a layer on top of the core. Exported as heliotrope::io;
 # toml++ and fmt stay private (no public header includes them).

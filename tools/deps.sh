@@ -5,7 +5,7 @@
 # clang-14 and libclang-rt-14-dev build the libFuzzer targets (the fuzz preset).
 set -eu
 packages="cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev libfmt-dev \
-nlohmann-json3-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev libopenmpi-dev openmpi-bin python3-matplotlib \
+nlohmann-json3-dev liberfa-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev libopenmpi-dev openmpi-bin python3-matplotlib \
 clang-14 libclang-rt-14-dev"
 missing=""
 for p in $packages; do

@@ -23,16 +23,21 @@ struct BodyStates {
   Eigen::Vector3d moon_km_s = Eigen::Vector3d::Zero();  ///< [km/s] its velocity
 };
 
-/// The Sun and the Moon from the geocentre at `t` (its TDB). Pure.
+/// The Sun and the Moon from the geocentre at `t` (eraEpv00 at its TDB, eraMoon98 at its TT).
+/// Pure.
 BodyStates GeocentricBodies(const Instant& t);
 
 /// GeocentricBodies sampled every `step_s` over [0, duration_s] after `start`, interpolated
-/// between samples. The interpolation error (docs/environment.md, measured by the tests) is
-/// below 1 m on the Moon and the Sun at the default step of 6 hours.
+/// between samples. The interpolation error (docs/environment.md; measured by
+/// ephemeris_test over ten days at quarter points of every interval) at the default step of
+/// 2 hours: 0.24 m on the Moon, 0.014 m on the Sun (6 h: 20 m and 0.21 m; it grows as
+/// step⁴). The table's Moon velocity is the derivative of eraMoon98's position (a central
+/// difference), which differs from eraMoon98's own velocity by up to 5 mm/s.
 class EphemerisTable {
  public:
-  static constexpr double kDefaultStepS = 21600.0;  ///< [s] 6 h
-  /// Throws ParameterError for a non-finite or negative duration or a step that is not > 0.
+  static constexpr double kDefaultStepS = 7200.0;  ///< [s] 2 h
+  /// Throws ParameterError for a non-finite or negative duration, a step that is not > 0 or
+  /// more than 1e6 intervals. Samples at k·step_s for k = 0..max(1, ⌈duration/step⌉).
   EphemerisTable(const Instant& start, double duration_s, double step_s = kDefaultStepS);
 
   /// [s] after `start`; beyond [0, duration] the first or last interval's cubic extrapolates.

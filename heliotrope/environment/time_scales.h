@@ -20,8 +20,9 @@ struct Instant {
 /// "orbit.epoch_utc"), the text and the allowed form.
 Instant ParseUtc(std::string_view text, std::string_view what = "utc");
 
-/// The instant `seconds` after `t` (TT and TDB advance by the same seconds; UTC too, which
-/// ignores a leap second inside the interval: docs/environment.md).
+/// The instant `seconds` after `t`: TT advances by `seconds`, TDB follows from the new TT
+/// (eraDtdb); UTC advances by the same seconds, ignoring a leap second inside the interval
+/// (docs/environment.md). Two-part dates stay normalised (jd2 in [0, 1)).
 Instant AddSeconds(const Instant& t, double seconds);
 
 }  // namespace heliotrope::environment

@@ -1,0 +1,2 @@
+heliotrope_test(time_scales_test time_scales_test.cc)
+heliotrope_test(ephemeris_test ephemeris_test.cc)
