@@ -13,6 +13,7 @@ add_executable(heliotrope_cli
   cmd_compare.cc
   cmd_report.cc
   cmd_reproduce.cc
+  cmd_ephemeris.cc
   campaign_report.cc
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope

@@ -166,5 +166,6 @@ void AddCampaignCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddReproduceCommand(CLI::App& app);
+void AddEphemerisCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

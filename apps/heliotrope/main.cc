@@ -60,6 +60,7 @@ void AddCommands(CLI::App& app) {
   AddCompareCommand(app);
   AddReportCommand(app);
   AddReproduceCommand(app);
+  AddEphemerisCommand(app);
 }
 
 // CLI11 would call an unknown command a missing one; say what was typed instead.

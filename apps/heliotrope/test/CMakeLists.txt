@@ -10,6 +10,11 @@ endif()
 heliotrope_test(cli_errors_test cli_errors_test.cc)
 target_compile_definitions(cli_errors_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
 add_dependencies(cli_errors_test heliotrope_cli)
+heliotrope_test(cli_ephemeris_test cli_ephemeris_test.cc)
+target_compile_definitions(cli_ephemeris_test PRIVATE
+                           HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
+target_link_libraries(cli_ephemeris_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cli_ephemeris_test heliotrope_cli)
 heliotrope_test(cli_campaign_folder_test cli_campaign_folder_test.cc)
 target_compile_definitions(cli_campaign_folder_test PRIVATE
                            HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
