@@ -47,19 +47,9 @@ Eigen::Matrix3d SmallRotation(Rng& rng, double sigma) {
                      : Eigen::Matrix3d::Identity();
 }
 
-}  // namespace
-
-sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
-                       std::uint64_t campaign_seed, long case_index) {
-  sim::Scenario s = base;
-  const std::uint64_t seed = CaseSeed(campaign_seed, case_index);
-  Rng rng(seed);
-  // The draws always come in this order, so adding a dispersion never changes the attitude
-  // and rate of a case.
-  s.q_NB = rng.UniformRotation();
-  for (int i = 0; i < 3; ++i) s.w_NB_B[i] = rng.Uniform(-d.rate_max_rad_s, d.rate_max_rad_s);
-  s.seed = MixSeed(seed, 1);  // the run's own stream (noise during the run)
-  if (!d.enabled) return s;
+// The sensor, gyro, inertia and thruster dispersions, in their fixed order.
+void DisperseHardware(sim::Scenario& s, const sim::Scenario& base, const DispersionParams& d,
+                      Rng& rng) {
   // The controller keeps the nominal model: it does not know the dispersed truth.
   s.model_inertia_kg_m2 = base.inertia_kg_m2;
   s.model_thrusters = base.thrusters;
@@ -90,6 +80,33 @@ sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
     t.thrust_n *= std::max(0.1, 1.0 + d.thrust_sigma * rng.Normal());
     t.direction_B = SmallRotation(rng, d.thruster_misalignment_sigma_rad) * t.direction_B;
   }
+}
+
+// The orbit's phase and start, from their own stream; both numbers are always drawn, so that
+// turning one off leaves the other as it was.
+void DisperseOrbit(environment::OrbitParams& orbit, const DispersionParams& d,
+                   std::uint64_t case_seed) {
+  Rng rng(MixSeed(case_seed, 2));
+  const double true_anomaly_rad = rng.Uniform(0.0, kTwoPi);
+  const double epoch_offset_s = rng.Uniform(0.0, d.epoch_window_s);
+  if (d.orbit_phase) orbit.true_anomaly_rad = true_anomaly_rad;
+  if (d.epoch_window_s > 0.0) orbit.epoch_offset_s = epoch_offset_s;
+}
+
+}  // namespace
+
+sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
+                       std::uint64_t campaign_seed, long case_index) {
+  sim::Scenario s = base;
+  const std::uint64_t seed = CaseSeed(campaign_seed, case_index);
+  Rng rng(seed);
+  // The draws always come in this order, so adding a dispersion never changes the attitude
+  // and rate of a case.
+  s.q_NB = rng.UniformRotation();
+  for (int i = 0; i < 3; ++i) s.w_NB_B[i] = rng.Uniform(-d.rate_max_rad_s, d.rate_max_rad_s);
+  s.seed = MixSeed(seed, 1);  // the run's own stream (noise during the run)
+  if (d.enabled) DisperseHardware(s, base, d, rng);
+  if (s.orbit.central_body != "none") DisperseOrbit(s.orbit, d, seed);
   return s;
 }
 

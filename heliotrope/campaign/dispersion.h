@@ -28,6 +28,12 @@ struct DispersionParams {
   double thrust_sigma = 0.03;   ///< [-] relative, each thruster
   double thruster_misalignment_sigma_rad =
       0.008726646259971648;  ///< [rad] per thruster direction (0.5°)
+  /// With an orbit (orbit.central_body not "none"): the true anomaly at the epoch uniform in
+  /// [0, 2π), for a circular orbit a uniform argument of latitude. Ignored without an orbit.
+  bool orbit_phase = true;
+  /// [s] With an orbit: the run's start (orbit.epoch_offset_s) uniform in [0, this] after
+  /// orbit.epoch_utc, so that the Sun's angle to the orbit plane varies. Ignored without one.
+  double epoch_window_s = 0.0;
 };
 
 /// Throws ParameterError naming the member, with its value and range in SI, unless every
@@ -49,7 +55,10 @@ double DispersedConsistencyTolerance(double base, const DispersionParams& params
 std::uint64_t CaseSeed(std::uint64_t campaign_seed, long case_index);
 
 /// Case k: `base` with q_NB uniform over rotations, ω uniform in ±rate_max per axis, and
-/// (when enabled) the dispersed sensor, gyro, inertia and thrusters; its own run seed.
+/// (when enabled) the dispersed sensor, gyro, inertia and thrusters; its own run seed. With an
+/// orbit, also (enabled or not) its phase and start (orbit_phase, epoch_window_s), from a
+/// stream of their own (MixSeed(case seed, 2)): every other draw is the same as without an
+/// orbit, and without one nothing more is drawn.
 sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& dispersion,
                        std::uint64_t campaign_seed, long case_index);
 

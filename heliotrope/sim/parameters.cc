@@ -90,6 +90,7 @@ constexpr Unit kDegS{"deg/s", "rad/s", kDeg};
 constexpr Unit kDegH{"deg/h", "rad/s", kDeg / 3600.0};
 constexpr Unit kDegSqrtH{"deg/sqrt(h)", "rad/sqrt(s)", kDeg / 60.0};
 constexpr Unit kSec{"s", "s", 1.0};
+constexpr Unit kDays{"days", "s", 86400.0};
 constexpr Unit kRadS{"rad/s", "rad/s", 1.0};
 constexpr Unit kImax{"x I_max", "x I_max", 1.0};
 
@@ -291,6 +292,13 @@ std::vector<Parameter> DispersionRows() {
           NonNegative(30.0),
           "misalignment of each thruster's direction (above about 5 some cases\nhave no thruster "
           "whose torque is within 25 deg of an axis: they fail with that reason)"),
+      P<&D::orbit_phase>("dispersion.orbit_phase", "orbit_phase", kNone, Any(),
+                         "with an orbit: the true anomaly at the epoch uniform in [0, 360) deg "
+                         "(a\ncircular orbit's phase); no orbit: ignored"),
+      P<&D::epoch_window_s>("dispersion.epoch_window_days", "epoch_window_s", kDays,
+                            NonNegative(3653.0),
+                            "with an orbit: the run starts uniform in [0, this] after "
+                            "orbit.epoch_utc; no\norbit: ignored"),
       P<&CampaignParams::cases>("campaign.cases", "cases", kNone, Integers(1, kMaxCases),
                                 "number of cases"),
       P<&CampaignParams::seed>("campaign.seed", "seed", kNone, Integers(0, kMaxSeed),

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
 
 #include <array>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
 #include "heliotrope/sensor/sensor_errors.h"
+#include "heliotrope/testing/generators.h"
 
 namespace heliotrope::campaign {
 namespace {
@@ -260,6 +262,74 @@ TEST(DispersionTest, RefusalsNameTheMemberInSi) {
   EXPECT_NE(refusal(d).find("gyro_bias_sigma_rad_s = nan is not allowed: a finite number in "
                             "rad/s"),
             std::string::npos);
+}
+
+// Every draw that a case without an orbit makes, unchanged by an orbit.
+void ExpectSameDraws(const sim::Scenario& a, const sim::Scenario& b) {
+  RC_ASSERT(a.q_NB.coeffs() == b.q_NB.coeffs());
+  RC_ASSERT(a.w_NB_B == b.w_NB_B);
+  RC_ASSERT(a.seed == b.seed);
+  RC_ASSERT(a.sensor_errors.scale == b.sensor_errors.scale);
+  RC_ASSERT(a.sensor_errors.bias == b.sensor_errors.bias);
+  RC_ASSERT(a.sensor_errors.noise_sigma == b.sensor_errors.noise_sigma);
+  RC_ASSERT(a.sensor_misalignment_rad == b.sensor_misalignment_rad);
+  RC_ASSERT(a.gyro.bias_rad_s == b.gyro.bias_rad_s);
+  RC_ASSERT(a.inertia_kg_m2 == b.inertia_kg_m2);
+  for (std::size_t i = 0; i < a.thrusters.size(); ++i) {
+    RC_ASSERT(a.thrusters[i].thrust_n == b.thrusters[i].thrust_n);
+    RC_ASSERT(a.thrusters[i].direction_B == b.thrusters[i].direction_B);
+  }
+}
+
+RC_GTEST_PROP(DispersionProperty, OrbitPhaseAndStartAreInRangeAndReproduce, ()) {
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  const long k = *rc::gen::inRange(0, 1000000);
+  DispersionParams d;
+  d.enabled = *rc::gen::arbitrary<bool>();
+  d.epoch_window_s = *testing::UniformReal(0.0, 100.0 * 86400.0);
+  sim::Scenario none;
+  none.orbit.true_anomaly_rad = 1.25;
+  none.orbit.epoch_offset_s = 3.0;
+  sim::Scenario moon = none;
+  moon.orbit.central_body = "moon";
+  const sim::Scenario a = MakeCase(moon, d, seed, k);
+  const sim::Scenario b = MakeCase(moon, d, seed, k);
+  RC_ASSERT(a.orbit.true_anomaly_rad == b.orbit.true_anomaly_rad);
+  RC_ASSERT(a.orbit.epoch_offset_s == b.orbit.epoch_offset_s);
+  RC_ASSERT(a.orbit.true_anomaly_rad >= 0.0);
+  RC_ASSERT(a.orbit.true_anomaly_rad < kTwoPi);
+  if (d.epoch_window_s > 0.0) {
+    RC_ASSERT(a.orbit.epoch_offset_s >= 0.0);
+    RC_ASSERT(a.orbit.epoch_offset_s <= d.epoch_window_s);
+  } else {
+    RC_ASSERT(a.orbit.epoch_offset_s == 3.0);
+  }
+  // Without an orbit nothing of it is drawn, and the orbit changes no other draw.
+  const sim::Scenario c = MakeCase(none, d, seed, k);
+  RC_ASSERT(c.orbit.true_anomaly_rad == 1.25);
+  RC_ASSERT(c.orbit.epoch_offset_s == 3.0);
+  ExpectSameDraws(a, c);
+  // Each switch alone: the other's draw stays.
+  DispersionParams fixed_phase = d;
+  fixed_phase.orbit_phase = false;
+  const sim::Scenario e = MakeCase(moon, fixed_phase, seed, k);
+  RC_ASSERT(e.orbit.true_anomaly_rad == 1.25);
+  RC_ASSERT(e.orbit.epoch_offset_s == a.orbit.epoch_offset_s);
+}
+
+TEST(DispersionTest, OrbitPhasesAndStartsAreUniform) {
+  DispersionParams d;
+  d.epoch_window_s = 30.0 * 86400.0;
+  sim::Scenario base;
+  base.orbit.central_body = "earth";
+  std::vector<double> phase, start;
+  for (long k = 0; k < 4000; ++k) {
+    const sim::Scenario s = MakeCase(base, d, 5, k);
+    phase.push_back(s.orbit.true_anomaly_rad / kTwoPi);
+    start.push_back(s.orbit.epoch_offset_s / d.epoch_window_s);
+  }
+  EXPECT_LT(ChiSquare(phase, 20), kChi2Limit19);
+  EXPECT_LT(ChiSquare(start, 20), kChi2Limit19);
 }
 
 }  // namespace

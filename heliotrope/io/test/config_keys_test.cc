@@ -126,6 +126,8 @@ const std::vector<KeyRow>& Rows() {
       {"dispersion.inertia_sigma", {"-0.05", "0.3"}, "0.1"},
       {"dispersion.thrust_sigma", {"-0.03"}, "0.1"},
       {"dispersion.thruster_misalignment_sigma_deg", {"-0.5", "30.5"}, "20"},
+      {"dispersion.orbit_phase", {}, "false"},
+      {"dispersion.epoch_window_days", {"-1", "3654"}, "30"},
       {"campaign.cases", {"0", "-1", "100000001"}, "3"},
       {"campaign.seed", {"-1"}, "7"},
       {"success.angle_deg", {"0", "-2", "181"}, "5"},
