@@ -34,6 +34,8 @@ add_library(heliotrope
   study/paper_figures.cc
   study/paper_fit.cc
   study/paper_readings.cc
+  environment/orbit.cc
+  environment/eclipse.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>

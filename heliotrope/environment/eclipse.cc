@@ -1,0 +1,60 @@
+#include "heliotrope/environment/eclipse.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "heliotrope/math/angles.h"
+
+namespace heliotrope::environment {
+namespace {
+
+// [rad] The half-angle, at the centre of the disc of radius `r`, of the chord where a disc of
+// radius `other` with its centre `d` away cuts it: the law of cosines, with d² - other²
+// written as (d - other)(d + other) so that it keeps its digits when d is close to other.
+double HalfAngle(double r, double other, double d) {
+  const double c = ((d - other) * (d + other) + r * r) / (2.0 * d * r);
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+// [r²] The circular segment of a disc of radius r cut by a chord of half-angle phi.
+double Segment(double r, double phi) { return 0.5 * r * r * (2.0 * phi - std::sin(2.0 * phi)); }
+
+}  // namespace
+
+double DiscOverlapArea(double r1, double r2, double separation) {
+  const double small = std::min(r1, r2), large = std::max(r1, r2);
+  if (separation >= r1 + r2 || small <= 0.0) return 0.0;     // apart, or tangent outside
+  if (separation <= large - small) return kPi * small * small;  // one inside the other
+  return Segment(r1, HalfAngle(r1, r2, separation)) + Segment(r2, HalfAngle(r2, r1, separation));
+}
+
+double VisibleFraction(double sun_radius_rad, double body_radius_rad, double separation_rad) {
+  const double sun_area = kPi * sun_radius_rad * sun_radius_rad;
+  if (!(sun_area > 0.0)) return 1.0;
+  const double overlap = DiscOverlapArea(sun_radius_rad, body_radius_rad, separation_rad);
+  return std::clamp(1.0 - overlap / sun_area, 0.0, 1.0);
+}
+
+double VisibleFraction(const Eigen::Vector3d& sun_km, const Eigen::Vector3d& body_km,
+                       double body_radius_km) {
+  const double sun_d = sun_km.norm(), body_d = body_km.norm();
+  if (!(body_d < sun_d)) return 1.0;  // behind the Sun (or a degenerate input)
+  const double sun_radius = std::asin(std::min(kSunRadiusKm / sun_d, 1.0));
+  const double body_radius = std::asin(std::min(body_radius_km / body_d, 1.0));
+  return VisibleFraction(sun_radius, body_radius, AngleBetween(sun_km, body_km));
+}
+
+Occultation Occult(const Eigen::Vector3d& sun_km, const Eigen::Vector3d& moon_km,
+                   const Eigen::Vector3d& earth_km) {
+  const double by_moon = VisibleFraction(sun_km, moon_km, kMoonRadiusKm);
+  const double by_earth = VisibleFraction(sun_km, earth_km, kEarthRadiusKm);
+  Occultation o;
+  if (by_moon < 1.0 && by_moon <= by_earth) {
+    o = {by_moon, Body::kMoon};
+  } else if (by_earth < 1.0) {
+    o = {by_earth, Body::kEarth};
+  }
+  return o;
+}
+
+}  // namespace heliotrope::environment
