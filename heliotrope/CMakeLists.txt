@@ -38,6 +38,7 @@ add_library(heliotrope
   environment/ephemeris.cc
   environment/orbit.cc
   environment/eclipse.cc
+  environment/environment.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>

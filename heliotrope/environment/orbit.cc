@@ -45,6 +45,9 @@ double MeanFromTrue(double nu, double e) {
 
 }  // namespace
 
+double BodyMuKm3S2(Body body) { return body == Body::kEarth ? kEarthMuKm3S2 : kMoonMuKm3S2; }
+double BodyRadiusKm(Body body) { return body == Body::kEarth ? kEarthRadiusKm : kMoonRadiusKm; }
+
 double SolveKepler(double mean_anomaly_rad, double e) {
   // Reduce to M in [0, π] (f(E) = E - e sin E - M is odd and 2π-periodic in the shift), where
   // the root lies in [M, min(M + e, π)] since f(M) <= 0 <= f(min(M + e, π)).

@@ -16,6 +16,11 @@ struct OrbitState {
   Eigen::Vector3d v_km_s = Eigen::Vector3d::Zero();  ///< [km/s] in N
 };
 
+/// [km³/s²] The gravitational parameter and [km] the radius of the Moon or the Earth
+/// (environment.h's constants; kNone is taken as the Moon).
+double BodyMuKm3S2(Body body);
+double BodyRadiusKm(Body body);
+
 /// [rad] The eccentric anomaly E of mean anomaly `mean_anomaly_rad` (any finite value) and
 /// eccentricity 0 <= e < 1: the root of E - e sin E = M, by Newton's method kept inside a
 /// bracket of the root (so it converges for every e < 1), to the last bits of a double.

@@ -4,11 +4,13 @@
 #include <toml++/toml.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/environment/environment.h"
 #include "heliotrope/io/config_builder.h"
 #include "heliotrope/io/files.h"
 #include "heliotrope/io/format.h"
@@ -131,13 +133,24 @@ void ReadThrusters(const Builder& b, sim::Scenario* s, const sim::CouplesParams&
   }
 }
 
+// The Sun in N at t = 0: with an orbit, its environment's (the ephemeris' Sun seen from the
+// spacecraft); else the fixed spacecraft.sun_n.
+Eigen::Vector3d InitialSun(const Builder& b, sim::Settings* settings) {
+  const sim::Scenario& s = settings->scenario;
+  std::shared_ptr<const environment::Environment> world;
+  WithOrigin(b, *settings, "",
+             [&] { world = environment::MakeEnvironment(s.orbit, s.time_limit_s); });
+  return world ? world->At(0.0).sun_N : s.sun_N;
+}
+
 // initial.attitude, or the attitude at which the Sun is seen at the initial angles.
 void ReadAttitude(const Builder& b, sim::Settings* settings) {
   sim::Scenario& s = settings->scenario;
   const auto attitude = b.Numbers("initial.attitude");
   if (attitude.empty()) {
     s.q_NB = sim::AttitudeFromSunAngles(settings->initial_sun.alpha_rad,
-                                        settings->initial_sun.phi_rad, s.sensor_mount.R_BS, s.sun_N);
+                                        settings->initial_sun.phi_rad, s.sensor_mount.R_BS,
+                                        InitialSun(b, settings));
     return;
   }
   Eigen::Vector4d q = Eigen::Vector4d::Zero();  // Eigen's coefficient order (x, y, z, w)

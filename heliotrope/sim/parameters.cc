@@ -83,6 +83,8 @@ Parameter Dir(std::string_view key, std::string_view field, std::string_view doc
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// [s] 100 years: the epoch offset keeps the run within the ephemeris' years 1900..2100.
+constexpr double kMaxOrbitOffsetS = 100.0 * 365.25 * 86400.0;
 constexpr double kDeg = DegToRad(1.0);
 constexpr Unit kNone{"-", "-", 1.0};
 constexpr Unit kDegU{"deg", "rad", kDeg};
@@ -304,10 +306,47 @@ std::vector<Parameter> DispersionRows() {
   };
 }
 
+std::vector<Parameter> OrbitRows() {
+  using O = environment::OrbitParams;
+  constexpr Unit kKm{"km", "km", 1.0};
+  return {
+      P<&O::central_body>("orbit.central_body", "central_body", kNone, Any(),
+                          "\"none\" (the Sun fixed at spacecraft.sun_n, 1 AU away, never "
+                          "hidden: the paper's case),\n\"moon\" or \"earth\": the orbit below "
+                          "about that body, the Sun and the Moon from the ephemeris"),
+      P<&O::epoch_utc>("orbit.epoch_utc", "epoch_utc", kNone, Any(),
+                       "the instant of the elements, ISO 8601 UTC (\"2023-08-21T12:00:00Z\"), "
+                       "years 1900..2100"),
+      P<&O::epoch_offset_s>("orbit.epoch_offset_s", "epoch_offset_s", kSec,
+                            Between(-kMaxOrbitOffsetS, kMaxOrbitOffsetS),
+                            "the run starts this long after epoch_utc (the elements stay at "
+                            "epoch_utc)"),
+      P<&O::semi_major_axis_km>("orbit.semi_major_axis_km", "semi_major_axis_km", kKm,
+                                Positive(), "semi-major axis a",
+                                "periapsis a (1 - e) above the central body's surface"),
+      P<&O::eccentricity>("orbit.eccentricity", "eccentricity", kNone, {0.0, 1.0, false, true},
+                          "eccentricity e (elliptic)"),
+      P<&O::inclination_rad>("orbit.inclination_deg", "inclination_rad", kDegU,
+                             Between(0.0, 180.0), "inclination to the ICRF equator"),
+      P<&O::raan_rad>("orbit.raan_deg", "raan_rad", kDegU, Any(),
+                      "right ascension of the ascending node"),
+      P<&O::arg_periapsis_rad>("orbit.arg_periapsis_deg", "arg_periapsis_rad", kDegU, Any(),
+                               "argument of periapsis"),
+      P<&O::true_anomaly_rad>("orbit.true_anomaly_deg", "true_anomaly_rad", kDegU, Any(),
+                              "true anomaly at epoch_utc"),
+      P<&O::onboard_sun_distance>("orbit.onboard_sun_distance", "onboard_sun_distance", kNone,
+                                  Any(),
+                                  "the flight software knows the Sun's distance (an onboard "
+                                  "ephemeris) and rescales\nthe currents to 1 AU; false: it "
+                                  "reads them as if at 1 AU. It never knows the shadow"),
+  };
+}
+
 std::vector<Parameter> AllRows() {
   std::vector<Parameter> rows;
   for (auto&& part :
-       {SensorAndInitialRows(), BodyRows(), ControlRows(), SimRows(), DispersionRows()}) {
+       {SensorAndInitialRows(), BodyRows(), ControlRows(), SimRows(), DispersionRows(),
+        OrbitRows()}) {
     rows.insert(rows.end(), part.begin(), part.end());
   }
   return rows;
@@ -459,6 +498,10 @@ constexpr TableDoc kTables[] = {
      "with enabled = true\nalso the parameters below (1 sigma, normal, unless \"max\": uniform "
      "in [0, max])."},
     {"campaign", ""},
+    {"orbit", "Where the spacecraft flies (docs/environment.md): a two-body Kepler orbit about the "
+              "Moon or the\nEarth, classical elements in the central body's frame with ICRF "
+              "axes; the Sun and the Moon from\nthe ephemeris, the eclipse by either. "
+              "\"none\" (the default): the fixed Sun, as without an orbit."},
     {"success", "docs/specification.md section 5: the run succeeds when the true Sun stays "
                 "within angle_deg of\ne_target and every rate component within rate_deg_s, "
                 "for window_s without a break."},

@@ -52,13 +52,16 @@ SpacecraftModel::SpacecraftModel(const Scenario& s)
       body(s.inertia_kg_m2),
       thrusters(s.thrusters),
       sun_N(s.sun_N.normalized()),
+      environment(environment::MakeEnvironment(s.orbit, s.time_limit_s)),
       period_ns(ToNanoseconds(s.control.period_s)),
       limit_ns(ToNanoseconds(s.time_limit_s)),
       window_ns(ToNanoseconds(s.success.window_s)),
       gyro_period_ns(std::max<std::int64_t>(1, ToNanoseconds(s.gyro.sample_period_s))),
       // angle(sun_B, e_target) ≤ θ ⇔ cos ≥ cos θ, for unit vectors and θ ∈ (0, π].
       cos_success_angle(std::cos(s.success.angle_rad)),
-      max_rate_sq(1.0 / (s.step_s * s.step_s)) {}
+      max_rate_sq(1.0 / (s.step_s * s.step_s)) {
+  if (environment) sun_N = environment->At(0.0).sun_N;  // the Sun at t = 0 of the orbit
+}
 
 std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(const Scenario& scenario) {
   return std::make_shared<const SpacecraftModel>(scenario);

@@ -131,6 +131,16 @@ const std::vector<KeyRow>& Rows() {
       {"success.angle_deg", {"0", "-2", "181"}, "5"},
       {"success.rate_deg_s", {"0", "-0.05"}, "0.1"},
       {"success.window_s", {"-1", "10000001"}, "0"},
+      {"orbit.central_body", {"\"mars\"", "\"Moon\"", "\"\""}, "\"moon\""},
+      {"orbit.epoch_utc", {"\"2023-08-21\"", "\"1850-01-01T00:00:00Z\""}, "\"2024-01-01T00:00:00Z\""},
+      {"orbit.epoch_offset_s", {"-3155760001", "3155760001"}, "86400"},
+      {"orbit.semi_major_axis_km", {"0", "-1"}, "1900"},
+      {"orbit.eccentricity", {"-0.1", "1"}, "0.02"},
+      {"orbit.inclination_deg", {"-1", "181"}, "45"},
+      {"orbit.raan_deg", {}, "30"},
+      {"orbit.arg_periapsis_deg", {}, "10"},
+      {"orbit.true_anomaly_deg", {}, "-90"},
+      {"orbit.onboard_sun_distance", {}, "false"},
   };
   return rows;
 }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "heliotrope/environment/environment.h"
 #include "heliotrope/io/config.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sim/parameters.h"
@@ -206,9 +207,35 @@ std::vector<ValueRow> CampaignRows() {
   };
 }
 
+std::vector<ValueRow> OrbitRows() {
+  const double deg = DegToRad(1.0);
+  return {
+      {"orbit.central_body", "\"moon\"",
+       [](const Config& c) { EXPECT_EQ(c.scenario.orbit.central_body, "moon"); }},
+      {"orbit.epoch_utc", "\"2024-01-01T00:00:00Z\"",
+       [](const Config& c) { EXPECT_EQ(c.scenario.orbit.epoch_utc, "2024-01-01T00:00:00Z"); }},
+      {"orbit.epoch_offset_s", "86400",
+       [](const Config& c) { EXPECT_EQ(c.scenario.orbit.epoch_offset_s, 86400.0); }},
+      {"orbit.semi_major_axis_km", "1900",
+       [](const Config& c) { EXPECT_EQ(c.scenario.orbit.semi_major_axis_km, 1900.0); }},
+      {"orbit.eccentricity", "0.02",
+       [](const Config& c) { EXPECT_EQ(c.scenario.orbit.eccentricity, 0.02); }},
+      {"orbit.inclination_deg", "45",
+       [=](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.orbit.inclination_rad, 45 * deg); }},
+      {"orbit.raan_deg", "30",
+       [=](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.orbit.raan_rad, 30 * deg); }},
+      {"orbit.arg_periapsis_deg", "10",
+       [=](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.orbit.arg_periapsis_rad, 10 * deg); }},
+      {"orbit.true_anomaly_deg", "-90",
+       [=](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.orbit.true_anomaly_rad, -90 * deg); }},
+      {"orbit.onboard_sun_distance", "false",
+       [](const Config& c) { EXPECT_FALSE(c.scenario.orbit.onboard_sun_distance); }},
+  };
+}
+
 std::vector<ValueRow> AllRows() {
   std::vector<ValueRow> rows;
-  for (auto&& part : {SensorToThrusterRows(), GyroToSimRows(), CampaignRows()}) {
+  for (auto&& part : {SensorToThrusterRows(), GyroToSimRows(), CampaignRows(), OrbitRows()}) {
     rows.insert(rows.end(), part.begin(), part.end());
   }
   return rows;
@@ -236,6 +263,22 @@ TEST(ConfigValuesTest, EveryKeyLandsInItsMemberInSi) {
         << "the key " << p.key << " has no row in config_values_test.cc";
   }
   EXPECT_EQ(covered.size(), defaults.resolved.size());
+}
+
+// With an orbit, "where the Sun is first seen" (initial.sun_alpha_deg, initial.sun_phi_deg)
+// is where the orbit's Sun is at t = 0, not spacecraft.sun_n.
+TEST(ConfigValuesTest, TheInitialSunAnglesAreTheOrbitsSunAtTheStart) {
+  const Config c = ParseConfig(std::nullopt, "",
+                               {"orbit.central_body=moon", "initial.sun_alpha_deg=40",
+                                "initial.sun_phi_deg=110"});
+  const auto world = environment::MakeEnvironment(c.scenario.orbit, c.scenario.time_limit_s);
+  ASSERT_NE(world, nullptr);
+  const Eigen::Vector3d sun_N = world->At(0.0).sun_N;
+  EXPECT_GT((sun_N - c.scenario.sun_N.normalized()).norm(), 0.1);  // not the fixed one
+  const Eigen::Vector3d sun_S =
+      c.scenario.sensor_mount.R_BS.transpose() * (c.scenario.q_NB.conjugate() * sun_N);
+  EXPECT_NEAR(OffBoresightAngle(sun_S), DegToRad(40.0), 1e-12);
+  EXPECT_NEAR(Azimuth(sun_S), DegToRad(110.0), 1e-12);
 }
 
 void ExpectSameThrusters(const std::vector<dynamics::Thruster>& a,
