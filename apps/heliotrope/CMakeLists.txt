@@ -14,6 +14,7 @@ add_executable(heliotrope_cli
   cmd_report.cc
   cmd_reproduce.cc
   cmd_ephemeris.cc
+  cmd_environment.cc
   campaign_report.cc
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope

@@ -167,5 +167,6 @@ void AddCompareCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddReproduceCommand(CLI::App& app);
 void AddEphemerisCommand(CLI::App& app);
+void AddEnvironmentCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

@@ -61,6 +61,7 @@ void AddCommands(CLI::App& app) {
   AddReportCommand(app);
   AddReproduceCommand(app);
   AddEphemerisCommand(app);
+  AddEnvironmentCommand(app);
 }
 
 // CLI11 would call an unknown command a missing one; say what was typed instead.

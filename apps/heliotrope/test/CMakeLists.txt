@@ -31,3 +31,8 @@ add_dependencies(cli_paper_test heliotrope_cli)
 # The readings' table, from the CLI's summaries source.
 heliotrope_test(summaries_test summaries_test.cc)
 target_sources(summaries_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/heliotrope/summaries.cc)
+heliotrope_test(cli_environment_test cli_environment_test.cc)
+target_compile_definitions(cli_environment_test PRIVATE
+                           HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
+target_link_libraries(cli_environment_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cli_environment_test heliotrope_cli)
