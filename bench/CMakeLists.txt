@@ -10,3 +10,5 @@ target_link_libraries(bench_campaign PRIVATE heliotrope heliotrope_io heliotrope
 # The lunar campaign reads the shipped scenario, as `heliotrope campaign --config` does.
 target_compile_definitions(bench_campaign PRIVATE
                            HELIOTROPE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_executable(bench_environment environment_bench.cc)
+target_link_libraries(bench_environment PRIVATE heliotrope heliotrope_warnings benchmark::benchmark)

@@ -36,6 +36,9 @@ add_library(heliotrope
   study/paper_readings.cc
   environment/time_scales.cc
   environment/ephemeris.cc
+  environment/orbit.cc
+  environment/eclipse.cc
+  environment/environment.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>
