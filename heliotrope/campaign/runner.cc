@@ -45,8 +45,9 @@ CaseRecord RunCase(const sim::Scenario& base, const DispersionParams& dispersion
 
 CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint64_t campaign_seed,
                       long case_index) {
-  const Eigen::Vector3d sun_S0 =
-      s.sensor_mount.R_BS.transpose() * (s.q_NB.conjugate() * s.sun_N.normalized());
+  // The Sun at t = 0 where the run saw it (an environment's), else the scenario's.
+  const Eigen::Vector3d sun_N0 = r.initial_sun_N.value_or(s.sun_N.normalized());
+  const Eigen::Vector3d sun_S0 = s.sensor_mount.R_BS.transpose() * (s.q_NB.conjugate() * sun_N0);
   CaseRecord c;
   c.case_index = case_index;
   c.campaign_seed = campaign_seed;

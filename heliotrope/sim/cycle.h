@@ -11,6 +11,7 @@
 #include "heliotrope/control/controller.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/environment/environment.h"
 #include "heliotrope/estimation/sun_estimate.h"
 #include "heliotrope/math/random.h"
 #include "heliotrope/sim/simulation.h"
@@ -40,6 +41,9 @@ struct RunState {
 struct Cycle {
   std::int64_t t_ns = 0;                               ///< [ns]
   double t_s = 0.0;                                    ///< [s]
+  /// sense: the environment's Sun at t_s (without an environment: the model's fixed sun_N,
+  /// 1 AU, fully visible)
+  environment::SunSample sun;
   Eigen::Vector3d sun_B = Eigen::Vector3d::Zero();     ///< [-] the true Sun in B
   Eigen::Vector3d sun_S = Eigen::Vector3d::Zero();     ///< [-] the true Sun in the nominal S
   estimation::Reading reading;                         ///< sense: the currents (estimate: the rate)

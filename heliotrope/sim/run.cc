@@ -71,8 +71,12 @@ RunResult SimulationRun::Result() {
   result.fuel_kg = state_.tally.fuel_kg;
   result.pulses = state_.tally.pulses;
   result.impulse_n_s = state_.tally.impulse_n_s;
+  // The Sun where it is at the end (it moves with an environment).
+  const Eigen::Vector3d sun_N =
+      model.environment ? model.environment->At(result.sim_time_s).sun_N : model.sun_N;
+  result.initial_sun_N = model.sun_N;
   result.final_pointing_err_rad =
-      AngleBetween(x.q_NB.conjugate() * model.sun_N, model.controller.params().e_target_B);
+      AngleBetween(x.q_NB.conjugate() * sun_N, model.controller.params().e_target_B);
   result.final_rate_rad_s = x.w_NB_B.cwiseAbs().maxCoeff();
   return result;
 }

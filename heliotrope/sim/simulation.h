@@ -141,6 +141,9 @@ struct RunResult {
   double max_angle_err_rad = 0.0;  ///< angle between estimate and truth, over cycles with one
   double max_angle_err_after_10s_rad = 0.0;  ///< the same from 10 s after the Sun is first seen
   double final_pointing_err_rad = 0.0;       ///< angle between e_target and the true Sun at the end
+  /// [-] unit: the Sun in N at t = 0 (the environment's, else the fixed one); unset in a
+  /// result that no run made
+  std::optional<Eigen::Vector3d> initial_sun_N;
   double final_rate_rad_s = 0.0;             ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
   /// Control cycles whose reading the estimator found inconsistent (no direction fits it):

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "heliotrope/dynamics/gyro.h"
 #include "heliotrope/estimation/registry.h"
@@ -34,11 +35,19 @@ control::CsoController MakeController(const Scenario& s) {
                                 dynamics::ThrusterSet(s.model_thrusters.value_or(s.thrusters)));
 }
 
+// The Sun in N at t = 0: the environment's, else the scenario's fixed one.
+Eigen::Vector3d SunAtStart(const Scenario& s, const environment::Environment* environment) {
+  return environment != nullptr ? environment->At(0.0).sun_N.normalized() : s.sun_N.normalized();
+}
+
 }  // namespace
 
 std::int64_t ToNanoseconds(double s) { return std::llround(s * 1e9); }
 
-SpacecraftModel::SpacecraftModel(const Scenario& s)
+SpacecraftModel::SpacecraftModel(const Scenario& s) : SpacecraftModel(s, nullptr) {}
+
+SpacecraftModel::SpacecraftModel(const Scenario& s,
+                                 std::shared_ptr<const environment::Environment> environment_in)
     : scenario(Validated(s)),
       sensor(s.sensor),
       R_BS(s.sensor_mount.R_BS),
@@ -51,7 +60,8 @@ SpacecraftModel::SpacecraftModel(const Scenario& s)
       controller(MakeController(s)),
       body(s.inertia_kg_m2),
       thrusters(s.thrusters),
-      sun_N(s.sun_N.normalized()),
+      sun_N(SunAtStart(s, environment_in.get())),
+      environment(std::move(environment_in)),
       period_ns(ToNanoseconds(s.control.period_s)),
       limit_ns(ToNanoseconds(s.time_limit_s)),
       window_ns(ToNanoseconds(s.success.window_s)),
@@ -62,6 +72,11 @@ SpacecraftModel::SpacecraftModel(const Scenario& s)
 
 std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(const Scenario& scenario) {
   return std::make_shared<const SpacecraftModel>(scenario);
+}
+
+std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(
+    const Scenario& scenario, std::shared_ptr<const environment::Environment> environment) {
+  return std::make_shared<const SpacecraftModel>(scenario, std::move(environment));
 }
 
 }  // namespace heliotrope::sim

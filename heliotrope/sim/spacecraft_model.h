@@ -19,8 +19,13 @@
 namespace heliotrope::sim {
 
 struct SpacecraftModel {
-  /// Validates the scenario (ValidateScenario, throws ParameterError) and builds every part.
+  /// Validates the scenario (ValidateScenario, throws ParameterError) and builds every part,
+  /// with the environment of the scenario's orbit (none for central body "none").
   explicit SpacecraftModel(const Scenario& scenario);
+  /// The same with an explicit environment (nullptr: the fixed Sun at scenario.sun_N), which
+  /// replaces the scenario's orbit: a test's scripted eclipse, say.
+  SpacecraftModel(const Scenario& scenario,
+                  std::shared_ptr<const environment::Environment> environment);
 
   Scenario scenario;  ///< the inputs it was built from (validated)
 
@@ -57,6 +62,9 @@ struct SpacecraftModel {
 
 /// The model shared: what a campaign or several threads hand to each run.
 std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(const Scenario& scenario);
+/// The same with an explicit environment (SpacecraftModel's second constructor).
+std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(
+    const Scenario& scenario, std::shared_ptr<const environment::Environment> environment);
 
 /// [ns] `s` seconds to the nearest nanosecond.
 std::int64_t ToNanoseconds(double s);

@@ -14,17 +14,29 @@
 namespace heliotrope::sim {
 namespace {
 
-// The true Sun in B and S, the four currents (through the true, misaligned frame, with the
-// sensor's errors) and the gyro's sample when one is due. Draws sensor noise, then gyro noise.
+// The true Sun in B and S (the environment's at the cycle's time, else the fixed one), the
+// four currents (through the true, misaligned frame; with an environment scaled by the
+// visible fraction and the distance, IrradianceScale; then the sensor's errors, which act on
+// what the cells give) and the gyro's sample when one is due. Draws sensor noise, then gyro
+// noise.
 class Sense final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
     const Scenario& s = model.scenario;
-    cycle->sun_B = state->x.q_NB.conjugate() * model.sun_N;
+    if (model.environment) {
+      cycle->sun = model.environment->At(cycle->t_s);
+    } else {
+      cycle->sun.sun_N = model.sun_N;
+    }
+    cycle->sun_B = state->x.q_NB.conjugate() * cycle->sun.sun_N;
     cycle->sun_S = model.R_SB * cycle->sun_B;  // where the software believes the sensor is
     sensor::Currents& currents = cycle->reading.currents;
     currents = sensor::MeasureCurrents(
         model.sensor, model.misaligned ? model.R_SB_true * cycle->sun_B : cycle->sun_S);
+    if (model.environment) {
+      const double scale = environment::IrradianceScale(cycle->sun);
+      for (double& current : currents) current *= scale;
+    }
     if (!model.ideal_sensor) {
       Rng& rng = state->rng;
       const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
@@ -40,10 +52,16 @@ class Sense final : public CycleStage {
 };
 
 // The estimator's cycle (with the measured rate in S over the control period), then the
-// guard's choice of the vector to steer by.
+// guard's choice of the vector to steer by. With an environment and an onboard ephemeris
+// (orbit.onboard_sun_distance) the flight software first rescales the currents to 1 AU by the
+// distance it knows; it never knows the shadow.
 class Estimate final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    if (model.environment && model.scenario.orbit.onboard_sun_distance) {
+      const double d2 = cycle->sun.distance_au * cycle->sun.distance_au;
+      for (double& current : cycle->reading.currents) current *= d2;
+    }
     cycle->reading.w_S = model.R_SB * state->w_meas_B;
     cycle->reading.dt_s = model.scenario.control.period_s;
     cycle->estimate = model.estimator->Update(cycle->reading, &state->estimator);
