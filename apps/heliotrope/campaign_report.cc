@@ -216,6 +216,8 @@ std::string SummaryJson(const campaign::CampaignSummary& s, const CampaignRun& r
       {"all", GroupJson(s.all)},
       {"sun_in_view_at_start", GroupJson(s.sun_in_view)},
       {"sun_not_in_view_at_start", GroupJson(s.sun_not_in_view)},
+      {"eclipse_at_start", GroupJson(s.eclipse_at_start)},
+      {"sunlit_at_start", GroupJson(s.sunlit_at_start)},
       {"worst", WorstJson(s, run)},
       {"internal_failures", InternalFailuresJson(s, run)},
       {"inconsistent_readings",
@@ -243,6 +245,10 @@ std::string SummaryTable(const campaign::CampaignSummary& s, const CampaignRun& 
   out += Row("all", s.all);
   out += Row("Sun in view at start", s.sun_in_view);
   out += Row("Sun not in view", s.sun_not_in_view);
+  if (s.eclipse_at_start.success.trials > 0) {
+    out += Row("eclipse at start", s.eclipse_at_start);
+    out += Row("sunlit at start", s.sunlit_at_start);
+  }
   if (s.internal_failures > 0) {
     out +=
         fmt::format("internal failures (an error or a non-finite state; recorded as failed): {}\n",

@@ -40,7 +40,11 @@ io::Json SummaryJson(const sim::RunResult& r) {
           {"final_rate_deg_s", RadToDeg(r.final_rate_rad_s)},
           {"sim_time_s", r.sim_time_s},
           {"inconsistent_readings", r.inconsistent_readings},
-          {"failure", r.failure.empty() ? io::Json(nullptr) : io::Json(r.failure)}};
+          {"failure", r.failure.empty() ? io::Json(nullptr) : io::Json(r.failure)},
+          {"eclipse_s", r.eclipse_s},
+          {"sun_first_visible_s", io::ValueOrNull(r.sun_first_visible_s)},
+          {"max_reacquisition_after_eclipse_s",
+           io::ValueOrNull(r.max_reacquisition_after_eclipse_s)}};
 }
 
 // The run in words: the outcome, fuel, errors and the first mode changes.

@@ -64,6 +64,8 @@ CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint
   c.final_rate_deg_s = RadToDeg(r.final_rate_rad_s);
   c.sim_time_s = r.sim_time_s;
   c.inconsistent_readings = r.inconsistent_readings;
+  c.eclipse_at_start = r.eclipse_at_start;
+  c.eclipse_s = r.eclipse_s;
   c.failure = r.failure;
   return c;
 }

@@ -30,6 +30,8 @@ struct CaseRecord {
   double final_rate_deg_s = 0.0;
   double sim_time_s = 0.0;
   long inconsistent_readings = 0;  ///< sim::RunResult::inconsistent_readings
+  bool eclipse_at_start = false;   ///< sim::RunResult::eclipse_at_start
+  double eclipse_s = 0.0;          ///< [s] sim::RunResult::eclipse_s
   /// Empty, or why the case failed internally: the error it threw, or a non-finite state
   /// (sim::RunResult::failure). Such a case is recorded as failed and the campaign goes on.
   std::string failure;

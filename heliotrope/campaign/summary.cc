@@ -7,11 +7,13 @@ namespace {
 
 constexpr long kListedInternalFailures = 20;
 
-Group Collect(const std::vector<CaseRecord>& records, int in_view) {  // in_view: −1 = all
+// The group of the records that `keep` accepts.
+template <typename Keep>
+Group Collect(const std::vector<CaseRecord>& records, const Keep& keep) {
   long successes = 0, trials = 0;
   std::vector<double> times, fuel;
   for (const CaseRecord& c : records) {
-    if (in_view >= 0 && c.sun_in_view_at_start != (in_view == 1)) continue;
+    if (!keep(c)) continue;
     ++trials;
     fuel.push_back(c.fuel_kg);
     if (c.success) {
@@ -28,9 +30,11 @@ CampaignSummary Summarize(std::vector<CaseRecord> records, std::size_t worst_cou
   std::sort(records.begin(), records.end(),
             [](const CaseRecord& a, const CaseRecord& b) { return a.case_index < b.case_index; });
   CampaignSummary s;
-  s.all = Collect(records, -1);
-  s.sun_in_view = Collect(records, 1);
-  s.sun_not_in_view = Collect(records, 0);
+  s.all = Collect(records, [](const CaseRecord&) { return true; });
+  s.sun_in_view = Collect(records, [](const CaseRecord& c) { return c.sun_in_view_at_start; });
+  s.sun_not_in_view = Collect(records, [](const CaseRecord& c) { return !c.sun_in_view_at_start; });
+  s.eclipse_at_start = Collect(records, [](const CaseRecord& c) { return c.eclipse_at_start; });
+  s.sunlit_at_start = Collect(records, [](const CaseRecord& c) { return !c.eclipse_at_start; });
   std::vector<CaseRecord> order = records;
   std::stable_sort(order.begin(), order.end(), [](const CaseRecord& a, const CaseRecord& b) {
     if (a.success != b.success) return !a.success;

@@ -1,7 +1,7 @@
 #pragma once
 /// The campaign's summary (docs/specification.md §6): success rate with its Wilson interval,
-/// acquisition time and fuel distributions (all cases, and split by whether the Sun was in view at
-/// the start), and the worst cases.
+/// acquisition time and fuel distributions (all cases, split by whether the Sun was in view at
+/// the start, and by whether the case started in an eclipse), and the worst cases.
 
 #include <vector>
 
@@ -18,6 +18,7 @@ struct Group {
 
 struct CampaignSummary {
   Group all, sun_in_view, sun_not_in_view;
+  Group eclipse_at_start, sunlit_at_start;  ///< split by CaseRecord::eclipse_at_start
   std::vector<CaseRecord> worst;   ///< internal failures first, then the other failures
                                    ///< (largest final pointing error), then the slowest
                                    ///< acquisitions; at most five

@@ -10,12 +10,13 @@ namespace heliotrope::io {
 
 std::string FormatCaseRow(const campaign::CaseRecord& c) {
   return fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index, c.campaign_seed,
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index, c.campaign_seed,
       c.success ? "true" : "false",
       c.acquisition_time_s ? fmt::format("{}", *c.acquisition_time_s) : std::string(), c.fuel_kg,
       c.pulses, c.sun_in_view_at_start ? "true" : "false", c.initial_alpha_deg,
       c.initial_rate_deg_s, c.max_alpha_err_deg, c.max_phi_err_deg, c.final_pointing_err_deg,
-      c.final_rate_deg_s, c.sim_time_s, c.inconsistent_readings);
+      c.final_rate_deg_s, c.sim_time_s, c.inconsistent_readings,
+      c.eclipse_at_start ? "true" : "false", c.eclipse_s);
 }
 
 namespace {
@@ -81,8 +82,8 @@ std::string CasesHeaderError(std::string_view line) {
 }  // namespace
 
 std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
-  const std::vector<std::string_view> f = Split(line, 16);
-  if (f.size() != 15) return std::nullopt;
+  const std::vector<std::string_view> f = Split(line, 18);
+  if (f.size() != 17) return std::nullopt;
   campaign::CaseRecord c;
   double acquisition = 0.0;
   const bool ok =
@@ -96,7 +97,8 @@ std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
       ParseIn(f[10], 0.0, 180.0, &c.max_phi_err_deg) &&
       ParseIn(f[11], 0.0, 180.0, &c.final_pointing_err_deg) &&
       ParseIn(f[12], 0.0, kInf, &c.final_rate_deg_s) && ParseIn(f[13], 0.0, kInf, &c.sim_time_s) &&
-      ParseNumber(f[14], &c.inconsistent_readings) && c.inconsistent_readings >= 0;
+      ParseNumber(f[14], &c.inconsistent_readings) && c.inconsistent_readings >= 0 &&
+      ParseBool(f[15], &c.eclipse_at_start) && ParseIn(f[16], 0.0, kInf, &c.eclipse_s);
   if (!ok || c.success != !f[3].empty()) return std::nullopt;
   if (!f[3].empty()) c.acquisition_time_s = acquisition;
   return c;

@@ -17,14 +17,14 @@ namespace heliotrope::io {
 inline constexpr const char* kCasesHeader =
     "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
     "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_s,"
-    "sim_time_s,inconsistent_readings";
+    "sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s";
 inline constexpr const char* kFailuresHeader = "case,seed,reason";
 
 /// One row and its newline; acquisition_time_s is empty for a failed case.
 std::string FormatCaseRow(const campaign::CaseRecord& record);
 
 /// The record of a row (without its newline), or nothing when it is not a well-formed row:
-/// 15 fields, finite numbers in their ranges (angles 0..180 deg, counts and times >= 0), an
+/// 17 fields, finite numbers in their ranges (angles 0..180 deg, counts and times >= 0), an
 /// acquisition time exactly when success is true.
 std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line);
 

@@ -50,27 +50,66 @@ bool ModeLog::Observe(const SpacecraftModel& /*model*/, const RunState& /*state*
 
 void ModeLog::Report(RunResult* result) { result->modes = modes_; }
 
+SuccessMonitor::SuccessMonitor() {
+  pending_exits_ns_.reserve(kReserved);
+  reacquisitions_s_.reserve(kReserved);
+}
+
+// The light's figures: first visibility, time in eclipse, eclipse exits after success.
+void SuccessMonitor::WatchLight(const SpacecraftModel& model, const Cycle& cycle) {
+  const double fraction = cycle.sun.fraction;
+  if (first_visible_ns_ < 0 && fraction > 0.0) first_visible_ns_ = cycle.t_ns;
+  const bool shadow = fraction < 1.0;
+  if (cycle.t_ns == 0) eclipse_at_start_ = shadow;
+  if (shadow) {
+    eclipse_ns_ += model.period_ns;
+  } else if (in_eclipse_ && success_) {
+    pending_exits_ns_.push_back(cycle.t_ns);
+  }
+  in_eclipse_ = shadow;
+}
+
 bool SuccessMonitor::Observe(const SpacecraftModel& model, const RunState& state,
                              const Cycle& cycle) {
+  WatchLight(model, cycle);
   const bool good =
       cycle.sun_B.dot(model.controller.params().e_target_B) >= model.cos_success_angle &&
-      state.x.w_NB_B.cwiseAbs().maxCoeff() <= model.scenario.success.rate_rad_s;
+      state.x.w_NB_B.cwiseAbs().maxCoeff() <= model.scenario.success.rate_rad_s &&
+      cycle.sun.fraction >= 1.0;
   if (!good) {
     window_start_ns_ = -1;
   } else if (window_start_ns_ < 0) {
     window_start_ns_ = cycle.t_ns;
   }
-  if (window_start_ns_ >= 0 && cycle.t_ns - window_start_ns_ >= model.window_ns && !success_) {
+  if (window_start_ns_ < 0 || cycle.t_ns - window_start_ns_ < model.window_ns) return false;
+  if (!success_) {
     success_ = true;
-    acquisition_time_s_ = static_cast<double>(window_start_ns_) / 1e9;
+    // (The Sun is visible by the window's start: it is in full sunlight then.)
+    acquisition_time_s_ = static_cast<double>(window_start_ns_ - first_visible_ns_) / 1e9;
     return model.scenario.stop_at_success;
   }
+  // Every exit before this window's start (a shadow breaks a window, so all pending ones).
+  for (const std::int64_t exit_ns : pending_exits_ns_)
+    reacquisitions_s_.push_back(static_cast<double>(window_start_ns_ - exit_ns) / 1e9);
+  pending_exits_ns_.clear();
   return false;
 }
 
 void SuccessMonitor::Report(RunResult* result) {
   result->success = success_;
   result->acquisition_time_s = acquisition_time_s_;
+  result->eclipse_s = static_cast<double>(eclipse_ns_) / 1e9;
+  result->eclipse_at_start = eclipse_at_start_;
+  result->sun_first_visible_s.reset();
+  if (first_visible_ns_ >= 0)
+    result->sun_first_visible_s = static_cast<double>(first_visible_ns_) / 1e9;
+  result->reacquisitions_after_eclipse_s = reacquisitions_s_;
+  result->reacquisition_incomplete = !pending_exits_ns_.empty();
+  result->max_reacquisition_after_eclipse_s.reset();
+  if (!reacquisitions_s_.empty()) {
+    result->max_reacquisition_after_eclipse_s =
+        *std::max_element(reacquisitions_s_.begin(), reacquisitions_s_.end());
+  }
 }
 
 bool TraceRecorder::Observe(const SpacecraftModel& /*model*/, const RunState& state,
@@ -87,7 +126,8 @@ bool TraceRecorder::Observe(const SpacecraftModel& /*model*/, const RunState& st
           .q_NB = state.x.q_NB,
           .mode = cycle.mode,
           .lit = estimate.lit,
-          .fuel_kg = state.tally.fuel_kg});
+          .fuel_kg = state.tally.fuel_kg,
+          .sun_fraction = cycle.sun.fraction});
   return false;
 }
 

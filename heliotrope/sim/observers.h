@@ -42,16 +42,30 @@ class ModeLog final : public CycleObserver {
 };
 
 /// docs/specification.md §5's success: pointing and every rate component within bounds,
-/// without a break, for the window. Ends the run at success when the scenario asks.
+/// in full sunlight (visible fraction 1), without a break, for the window; acquisition
+/// counts from the first cycle in which the Sun is visible (fraction > 0). Ends the run at
+/// success when the scenario asks; otherwise measures the re-acquisition after each eclipse
+/// exit (RunResult). Room for kReserved re-acquisitions is taken at set-up.
 class SuccessMonitor final : public CycleObserver {
  public:
+  static constexpr std::size_t kReserved = 256;
+  SuccessMonitor();
   bool Observe(const SpacecraftModel& model, const RunState& state, const Cycle& cycle) override;
   void Report(RunResult* result) override;
 
  private:
+  void WatchLight(const SpacecraftModel& model, const Cycle& cycle);
+
   std::int64_t window_start_ns_ = -1;  // start of the current success window; -1: none
   bool success_ = false;
   std::optional<double> acquisition_time_s_;
+  std::int64_t first_visible_ns_ = -1;  // first cycle with fraction > 0; -1: not yet
+  std::int64_t eclipse_ns_ = 0;         // cycles with fraction < 1, times the period
+  bool eclipse_at_start_ = false;
+  bool in_eclipse_ = false;             // the last cycle had fraction < 1
+  std::vector<std::int64_t> pending_exits_ns_;  // eclipse exits after success, not yet
+                                               // followed by a complete success window
+  std::vector<double> reacquisitions_s_;
 };
 
 /// Hands each cycle's TraceRow to a callback.

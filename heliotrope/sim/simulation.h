@@ -121,7 +121,8 @@ struct TraceRow {
   Eigen::Quaterniond q_NB;
   control::Mode mode;
   int lit;
-  double fuel_kg;  ///< [kg] used so far
+  double fuel_kg;             ///< [kg] used so far
+  double sun_fraction = 1.0;  ///< [-] visible fraction of the solar disc (1 without an environment)
 };
 
 struct ModeChange {
@@ -131,7 +132,8 @@ struct ModeChange {
 
 struct RunResult {
   bool success = false;
-  std::optional<double> acquisition_time_s;  ///< [s] start of the success window
+  /// [s] start of the success window, counted from sun_first_visible_s (docs/specification.md §5)
+  std::optional<double> acquisition_time_s;
   double fuel_kg = 0.0;
   long pulses = 0;
   double impulse_n_s = 0.0;
@@ -151,6 +153,21 @@ struct RunResult {
   /// estimators that do not fit the model, paper and wls)
   long inconsistent_readings = 0;
   std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
+  // The Sun's visibility (an environment's eclipses; without one the Sun is always in full
+  // sunlight: 0, 0, none, false).
+  double eclipse_s = 0.0;  ///< [s] control cycles with a visible fraction < 1, times the period
+  bool eclipse_at_start = false;  ///< the visible fraction at t = 0 is < 1
+  /// [s] the first cycle with a visible fraction > 0; unset if the Sun never shows
+  std::optional<double> sun_first_visible_s = 0.0;
+  /// [s] after the first success, for each exit from an eclipse to full sunlight (with
+  /// sim.stop_at_success = false): the time from the exit to the start of the next complete
+  /// success window, in order
+  std::vector<double> reacquisitions_after_eclipse_s;
+  /// [s] the largest of them; unset when no eclipse ends after the first success
+  std::optional<double> max_reacquisition_after_eclipse_s;
+  /// an eclipse ended after the first success and no success window completed after it
+  /// before the run ended (it is not in reacquisitions_after_eclipse_s)
+  bool reacquisition_incomplete = false;
   /// Empty, or why the run stopped early as a failure: the state stopped being finite, or
   /// the body rate exceeded 1 rad per integration step (a torque far beyond the thrusters':
   /// RK4 no longer follows it). The final figures are those of the last good state.
