@@ -24,6 +24,8 @@ std::string_view ModeName(Mode mode) {
       return "turn";
     case Mode::kHold:
       return "hold";
+    case Mode::kWait:
+      return "wait";
   }
   return "unknown";
 }
@@ -62,9 +64,22 @@ CsoController::CsoController(const ControllerParams& params, const sensor::Senso
   // The Sun enters the field of view within half a turn unless it lies near the axis: switch
   // after a little more than half a turn.
   search_turn_s_ = 0.55 * kTwoPi / params_.search_rate_rad_s;
+  search_limit_s_ = params_.search_max_turns * kTwoPi / params_.search_rate_rad_s;
   const Eigen::Vector3d j = body.inertia().diagonal();
   kd_ = 2.0 * params_.damping * params_.bandwidth_rad_s * j;
   rate_gain_ = 2.0 * params_.bandwidth_rad_s / params_.damping;  // (4 J ω_n²) / (2 ζ J ω_n)
+}
+
+// The mode without a reading: search, until the bounded search is spent; then wait, until
+// the retry period is over; then search again.
+Mode CsoController::DarkMode(ControllerState* state) const {
+  if (state->mode == Mode::kWait) {
+    if (state->wait_s < params_.search_retry_s) return Mode::kWait;
+    state->search_s = 0.0;
+    return Mode::kSearch;
+  }
+  // (search_s is 0 unless the last cycle searched.)
+  return state->search_s < search_limit_s_ ? Mode::kSearch : Mode::kWait;
 }
 
 ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state) const {
@@ -76,7 +91,7 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
 
   Mode& mode = state->mode;
   if (!in.sun_valid) {
-    mode = Mode::kSearch;
+    mode = DarkMode(state);
   } else if (mode == Mode::kRateDamping ? w_max > params_.rate_damping_exit_rad_s
                                         : w_max > params_.rate_damping_enter_rad_s) {
     mode = Mode::kRateDamping;
@@ -86,6 +101,7 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
     mode = error.alpha_c < params_.hold_enter_rad ? Mode::kHold : Mode::kTurn;
   }
   if (mode != Mode::kSearch) state->search_s = 0.0;
+  if (mode != Mode::kWait) state->wait_s = 0.0;
   out.mode = mode;
   out.alpha_c_rad = in.sun_valid ? error.alpha_c : 0.0;
 
@@ -94,6 +110,8 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
     const bool alternate = static_cast<long>(state->search_s / search_turn_s_) % 2 == 1;
     w_cmd = params_.search_rate_rad_s * (alternate ? search_alt_B_ : search_B_);
     state->search_s += params_.period_s;
+  } else if (mode == Mode::kWait) {
+    state->wait_s += params_.period_s;  // ω_c = 0: the rates damped to the dead band
   } else if (mode == Mode::kTurn || mode == Mode::kHold) {
     w_cmd = -rate_gain_ * error.sigma;
     const double norm = w_cmd.norm();

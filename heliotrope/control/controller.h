@@ -13,9 +13,12 @@
 /// Modes: search (no face lit: a constant rate about a body axis perpendicular to the
 /// sensor boresight, the other rates damped; after 0.55 turn without the Sun the axis
 /// changes to the other perpendicular, boresight × axis, since a Sun near the first axis
-/// stays at the edge of the field of view), rate damping (a rate component above
-/// `rate_damping_enter`, until all are below `rate_damping_exit`), turn, and hold (α_c below
-/// `hold_enter`, until it exceeds `hold_exit`).
+/// stays at the edge of the field of view) for at most `search_max_turns` revolutions of
+/// search angle, then wait (the rates damped to the dead band and held: no fuel but on rate
+/// damping, for a Sun hidden by an eclipse) until `search_retry_s` has passed, then the
+/// bounded search again; a lit face ends either at once. Rate damping (a rate component
+/// above `rate_damping_enter`, until all are below `rate_damping_exit`), turn, and hold (α_c
+/// below `hold_enter`, until it exceeds `hold_exit`).
 
 #include <Eigen/Core>
 #include <array>
@@ -30,9 +33,9 @@
 
 namespace heliotrope::control {
 
-enum class Mode { kRateDamping, kSearch, kTurn, kHold };
+enum class Mode { kRateDamping, kSearch, kTurn, kHold, kWait };
 
-/// "rate_damping", "search", "turn", "hold".
+/// "rate_damping", "search", "turn", "hold", "wait".
 std::string_view ModeName(Mode mode);
 
 struct ControllerParams {
@@ -46,6 +49,10 @@ struct ControllerParams {
   double rate_damping_exit_rad_s = 0.013962634015954637;     ///< [rad/s] 0.8°/s, all axes
   double search_rate_rad_s = 0.008726646259971648;           ///< [rad/s] 0.5°/s
   Eigen::Vector3d search_axis_B = Eigen::Vector3d::UnitX();  ///< [-] ⟂ to the boresight in B
+  /// [-] revolutions of search angle (search rate × time) one search makes before it waits:
+  /// one pass of the search pattern, 0.55 turn about each axis (docs/control.md)
+  double search_max_turns = 1.1;
+  double search_retry_s = 3000.0;  ///< [s] time in wait before the search is tried again
   double hold_enter_rad = 0.017453292519943295;  ///< [rad] α_c below which the mode is hold (1°)
   double hold_exit_rad = DegToRad(3.0);  ///< [rad] α_c above which hold returns to turn (3°)
   Eigen::Vector3d e_target_B{0.0, 0.0, -1.0};  ///< [-] eq. (8): the commanded Sun direction in B
@@ -69,6 +76,7 @@ struct ControlInput {
 struct ControllerState {
   Mode mode = Mode::kRateDamping;
   double search_s = 0.0;               ///< [s] time in the current search (for the axis switch)
+  double wait_s = 0.0;                 ///< [s] time in the current wait
   std::array<int, 3> firing{0, 0, 0};  ///< sign of the couple firing on each axis, 0 if none
 };
 
@@ -113,6 +121,9 @@ class CsoController {
   Eigen::Vector3d search_B_;      // unit
   Eigen::Vector3d search_alt_B_;  // unit: boresight × search axis
   double search_turn_s_;          // [s] time on one axis before switching
+  double search_limit_s_;         // [s] time of one bounded search
+
+  Mode DarkMode(ControllerState* state) const;
 };
 
 }  // namespace heliotrope::control

@@ -216,6 +216,14 @@ std::vector<Parameter> ControlRows() {
       Dir<&C::search_axis_B>("control.search_axis_b", "search_axis_B",
                              "the search turns about this body axis, perpendicular to the "
                              "boresight"),
+      P<&C::search_max_turns>("control.search_max_turns", "search_max_turns", kNone,
+                              Positive(1000.0),
+                              "revolutions of search angle (search rate * time) before the "
+                              "search gives up and waits:\nthe rates damped and held, no fuel "
+                              "spent but on rate damping (a Sun hidden by an eclipse)"),
+      P<&C::search_retry_s>("control.search_retry_s", "search_retry_s", kSec, Positive(kMaxTimeS),
+                            "time in wait before the bounded search is tried again; default "
+                            "longer than the longest\nlunar eclipse at 100 km (~48 min)"),
       P<&C::hold_enter_rad>("control.hold_enter_deg", "hold_enter_rad", kDegU, Positive(180.0),
                             "hold starts when the estimated angle to the target is below this"),
       P<&C::hold_exit_rad>("control.hold_exit_deg", "hold_exit_rad", kDegU, Positive(180.0),

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -152,6 +154,70 @@ TEST(ControllerTest, ThrusterLayoutsBeyondTheBufferAreRefused) {
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("24"), std::string::npos) << e.what();
   }
+}
+
+// The safe mode in the dark: a bounded search (search_max_turns revolutions of search angle,
+// at the search rate), then wait with the rates damped (ω_c = 0: the relay fires only against
+// a rate outside the dead band), the search again after search_retry_s, and a lit face ends
+// either at once.
+TEST(ControllerTest, TheDarkSearchIsBoundedThenWaitsAndRetriesAndALitFaceEndsIt) {
+  Fixture f;
+  f.params.search_max_turns = 1.0;
+  f.params.search_retry_s = 300.0;
+  const CsoController c(f.params, f.mount, f.body, f.thrusters);
+  const double T = f.params.period_s;
+  const long search_cycles = std::lround(kTwoPi / f.params.search_rate_rad_s / T);  // 7200
+  const long retry_cycles = std::lround(f.params.search_retry_s / T);
+  ControllerState s;
+  const ControlInput dark{.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d::Zero()};
+  // The search runs for one revolution of search angle, no longer.
+  long searched = 0;
+  while (c.Step(dark, &s).mode == Mode::kSearch) ASSERT_LT(++searched, 2 * search_cycles);
+  EXPECT_NEAR(static_cast<double>(searched), static_cast<double>(search_cycles), 1.0);
+  EXPECT_EQ(s.mode, Mode::kWait);
+  EXPECT_EQ(ModeName(Mode::kWait), "wait");
+  // In wait, at rest: nothing fires; a rate inside the dead band: nothing; outside: damped.
+  long waited = 1;
+  const double db = f.params.rate_deadband_rad_s;
+  for (; waited < retry_cycles / 2; ++waited) {
+    const ControlOutput out = c.Step(dark, &s);
+    ASSERT_EQ(out.mode, Mode::kWait);
+    ASSERT_EQ(out.sign, (std::array<int, 3>{0, 0, 0}));
+  }
+  ControlOutput out =
+      c.Step({.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d(0.9 * db, 0, 0)}, &s);
+  EXPECT_EQ(out.mode, Mode::kWait);
+  EXPECT_EQ(out.sign[0], 0);
+  out = c.Step({.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d(0, -3.0 * db, 0)}, &s);
+  EXPECT_EQ(out.mode, Mode::kWait);
+  EXPECT_EQ(out.sign[1], +1);  // against the rate
+  s.firing = {0, 0, 0};
+  waited += 2;
+  // After the retry period, the search again, from its first axis, as long as before.
+  while (c.Step(dark, &s).mode == Mode::kWait) ASSERT_LT(++waited, 2 * retry_cycles);
+  EXPECT_NEAR(static_cast<double>(waited), static_cast<double>(retry_cycles), 1.0);
+  EXPECT_EQ(s.mode, Mode::kSearch);
+  const ControlOutput searching = c.Step(dark, &s);
+  EXPECT_EQ(searching.mode, Mode::kSearch);
+  EXPECT_EQ(searching.sign[0], +1);  // about +X (search_axis_b) at 0.5°/s, from rest
+  searched = 2;
+  while (c.Step(dark, &s).mode == Mode::kSearch) ASSERT_LT(++searched, 2 * search_cycles);
+  EXPECT_NEAR(static_cast<double>(searched), static_cast<double>(search_cycles), 1.0);
+  // A lit face ends the wait at once.
+  EXPECT_EQ(s.mode, Mode::kWait);
+  EXPECT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kTurn);
+  // ... and the next dark spell starts a whole bounded search again.
+  EXPECT_EQ(c.Step(dark, &s).mode, Mode::kSearch);
+  EXPECT_EQ(s.wait_s, 0.0);
+}
+
+TEST(ControllerTest, TheSearchBoundAndRetryAreValidated) {
+  Fixture f;
+  f.params.search_max_turns = 0.0;
+  EXPECT_THROW(CsoController(f.params, f.mount, f.body, f.thrusters), ParameterError);
+  f.params.search_max_turns = 1.0;
+  f.params.search_retry_s = -1.0;
+  EXPECT_THROW(CsoController(f.params, f.mount, f.body, f.thrusters), ParameterError);
 }
 
 }  // namespace
