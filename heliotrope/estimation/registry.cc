@@ -28,11 +28,14 @@ void ValidateEstimatorName(std::string_view name) {
 
 std::unique_ptr<SunEstimator> MakeEstimator(std::string_view name,
                                             const sensor::PyramidSensor& sensor,
-                                            double consistency_tolerance) {
+                                            double consistency_tolerance, double coast_max_s) {
   ValidateEstimatorName(name);
   ValidateConsistencyTolerance(consistency_tolerance);
   if (name == "model") return std::make_unique<ModelEstimator>(sensor, consistency_tolerance);
-  if (name == "tracking") return std::make_unique<TrackingEstimator>(sensor, consistency_tolerance);
+  if (name == "tracking") {
+    return std::make_unique<TrackingEstimator>(sensor, consistency_tolerance, 0.08726646259971647,
+                                               1e-9, coast_max_s);
+  }
   if (name == "wls") return std::make_unique<WlsEstimator>(sensor);
   return std::make_unique<PaperEstimator>(sensor);
 }

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "heliotrope/estimation/sun_estimate.h"
+#include "heliotrope/estimation/tracking_estimator.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 
 namespace heliotrope::estimation {
@@ -19,10 +20,12 @@ std::span<const std::string_view> EstimatorNames();
 /// that fit the model (model, tracking) call a reading inconsistent when their best fit misses
 /// it by more than `consistency_tolerance` [× I_max]. Throws ParameterError ("estimator")
 /// naming the allowed names when there is none of that name, or ("consistency_tolerance")
-/// for a tolerance that is not finite and > 0.
+/// for a tolerance that is not finite and > 0. `coast_max_s` [s]: the tracking estimator's
+/// longest coast through an eclipse (TrackingEstimator).
 std::unique_ptr<SunEstimator> MakeEstimator(
     std::string_view name, const sensor::PyramidSensor& sensor,
-    double consistency_tolerance = kDefaultConsistencyTolerance);
+    double consistency_tolerance = kDefaultConsistencyTolerance,
+    double coast_max_s = kDefaultCoastMaxS);
 
 /// Throws like MakeEstimator when `name` is not an estimator's name.
 void ValidateEstimatorName(std::string_view name);

@@ -30,6 +30,8 @@ std::string_view StatusName(EstimateStatus status) {
       return "over_range";
     case EstimateStatus::kInconsistent:
       return "inconsistent";
+    case EstimateStatus::kCoasting:
+      return "coasting";
   }
   return "unknown";
 }
@@ -81,6 +83,9 @@ std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& 
           "no Sun direction gives these currents: the sensor model's best fit misses them by "
           "{:.3g} I_max; readings must be within the consistency tolerance {:.3g} I_max of a fit",
           estimate.residual, consistency_tolerance);
+    case EstimateStatus::kCoasting:
+      return "no reading to use: the track, propagated with the gyro, says the Sun is well "
+             "inside the field of view (an eclipse)";
   }
   return "unknown status";
 }

@@ -33,10 +33,15 @@ enum class EstimateStatus {
   /// by more than the estimator's consistency tolerance (`residual`). Only the estimators that
   /// fit the model (model, tracking) say so; the paper's and wls answer as they always do.
   kInconsistent,
+  /// No reading to use (no face lit, or one that no direction fits, as when an eclipse's
+  /// penumbra dims the cells) while a track says the Sun is well inside the field of view:
+  /// sun_S is the track propagated with the gyro, steered by like an estimate. Only the
+  /// tracking estimator says so (docs/estimators.md), for at most its coasting time.
+  kCoasting,
 };
 
 /// The status as written in JSON and CSV: "ok", "no_sun", "not_finite", "negative",
-/// "over_range", "inconsistent".
+/// "over_range", "inconsistent", "coasting".
 std::string_view StatusName(EstimateStatus status);
 
 struct SunEstimate {
@@ -130,6 +135,7 @@ struct EstimatorState {
   bool valid = false;                   ///< a track exists
   Eigen::Vector3d sun_S{1.0, 0.0, 0.0};  ///< [-] the last estimate, unit, in S
   long resets = 0;  ///< times the track restarted from the snapshot (the first start included)
+  double coast_s = 0.0;  ///< [s] how long the track has coasted without a reading (tracking)
 };
 
 /// Every sun-direction estimator, stateless (paper, wls, model) or stateful (tracking):

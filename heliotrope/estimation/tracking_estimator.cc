@@ -1,6 +1,10 @@
 #include "heliotrope/estimation/tracking_estimator.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
+
+#include "heliotrope/core/parameter_error.h"
 
 #include "heliotrope/math/angles.h"
 
@@ -8,10 +12,16 @@ namespace heliotrope::estimation {
 
 TrackingEstimator::TrackingEstimator(const sensor::PyramidSensor& sensor,
                                      double consistency_tolerance, double reset_angle_rad,
-                                     double tolerance)
+                                     double tolerance, double coast_max_s)
     : sensor_(sensor),
       model_(sensor, consistency_tolerance, tolerance),
-      reset_angle_(reset_angle_rad) {}
+      reset_angle_(reset_angle_rad),
+      cos_alpha_gr_(std::cos(sensor::AlphaGr(sensor.params().beta))),
+      coast_max_s_(coast_max_s) {
+  if (!(coast_max_s > 0.0) || !std::isfinite(coast_max_s)) {
+    throw ParameterError("coast_max_s", fmt::format("{}", coast_max_s), "a finite time > 0 s");
+  }
+}
 
 SunEstimate TrackingEstimator::Estimate(const sensor::Currents& currents) const {
   return model_.Estimate(currents);
@@ -70,13 +80,65 @@ Eigen::Vector3d TrackingEstimator::Correct(const sensor::Currents& currents,
   return snap.candidates[static_cast<std::size_t>(best)];
 }
 
+namespace {
+
+// The Sun turns at −ω_S in S over the reading's interval.
+Eigen::Vector3d Propagate(const Reading& reading, const Eigen::Vector3d& sun_S) {
+  const Eigen::Vector3d& w_S = reading.w_S;
+  const double angle = w_S.norm() * reading.dt_s;
+  if (!(angle > 0.0)) return sun_S;
+  return Eigen::AngleAxisd(-angle, w_S / w_S.norm()) * sun_S;
+}
+
+}  // namespace
+
+// Whether `currents` are the model's at `p` dimmed by one common factor below 1 (a penumbra),
+// within the consistency tolerance: the least-squares factor f = Σ i m / Σ m².
+bool TrackingEstimator::DimmedAt(const sensor::Currents& currents, const Eigen::Vector3d& p) const {
+  const sensor::Currents m = sensor::MeasureCurrents(sensor_, p);
+  double im = 0.0, mm = 0.0;
+  for (int n = 0; n < 4; ++n) {
+    im += currents[n] * m[n];
+    mm += m[n] * m[n];
+  }
+  if (!(mm > 0.0)) return false;
+  const double f = im / mm;
+  if (!(f < 1.0)) return false;
+  const double limit = model_.consistency_tolerance() * sensor_.params().i_max;
+  for (int n = 0; n < 4; ++n) {
+    if (!(std::abs(currents[n] - f * m[n]) <= limit)) return false;
+  }
+  return true;
+}
+
+// Without a reading to use — no face lit, or a reading no direction fits that is the
+// track's Sun dimmed (a penumbra) — the track propagated, when it says the Sun is where
+// every face would be lit and the coast is not spent: the estimate becomes it, status
+// kCoasting. Returns false when the track cannot coast.
+bool TrackingEstimator::Coast(const Reading& reading, EstimatorState* state,
+                              SunEstimate* snap) const {
+  const bool dark = snap->status == EstimateStatus::kNoSun;
+  if (!state->valid || (!dark && snap->status != EstimateStatus::kInconsistent)) return false;
+  const Eigen::Vector3d p = UnitOrBoresight(Propagate(reading, state->sun_S));
+  if (p.x() < cos_alpha_gr_ || state->coast_s >= coast_max_s_) return false;
+  if (!dark && !DimmedAt(reading.currents, p)) return false;
+  state->coast_s += reading.dt_s;
+  state->sun_S = p;
+  snap->status = EstimateStatus::kCoasting;
+  snap->sun_S = p;
+  return true;
+}
+
 SunEstimate TrackingEstimator::Update(const Reading& reading, EstimatorState* state) const {
   const sensor::Currents& currents = reading.currents;
   SunEstimate snap = model_.Estimate(currents);
   if (!snap.ok()) {
+    if (Coast(reading, state, &snap)) return snap;
     state->valid = false;  // the Sun is lost: the next estimate restarts the track
+    state->coast_s = 0.0;
     return snap;
   }
+  state->coast_s = 0.0;
   if (!state->valid) {
     state->valid = true;
     ++state->resets;
@@ -84,10 +146,7 @@ SunEstimate TrackingEstimator::Update(const Reading& reading, EstimatorState* st
     return snap;
   }
   // Predict: the Sun turns at −ω_S in S.
-  const Eigen::Vector3d& w_S = reading.w_S;
-  const double angle = w_S.norm() * reading.dt_s;
-  Eigen::Vector3d p = state->sun_S;
-  if (angle > 0.0) p = Eigen::AngleAxisd(-angle, w_S / w_S.norm()) * p;
+  const Eigen::Vector3d p = Propagate(reading, state->sun_S);
 
   Eigen::Vector3d corrected = Correct(currents, snap, p);
   if (AngleBetween(p, corrected) > reset_angle_) {

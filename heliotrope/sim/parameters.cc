@@ -135,6 +135,11 @@ std::vector<Parameter> SensorAndInitialRows() {
           "docs/estimators.md),\n\"model\" (inverts the full sensor model: shading, cut-off, "
           "dark faces; one reading at a\ntime), \"wls\" (weighted least squares baseline) or "
           "\"paper\" (docs/specification.md section 3, the paper's)"),
+      P<&S::coast_max_s>("estimator.coast_max_s", "coast_max_s", kSec, Positive(kMaxTimeS),
+                         "tracking: the longest time the track coasts on the gyro with no "
+                         "reading while it says the Sun\nis where every face would be lit (an "
+                         "eclipse); default longer than the longest lunar eclipse\nat 100 km "
+                         "(~48 min)"),
       P<&InitialSunAngles::alpha_rad>("initial.sun_alpha_deg", "alpha_rad", kDegU,
                                       Between(0.0, 180.0),
                                       "where the Sun is first seen in the sensor frame: "

@@ -81,6 +81,9 @@ struct Scenario {
       Eigen::Vector3d::Zero();           ///< [rad] rotation vector
                                          ///< of the true sensor frame from the nominal one
   std::string estimator_name = "tracking";  ///< estimation::MakeEstimator's name
+  /// [s] the tracking estimator's longest coast without a reading (an eclipse;
+  /// estimation::kDefaultCoastMaxS)
+  double coast_max_s = 3600.0;
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Vector3d(700.0, 650.0, 550.0).asDiagonal();
   std::vector<dynamics::Thruster> thrusters = CouplesThrusters(CouplesParams{});
   /// What the controller believes (gains, couple torques); when unset, the truth above.

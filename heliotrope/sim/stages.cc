@@ -75,7 +75,8 @@ class Estimate final : public CycleStage {
   }
 };
 
-// The control law and its thruster pulses; with control off, no pulses.
+// The control law and its thruster pulses; with control off, no pulses. A coasting estimate
+// (the tracking estimator through an eclipse) is steered by like an estimate.
 class Command final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
@@ -84,7 +85,10 @@ class Command final : public CycleStage {
     cycle->commanded = model.scenario.control_enabled;
     if (!cycle->commanded) return;
     const control::ControlOutput out = model.controller.Step(
-        {.sun_valid = cycle->estimate.ok(), .sun_S = cycle->guide_S, .w_B = state->w_meas_B},
+        {.sun_valid = cycle->estimate.ok() ||
+                      cycle->estimate.status == estimation::EstimateStatus::kCoasting,
+         .sun_S = cycle->guide_S,
+         .w_B = state->w_meas_B},
         &state->controller);
     cycle->mode = out.mode;
     state->n_pulses = model.controller.Pulses(out, state->pulses);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
+#include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/model_estimator.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
@@ -80,10 +81,12 @@ TEST(TrackingEstimatorTest, ReseedsFromTheSnapshotWhenTheSunIsReacquired) {
     ASSERT_TRUE(tracking.Update({i, path.w_S, 0.1}, &state).ok());
   }
   ASSERT_TRUE(state.valid);
-  // The Sun leaves the field of view: the track is dropped.
+  // The cells go dark while the track says the Sun is well inside the field of view (α ≈ 20°
+  // < α_gr): an eclipse, so the track coasts (kCoasting, still valid; the Sun leaving the
+  // field is NoCoastWhenTheTrackIsNotWellInsideTheFieldOfView below).
   const SunEstimate lost = tracking.Update({{0.0, 0.0, 0.0, 0.0}, path.w_S, 0.1}, &state);
-  EXPECT_EQ(lost.status, EstimateStatus::kNoSun);
-  EXPECT_FALSE(state.valid);
+  EXPECT_EQ(lost.status, EstimateStatus::kCoasting);
+  EXPECT_TRUE(state.valid);
   // It comes back elsewhere, in the mirror band (68°, 40°): whatever the old track predicts,
   // the new one starts from the snapshot's pick, exactly.
   const sensor::Currents back =
@@ -139,6 +142,66 @@ TEST(TrackingEstimatorTest, TheRegistryBuildsItAndAReadingAloneIsTheSnapshot) {
   MakeEstimator("paper", sensor)->Update({i, path.w_S, 0.1}, &untouched);
   EXPECT_FALSE(untouched.valid);
   EXPECT_EQ(untouched.resets, 0);
+}
+
+// Through a dark interval (an eclipse: all four currents zero) the track coasts on the gyro:
+// against the closed-form rotation of the Sun in S it stays exact (an exact gyro), its status
+// is kCoasting, and after the coasting limit the Sun is lost (no_sun, the track dropped).
+TEST(TrackingEstimatorTest, ThroughADarkIntervalTheTrackCoastsOnTheGyroUntilItsLimit) {
+  const PyramidSensor sensor = DefaultSensor();
+  const double coast_max_s = 50.0;
+  const TrackingEstimator tracking(sensor, kDefaultConsistencyTolerance, 0.08726646259971647,
+                                   1e-9, coast_max_s);
+  // A slow turn keeping the Sun within 10..40° of the boresight (α_gr = 60°).
+  const Eigen::Vector3d s0 = SunFromAngles(DegToRad(25.0), DegToRad(40.0));
+  const Eigen::Vector3d w_S = DegToRad(0.3) * Eigen::Vector3d(1.0, 0.2, -0.1).normalized();
+  const double dt_s = 0.1;
+  const sensor::Currents dark{0.0, 0.0, 0.0, 0.0};
+  EstimatorState state;
+  int coasted = 0;
+  double worst_rad = 0.0;
+  for (int k = 0; k <= 1200; ++k) {
+    const Eigen::Vector3d truth = SunAt(s0, w_S, k * dt_s);
+    ASSERT_LT(OffBoresightAngle(truth), sensor::AlphaGr(sensor.params().beta));
+    const bool eclipse = k >= 100 && k < 900;  // dark from 10 s to 90 s
+    const SunEstimate e =
+        tracking.Update({eclipse ? dark : sensor::MeasureCurrents(sensor, truth), w_S, dt_s},
+                        &state);
+    ASSERT_TRUE(e.sun_S.allFinite());
+    ASSERT_NEAR(e.sun_S.norm(), 1.0, 1e-12);
+    if (!eclipse) {
+      ASSERT_TRUE(e.ok()) << "cycle " << k;
+      ASSERT_LT(AngleBetween(e.sun_S, truth), 1e-6) << "cycle " << k;
+    } else if (e.status == EstimateStatus::kCoasting) {
+      ++coasted;
+      ASSERT_EQ(coasted, k - 99) << "a coast is one spell, from the first dark cycle";
+      worst_rad = std::max(worst_rad, AngleBetween(e.sun_S, truth));
+    } else {
+      ASSERT_EQ(e.status, EstimateStatus::kNoSun) << "cycle " << k;
+      ASSERT_FALSE(state.valid);
+    }
+  }
+  // 50 s of coasting at 0.1 s, then the Sun lost for the 30 s left of the dark.
+  EXPECT_NEAR(coasted, 500, 1);
+  EXPECT_LT(worst_rad, 1e-9);
+  EXPECT_EQ(StatusName(EstimateStatus::kCoasting), "coasting");
+}
+
+// With the track's Sun near the edge of the field of view (α > α_gr) darkness is the Sun
+// leaving it: no coast, the Sun is lost at once, as without coasting.
+TEST(TrackingEstimatorTest, NoCoastWhenTheTrackIsNotWellInsideTheFieldOfView) {
+  const PyramidSensor sensor = DefaultSensor();
+  const TrackingEstimator tracking(sensor);
+  const Eigen::Vector3d sun = SunFromAngles(DegToRad(70.0), DegToRad(10.0));
+  EstimatorState state;
+  ASSERT_TRUE(tracking.Update({sensor::MeasureCurrents(sensor, sun), Eigen::Vector3d::Zero(), 0.1},
+                              &state)
+                  .ok());
+  const SunEstimate e =
+      tracking.Update({sensor::Currents{0, 0, 0, 0}, Eigen::Vector3d::Zero(), 0.1}, &state);
+  EXPECT_EQ(e.status, EstimateStatus::kNoSun);
+  EXPECT_FALSE(state.valid);
+  EXPECT_THROW(TrackingEstimator(sensor, 0.044, 0.0873, 1e-9, 0.0), ParameterError);
 }
 
 }  // namespace
