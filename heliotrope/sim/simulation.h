@@ -81,6 +81,9 @@ struct Scenario {
       Eigen::Vector3d::Zero();           ///< [rad] rotation vector
                                          ///< of the true sensor frame from the nominal one
   std::string estimator_name = "tracking";  ///< estimation::MakeEstimator's name
+  /// [s] the tracking estimator's longest coast without a reading (an eclipse;
+  /// estimation::kDefaultCoastMaxS)
+  double coast_max_s = 3600.0;
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Vector3d(700.0, 650.0, 550.0).asDiagonal();
   std::vector<dynamics::Thruster> thrusters = CouplesThrusters(CouplesParams{});
   /// What the controller believes (gains, couple torques); when unset, the truth above.
@@ -121,7 +124,8 @@ struct TraceRow {
   Eigen::Quaterniond q_NB;
   control::Mode mode;
   int lit;
-  double fuel_kg;  ///< [kg] used so far
+  double fuel_kg;             ///< [kg] used so far
+  double sun_fraction = 1.0;  ///< [-] visible fraction of the solar disc (1 without an environment)
 };
 
 struct ModeChange {
@@ -131,7 +135,8 @@ struct ModeChange {
 
 struct RunResult {
   bool success = false;
-  std::optional<double> acquisition_time_s;  ///< [s] start of the success window
+  /// [s] start of the success window, counted from sun_first_visible_s (docs/specification.md §5)
+  std::optional<double> acquisition_time_s;
   double fuel_kg = 0.0;
   long pulses = 0;
   double impulse_n_s = 0.0;
@@ -141,6 +146,9 @@ struct RunResult {
   double max_angle_err_rad = 0.0;  ///< angle between estimate and truth, over cycles with one
   double max_angle_err_after_10s_rad = 0.0;  ///< the same from 10 s after the Sun is first seen
   double final_pointing_err_rad = 0.0;       ///< angle between e_target and the true Sun at the end
+  /// [-] unit: the Sun in N at t = 0 (the environment's, else the fixed one); unset in a
+  /// result that no run made
+  std::optional<Eigen::Vector3d> initial_sun_N;
   double final_rate_rad_s = 0.0;             ///< largest |ω_i| at the end
   double sim_time_s = 0.0;
   /// Control cycles whose reading the estimator found inconsistent (no direction fits it):
@@ -148,6 +156,21 @@ struct RunResult {
   /// estimators that do not fit the model, paper and wls)
   long inconsistent_readings = 0;
   std::vector<ModeChange> modes;  ///< every mode change, the first at t = 0
+  // The Sun's visibility (an environment's eclipses; without one the Sun is always in full
+  // sunlight: 0, 0, none, false).
+  double eclipse_s = 0.0;  ///< [s] control cycles with a visible fraction < 1, times the period
+  bool eclipse_at_start = false;  ///< the visible fraction at t = 0 is < 1
+  /// [s] the first cycle with a visible fraction > 0; unset if the Sun never shows
+  std::optional<double> sun_first_visible_s = 0.0;
+  /// [s] after the first success, for each exit from an eclipse to full sunlight (with
+  /// sim.stop_at_success = false): the time from the exit to the start of the next complete
+  /// success window, in order
+  std::vector<double> reacquisitions_after_eclipse_s;
+  /// [s] the largest of them; unset when no eclipse ends after the first success
+  std::optional<double> max_reacquisition_after_eclipse_s;
+  /// an eclipse ended after the first success and no success window completed after it
+  /// before the run ended (it is not in reacquisitions_after_eclipse_s)
+  bool reacquisition_incomplete = false;
   /// Empty, or why the run stopped early as a failure: the state stopped being finite, or
   /// the body rate exceeded 1 rad per integration step (a torque far beyond the thrusters':
   /// RK4 no longer follows it). The final figures are those of the last good state.

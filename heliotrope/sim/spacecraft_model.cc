@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "heliotrope/dynamics/gyro.h"
 #include "heliotrope/estimation/registry.h"
@@ -34,11 +35,20 @@ control::CsoController MakeController(const Scenario& s) {
                                 dynamics::ThrusterSet(s.model_thrusters.value_or(s.thrusters)));
 }
 
+// The Sun in N at t = 0: the environment's, else the scenario's fixed one.
+Eigen::Vector3d SunAtStart(const Scenario& s, const environment::Environment* environment) {
+  return environment != nullptr ? environment->At(0.0).sun_N.normalized() : s.sun_N.normalized();
+}
+
 }  // namespace
 
 std::int64_t ToNanoseconds(double s) { return std::llround(s * 1e9); }
 
 SpacecraftModel::SpacecraftModel(const Scenario& s)
+    : SpacecraftModel(s, environment::MakeEnvironment(s.orbit, s.time_limit_s)) {}
+
+SpacecraftModel::SpacecraftModel(const Scenario& s,
+                                 std::shared_ptr<const environment::Environment> environment_in)
     : scenario(Validated(s)),
       sensor(s.sensor),
       R_BS(s.sensor_mount.R_BS),
@@ -47,24 +57,28 @@ SpacecraftModel::SpacecraftModel(const Scenario& s)
       R_SB_true(TrueSensorFrame(s)),
       ideal_sensor(sensor::IsIdeal(s.sensor_errors)),
       ideal_gyro(dynamics::IsIdeal(s.gyro)),
-      estimator(estimation::MakeEstimator(s.estimator_name, sensor, s.consistency_tolerance)),
+      estimator(estimation::MakeEstimator(s.estimator_name, sensor, s.consistency_tolerance,
+                                          s.coast_max_s)),
       controller(MakeController(s)),
       body(s.inertia_kg_m2),
       thrusters(s.thrusters),
-      sun_N(s.sun_N.normalized()),
-      environment(environment::MakeEnvironment(s.orbit, s.time_limit_s)),
+      sun_N(SunAtStart(s, environment_in.get())),
+      environment(std::move(environment_in)),
       period_ns(ToNanoseconds(s.control.period_s)),
       limit_ns(ToNanoseconds(s.time_limit_s)),
       window_ns(ToNanoseconds(s.success.window_s)),
       gyro_period_ns(std::max<std::int64_t>(1, ToNanoseconds(s.gyro.sample_period_s))),
       // angle(sun_B, e_target) ≤ θ ⇔ cos ≥ cos θ, for unit vectors and θ ∈ (0, π].
       cos_success_angle(std::cos(s.success.angle_rad)),
-      max_rate_sq(1.0 / (s.step_s * s.step_s)) {
-  if (environment) sun_N = environment->At(0.0).sun_N;  // the Sun at t = 0 of the orbit
-}
+      max_rate_sq(1.0 / (s.step_s * s.step_s)) {}
 
 std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(const Scenario& scenario) {
   return std::make_shared<const SpacecraftModel>(scenario);
+}
+
+std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(
+    const Scenario& scenario, std::shared_ptr<const environment::Environment> environment) {
+  return std::make_shared<const SpacecraftModel>(scenario, std::move(environment));
 }
 
 }  // namespace heliotrope::sim
