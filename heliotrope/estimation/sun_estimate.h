@@ -36,7 +36,7 @@ enum class EstimateStatus {
   /// No reading to use (no face lit, or one that no direction fits, as when an eclipse's
   /// penumbra dims the cells) while a track says the Sun is well inside the field of view:
   /// sun_S is the track propagated with the gyro, steered by like an estimate. Only the
-  /// tracking estimator says so (docs/estimators.md), for at most its coasting time.
+  /// tracking estimator says so (docs/control.md, "Coasting"), for at most its coasting time.
   kCoasting,
 };
 

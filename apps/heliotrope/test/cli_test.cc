@@ -135,14 +135,17 @@ TEST(CliTest, ResumeRefusesTheCasesOfAnOlderVersion) {
   ASSERT_EQ(RunCli("campaign --cases 3 --out " + dir.string()).status, 0);
   EXPECT_NE(Slurp(dir / "summary.json").find("\"inconsistent_readings\":{\"total\":0,\"cases\":0}"),
             std::string::npos);
-  // cases.csv as the version before the inconsistent_readings column wrote it.
+  // cases.csv as the version before the eclipse columns wrote it (the last two).
   std::istringstream in(Slurp(dir / "cases.csv"));
   std::string older, line;
-  while (std::getline(in, line)) older += line.substr(0, line.rfind(',')) + "\n";
+  while (std::getline(in, line)) {
+    line = line.substr(0, line.rfind(','));
+    older += line.substr(0, line.rfind(',')) + "\n";
+  }
   std::ofstream(dir / "cases.csv") << older;
   ExpectUsageError("campaign --cases 3 --resume --out " + dir.string(),
                    "cases.csv:1 is the header of an older version's cases.csv, without the "
-                   "columns inconsistent_readings");
+                   "columns eclipse_at_start,eclipse_s");
   EXPECT_EQ(Slurp(dir / "cases.csv"), older);
 }
 
@@ -207,7 +210,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
       R"("max_alpha_err_deg":[0-9.e+-]+,"max_phi_err_deg":[0-9.e+-]+,"max_angle_err_deg":[0-9.e+-]+,)"
       R"("max_angle_err_after_10s_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
       R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"inconsistent_readings":0,)"
-      R"("failure":null\}\n)");
+      R"("failure":null,"eclipse_s":0(\.0)?,"sun_first_visible_s":0(\.0)?,)"
+      R"("max_reacquisition_after_eclipse_s":null\}\n)");
   EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
 
   const fs::path a = TempDir() / "sim_a", b = TempDir() / "sim_b";
@@ -216,7 +220,7 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
   const std::string trace = Slurp(a / "trace.csv");
   EXPECT_EQ(trace.substr(0, trace.find('\n')),
             "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
-            "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg");
+            "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction");
   EXPECT_EQ(trace, Slurp(b / "trace.csv")) << "the same configuration gives the same trace";
   EXPECT_GT(Lines(trace), 1000);
 
@@ -323,7 +327,7 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
       header,
       "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
       "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
-      "s,sim_time_s,inconsistent_readings");
+      "s,sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s");
   const auto rows = SortedRows(one / "cases.csv");
   ASSERT_EQ(rows.size(), 300u);
   EXPECT_EQ(rows, SortedRows(two / "cases.csv"));

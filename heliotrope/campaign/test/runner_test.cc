@@ -57,32 +57,44 @@ TEST(RunnerTest, RowsReadBackExactly) {
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(io::FormatCaseRow(*back), io::FormatCaseRow(r));
   EXPECT_FALSE(io::ParseCaseRow("1,2,true").has_value());
-  EXPECT_FALSE(
-      io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0").has_value());  // success needs a time
-  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0,false,0")
+                   .has_value());  // success needs a time
+  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0,false,0").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0").has_value());
   // Nothing non-finite or out of its range reads back.
-  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0").has_value());
+  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0").has_value());
   for (const char* bad :
-       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0", "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0",
-        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0", "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0",
-        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0", "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,", "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0"}) {
+       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0,false,0",
+        "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0,false,0",
+        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0,false,0",
+        "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0,false,0",
+        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0,false,0",
+        "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0,false,0",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0,false,0",
+        // the eclipse columns: a flag and a time >= 0
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,maybe,0",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,-1",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,nan", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0"}) {
     EXPECT_FALSE(io::ParseCaseRow(bad).has_value()) << bad;
   }
 }
 
-TEST(RunnerTest, InconsistentReadingsAreTheLastColumnAndAreSummed) {
+TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed) {
   CaseRecord r = RunCase(sim::Scenario{}, DispersionParams{}, 9, 4);
   r.inconsistent_readings = 17;
+  r.eclipse_at_start = true;
+  r.eclipse_s = 12.5;
   std::string line = io::FormatCaseRow(r);
-  EXPECT_EQ(line.substr(line.rfind(',', line.size() - 2)), ",17\n");
+  EXPECT_TRUE(line.ends_with(",17,true,12.5\n")) << line;
   line.pop_back();
   const auto back = io::ParseCaseRow(line);
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->inconsistent_readings, 17);
-  EXPECT_EQ(std::string(io::kCasesHeader).substr(std::string(io::kCasesHeader).rfind(',')),
-            ",inconsistent_readings");
+  EXPECT_TRUE(back->eclipse_at_start);
+  EXPECT_EQ(back->eclipse_s, 12.5);
+  EXPECT_TRUE(
+      std::string(io::kCasesHeader).ends_with(",inconsistent_readings,eclipse_at_start,eclipse_s"));
   // A row of the earlier format (14 fields, no count) and a count that is not one are refused.
   for (const char* bad :
        {"1,9,false,,0,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,1,1,1,1,1,1,1,-1",
@@ -97,6 +109,25 @@ TEST(RunnerTest, InconsistentReadingsAreTheLastColumnAndAreSummed) {
   const CampaignSummary s = Summarize(records);
   EXPECT_EQ(s.inconsistent_readings, 40);
   EXPECT_EQ(s.cases_with_inconsistent_readings, 2);
+}
+
+// The summary splits the cases by eclipse at start: counts and acquisition times of each part.
+TEST(RunnerTest, TheSummarySplitsTheCasesByEclipseAtStart) {
+  std::vector<CaseRecord> records(5);
+  for (long k = 0; k < 5; ++k) {
+    CaseRecord& c = records[static_cast<std::size_t>(k)];
+    c.case_index = k;
+    c.eclipse_at_start = k < 2;
+    c.success = k != 1;
+    if (c.success) c.acquisition_time_s = 100.0 * static_cast<double>(k + 1);
+  }
+  const CampaignSummary s = Summarize(records);
+  EXPECT_EQ(s.eclipse_at_start.success.trials, 2);
+  EXPECT_EQ(s.eclipse_at_start.success.successes, 1);
+  EXPECT_EQ(s.eclipse_at_start.acquisition_time_s.max, 100.0);
+  EXPECT_EQ(s.sunlit_at_start.success.trials, 3);
+  EXPECT_EQ(s.sunlit_at_start.success.successes, 3);
+  EXPECT_EQ(s.sunlit_at_start.acquisition_time_s.max, 500.0);
 }
 
 TEST(RunnerTest, ResumeRefusesACasesCsvOfTheEarlierFormatSayingSo) {

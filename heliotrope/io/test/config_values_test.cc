@@ -54,6 +54,8 @@ std::vector<ValueRow> SensorToThrusterRows() {
        }},
       {"estimator.name", "\"paper\"",
        [](const Config& c) { EXPECT_EQ(c.scenario.estimator_name, "paper"); }},
+      {"estimator.coast_max_s", "120",
+       [](const Config& c) { EXPECT_EQ(c.scenario.coast_max_s, 120.0); }},
       {"initial.sun_alpha_deg", "40",
        [](const Config& c) {
          EXPECT_NEAR(OffBoresightAngle(InitialSunS(c.scenario)), 40.0 * kPi / 180.0, 1e-12);
@@ -148,6 +150,10 @@ std::vector<ValueRow> GyroToSimRows() {
        [=](const Config& c) { EXPECT_DOUBLE_EQ(control(c).search_rate_rad_s, 0.25 * deg); }},
       {"control.search_axis_b", "[0, 3, 0]",
        [=](const Config& c) { EXPECT_EQ(control(c).search_axis_B.normalized(), Eigen::Vector3d::UnitY()); }},
+      {"control.search_max_turns", "2.5",
+       [=](const Config& c) { EXPECT_EQ(control(c).search_max_turns, 2.5); }},
+      {"control.search_retry_s", "600",
+       [=](const Config& c) { EXPECT_EQ(control(c).search_retry_s, 600.0); }},
       {"control.hold_enter_deg", "2",
        [=](const Config& c) { EXPECT_DOUBLE_EQ(control(c).hold_enter_rad, 2 * deg); }},
       {"control.hold_exit_deg", "5",
