@@ -57,3 +57,5 @@ BENCHMARK(BM_Occult);
 
 }  // namespace
 }  // namespace heliotrope
+
+BENCHMARK_MAIN();

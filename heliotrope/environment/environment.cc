@@ -103,8 +103,8 @@ void ValidateOrbitParams(const OrbitParams& params) {
   if (!(periapsis_km > BodyRadiusKm(central))) {
     throw ParameterError(
         "orbit.semi_major_axis_km", fmt::format("{}", params.semi_major_axis_km),
-        fmt::format("a periapsis a (1 - e) above the {}'s surface: a > {} km / (1 - e) = {} km "
-                    "for orbit.eccentricity = {}",
+        fmt::format("a periapsis a (1 - e) above the {}'s surface: a > {} km / (1 - e) = {:.3f} "
+                    "km (e = {})",
                     central == Body::kMoon ? "Moon" : "Earth", BodyRadiusKm(central),
                     BodyRadiusKm(central) / (1.0 - params.eccentricity), params.eccentricity));
   }

@@ -90,9 +90,11 @@ KeplerOrbit::KeplerOrbit(const OrbitParams& p, double mu_km3_s2) {
 }
 
 OrbitState KeplerOrbit::At(double t_s) const {
-  // The mean anomaly reduced before adding: n t itself can be many turns.
-  const double M = mean_anomaly0_rad_ + std::remainder(n_rad_s_ * t_s, kTwoPi);
-  const double E = SolveKepler(M, e_);
+  // The mean anomaly, n t reduced to one turn before it is added (it can be many turns).
+  const double advance_rad = n_rad_s_ * t_s;
+  const double M =
+      mean_anomaly0_rad_ + (advance_rad - std::nearbyint(advance_rad / kTwoPi) * kTwoPi);
+  const double E = e_ == 0.0 ? M : SolveKepler(M, e_);  // circular: E = M exactly
   const double cE = std::cos(E), sE = std::sin(E);
   const double E_dot = n_rad_s_ / (1.0 - e_ * cE);  // [rad/s]
   OrbitState state;

@@ -60,7 +60,8 @@ TEST(CliEnvironmentTest, BadOptionsAreUsageErrors) {
   ExpectUsageError(kLunar + " --step-s nan", {"--step-s"});
   ExpectUsageError(kLunar + " --duration-s -5", {"--duration-s"});
   ExpectUsageError(kLunar + " --duration-s 1000 --step-s 1e-6", {"--step-s"});
-  ExpectUsageError(kLunar + " --set orbit.eccentricity=0.2", {"orbit.semi_major_axis_km"});
+  ExpectUsageError(kLunar + " --set orbit.eccentricity=0.2",
+                   {"orbit.semi_major_axis_km = 1837.4 is not allowed", "(e = 0.2)"});
   ExpectUsageError(kLunar + " --out /nonexistent/dir/e.csv", {"/nonexistent/dir/e.csv"});
 }
 
