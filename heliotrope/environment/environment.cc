@@ -20,17 +20,22 @@ constexpr double kEndJd = 2488434.5;
 
 
 // The run's start epoch_utc + epoch_offset_s, in 1900..2100.
-Instant RunStart(const OrbitParams& p) {
-  const Instant epoch = ParseUtc(p.epoch_utc, "orbit.epoch_utc");
-  const Instant start = AddSeconds(epoch, p.epoch_offset_s);
-  const double jd = start.utc_jd1 + start.utc_jd2;
+// Throws ParameterError unless the run's start, epoch_utc + epoch_offset_s, is in 1900..2100.
+// UTC alone: every case of a campaign checks it (the scenario is validated with its model),
+// so TDB's series is left to RunStart, which only an orbit's environment calls.
+void CheckRunStart(const OrbitParams& p) {
+  const Instant epoch = ParseUtcOnly(p.epoch_utc, "orbit.epoch_utc");
+  const double jd = epoch.utc_jd1 + epoch.utc_jd2 + p.epoch_offset_s / 86400.0;
   if (!(jd >= kFirstJd && jd < kEndJd)) {
     throw ParameterError("orbit.epoch_offset_s", fmt::format("{}", p.epoch_offset_s),
                          fmt::format("an offset that keeps the run's start (orbit.epoch_utc = "
                                      "{} + the offset) in the years 1900..2100",
                                      p.epoch_utc));
   }
-  return start;
+}
+
+Instant RunStart(const OrbitParams& p) {
+  return AddSeconds(ParseUtc(p.epoch_utc, "orbit.epoch_utc"), p.epoch_offset_s);
 }
 
 // The Kepler orbit about the central body, the ephemeris of the run and the eclipse by both
@@ -97,7 +102,7 @@ Body CentralBody(const OrbitParams& params) {
 void ValidateOrbitParams(const OrbitParams& params) {
   sim::CheckRanges(sim::Group::kOrbit, &params, "orbit.");
   const Body central = CentralBody(params);
-  RunStart(params);
+  CheckRunStart(params);
   if (central == Body::kNone) return;
   const double periapsis_km = params.semi_major_axis_km * (1.0 - params.eccentricity);
   if (!(periapsis_km > BodyRadiusKm(central))) {

@@ -91,6 +91,15 @@ void SetTdb(Instant& t) {
 }  // namespace
 
 Instant ParseUtc(std::string_view text, std::string_view what) {
+  Instant t = ParseUtcOnly(text, what);
+  double tai1 = 0.0, tai2 = 0.0;
+  if (eraUtctai(t.utc_jd1, t.utc_jd2, &tai1, &tai2) < 0) Reject(what, text, "ERFA rejects it");
+  eraTaitt(tai1, tai2, &t.tt_jd1, &t.tt_jd2);
+  SetTdb(t);
+  return t;
+}
+
+Instant ParseUtcOnly(std::string_view text, std::string_view what) {
   Fields f;
   if (const std::string_view why = ReadFields(text, f); !why.empty()) Reject(what, text, why);
   if (f.year < kFirstYear || f.year > kLastYear) Reject(what, text, "the year is not 1900..2100");
@@ -101,10 +110,6 @@ Instant ParseUtc(std::string_view text, std::string_view what) {
   const int status = eraDtf2d("UTC", f.year, f.month, f.day, f.hour, f.minute, f.second,
                               &t.utc_jd1, &t.utc_jd2);
   if (status != 0 && status != 1) Reject(what, text, DateError(status));
-  double tai1 = 0.0, tai2 = 0.0;
-  if (eraUtctai(t.utc_jd1, t.utc_jd2, &tai1, &tai2) < 0) Reject(what, text, "ERFA rejects it");
-  eraTaitt(tai1, tai2, &t.tt_jd1, &t.tt_jd2);
-  SetTdb(t);
   return t;
 }
 

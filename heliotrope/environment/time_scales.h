@@ -20,6 +20,10 @@ struct Instant {
 /// "orbit.epoch_utc"), the text and the allowed form.
 Instant ParseUtc(std::string_view text, std::string_view what = "utc");
 
+/// The same checks, and UTC alone (utc_jd1, utc_jd2; the other scales left 0): what a
+/// validator needs, without the cost of TDB's series (eraDtdb, some 10^4 instructions).
+Instant ParseUtcOnly(std::string_view text, std::string_view what = "utc");
+
 /// The instant `seconds` after `t`: TT advances by `seconds`, TDB follows from the new TT
 /// (eraDtdb); UTC advances by the same seconds, ignoring a leap second inside the interval
 /// (docs/environment.md). Two-part dates stay normalised (jd2 in [0, 1)).
