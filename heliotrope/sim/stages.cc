@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <span>
 
@@ -54,13 +55,16 @@ class Sense final : public CycleStage {
 // The estimator's cycle (with the measured rate in S over the control period), then the
 // guard's choice of the vector to steer by. With an environment and an onboard ephemeris
 // (orbit.onboard_sun_distance) the flight software first rescales the currents to 1 AU by the
-// distance it knows; it never knows the shadow.
+// distance it knows, saturating at full scale I_max as the cells would at 1 AU: a cell that
+// reads full scale beyond 1 AU (its scale factor above 1) would otherwise read above I_max,
+// which the estimators reject as a fault. It never knows the shadow.
 class Estimate final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
     if (model.environment && model.scenario.orbit.onboard_sun_distance) {
       const double d2 = cycle->sun.distance_au * cycle->sun.distance_au;
-      for (double& current : cycle->reading.currents) current *= d2;
+      const double full_scale = model.sensor.params().i_max;
+      for (double& current : cycle->reading.currents) current = std::min(current * d2, full_scale);
     }
     cycle->reading.w_S = model.R_SB * state->w_meas_B;
     cycle->reading.dt_s = model.scenario.control.period_s;

@@ -14,6 +14,7 @@
 
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/sim/cycle.h"
 #include "heliotrope/sim/run.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/sim/spacecraft_model.h"
@@ -28,7 +29,10 @@ class ScriptedEnvironment final : public environment::Environment {
  public:
   ScriptedEnvironment(double t1_s, double t2_s, double ramp_s = 0.0, double distance_au = 1.0,
                       double sun_rate_rad_s = 0.0)
-      : t1_s_(t1_s), t2_s_(t2_s), ramp_s_(ramp_s), distance_au_(distance_au),
+      : t1_s_(t1_s),
+        t2_s_(t2_s),
+        ramp_s_(ramp_s),
+        distance_au_(distance_au),
         sun_rate_rad_s_(sun_rate_rad_s) {}
 
   environment::SunSample At(double t_s) const override {
@@ -165,8 +169,7 @@ double FixedSunAcquisitionS(const char* estimator) {
 // turn's acquisition time.
 TEST(EclipseTest, ThroughAThirtyMinuteEclipseThePaperRunSearchesOnceThenWaitsAndReacquires) {
   Scenario s = TestTurn("paper");
-  const Flown flown =
-      Fly(s, std::make_shared<ScriptedEnvironment>(kEclipseStartS, kExitS));
+  const Flown flown = Fly(s, std::make_shared<ScriptedEnvironment>(kEclipseStartS, kExitS));
   const RunResult& r = flown.result;
   const double T = s.control.period_s;
   const double bound_s = s.control.search_max_turns * kTwoPi / s.control.search_rate_rad_s;
@@ -212,8 +215,7 @@ TEST(EclipseTest, ThroughAThirtyMinuteEclipseThePaperRunSearchesOnceThenWaitsAnd
 // success window starts at once.
 TEST(EclipseTest, ThroughAThirtyMinuteEclipseTheTrackingRunCoastsWithoutASearch) {
   const Scenario s = TestTurn("tracking");
-  const Flown flown =
-      Fly(s, std::make_shared<ScriptedEnvironment>(kEclipseStartS, kExitS));
+  const Flown flown = Fly(s, std::make_shared<ScriptedEnvironment>(kEclipseStartS, kExitS));
   const RunResult& r = flown.result;
   for (const TraceRow& row : flown.rows) {
     ASSERT_NE(row.mode, control::Mode::kSearch) << "t = " << row.t_s;
@@ -260,8 +262,7 @@ TEST(EclipseTest, APenumbraRampDegradesTheEstimateWithoutNanOrDivergence) {
   for (const char* estimator : {"paper", "wls", "model", "tracking"}) {
     Scenario s = TestTurn(estimator);
     s.time_limit_s = 1200.0;
-    const Flown flown =
-        Fly(s, std::make_shared<ScriptedEnvironment>(160.0, 400.0, 120.0, 1.0));
+    const Flown flown = Fly(s, std::make_shared<ScriptedEnvironment>(160.0, 400.0, 120.0, 1.0));
     const RunResult& r = flown.result;
     EXPECT_TRUE(r.failure.empty()) << estimator << ": " << r.failure;
     for (const TraceRow& row : flown.rows) {
@@ -272,6 +273,34 @@ TEST(EclipseTest, APenumbraRampDegradesTheEstimateWithoutNanOrDivergence) {
     }
     EXPECT_TRUE(std::isfinite(r.max_angle_err_rad) && std::isfinite(r.final_pointing_err_rad));
     EXPECT_NEAR(r.eclipse_s, 240.0 + 240.0, 0.2) << estimator;
+  }
+}
+
+// Beyond 1 AU the onboard rescaling (orbit.onboard_sun_distance) must not turn a cell that
+// reads full scale into a reading above I_max, which the estimators reject as a fault: a cell
+// whose scale factor is 5% high, facing the Sun at 1.0167 AU (the Earth's aphelion), gives
+// 1.05 / 1.0337 of I_max before the electronics clip it to I_max; rescaled by r² it reads
+// I_max, as it would at 1 AU, and the estimate is ok. (Unsaturated, the rescaling gave
+// 1.0337 I_max and no estimate: the turn fell back to the search just short of the Sun.)
+TEST(EclipseTest, TheOnboardRescalingSaturatesAtFullScale) {
+  Scenario s = TestTurn("tracking");
+  s.sensor_errors.scale = {0.05, 0.05, 0.05, 0.05};
+  ASSERT_TRUE(s.orbit.onboard_sun_distance);
+  const double distance_au = 1.0167;
+  const SpacecraftModel model(s, std::make_shared<ScriptedEnvironment>(1e9, 1e9, 0.0, distance_au));
+  for (int face = 0; face < 4; ++face) {
+    RunState state(model);
+    const Eigen::Vector3d face_B = model.R_SB.transpose() * model.sensor.normals()[face];
+    state.x.q_NB = Eigen::Quaterniond::FromTwoVectors(face_B, model.environment->At(0.0).sun_N);
+    Cycle cycle;
+    SenseStage().Run(model, &state, &cycle);
+    ASSERT_EQ(cycle.reading.currents[face], model.sensor.params().i_max)
+        << "clipped, face " << face;
+    EstimateStage().Run(model, &state, &cycle);
+    for (double current : cycle.reading.currents) EXPECT_LE(current, model.sensor.params().i_max);
+    EXPECT_TRUE(cycle.estimate.ok())
+        << "face " << face << ", status " << static_cast<int>(cycle.estimate.status);
+    EXPECT_LT(AngleBetween(cycle.estimate.sun_S, model.sensor.normals()[face]), DegToRad(2.0));
   }
 }
 
