@@ -8,9 +8,9 @@
 #include <utility>
 
 #include "heliotrope/core/parameter_error.h"
+#include "heliotrope/core/parameter_ranges.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/rotation.h"
-#include "heliotrope/core/parameter_ranges.h"
 
 namespace heliotrope::control {
 
@@ -65,32 +65,39 @@ CsoController::CsoController(const ControllerParams& params, const sensor::Senso
   // after a little more than half a turn.
   search_turn_s_ = 0.55 * kTwoPi / params_.search_rate_rad_s;
   search_limit_s_ = params_.search_max_turns * kTwoPi / params_.search_rate_rad_s;
+  // (1e-9: a confirmation time that is a whole number of periods is that number)
+  confirm_cycles_ =
+      std::max(1L, std::lround(std::ceil(params_.sun_confirm_s / params_.period_s - 1e-9)));
   const Eigen::Vector3d j = body.inertia().diagonal();
   kd_ = 2.0 * params_.damping * params_.bandwidth_rad_s * j;
   rate_gain_ = 2.0 * params_.bandwidth_rad_s / params_.damping;  // (4 J ω_n²) / (2 ζ J ω_n)
 }
 
-// The mode without a reading: search, until the bounded search is spent; then wait, until
-// the retry period is over; then search again.
+// The mode without a reading (or, in wait, without one that has found the Sun): search,
+// until the bounded search is spent; then wait, until the retry period is over; then the
+// bounded search again.
 Mode CsoController::DarkMode(ControllerState* state) const {
-  if (state->mode == Mode::kWait) {
-    if (state->wait_s < params_.search_retry_s) return Mode::kWait;
-    state->search_s = 0.0;
-    return Mode::kSearch;
-  }
-  // (search_s is 0 unless the last cycle searched.)
-  return state->search_s < search_limit_s_ ? Mode::kSearch : Mode::kWait;
+  if (state->search_spent_s < search_limit_s_) return Mode::kSearch;
+  if (state->wait_s < params_.search_retry_s) return Mode::kWait;
+  state->search_spent_s = 0.0;
+  state->wait_s = 0.0;
+  state->search_s = 0.0;
+  return Mode::kSearch;
 }
 
 ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state) const {
   ControlOutput out;
   CsoError error;
-  if (in.sun_valid)
-    error = ComputeCsoError(R_BS_ * in.sun_S, params_.e_target_B);  // eq. (10)
+  if (in.sun_valid) error = ComputeCsoError(R_BS_ * in.sun_S, params_.e_target_B);  // eq. (10)
   const double w_max = in.w_B.cwiseAbs().maxCoeff();
 
+  state->sun_cycles = in.sun_valid ? state->sun_cycles + 1 : 0;
+  if (state->sun_cycles >= confirm_cycles_) {  // the Sun is found: the dark is over
+    state->search_spent_s = 0.0;
+    state->wait_s = 0.0;
+  }
   Mode& mode = state->mode;
-  if (!in.sun_valid) {
+  if (!in.sun_valid || (mode == Mode::kWait && state->sun_cycles < confirm_cycles_)) {
     mode = DarkMode(state);
   } else if (mode == Mode::kRateDamping ? w_max > params_.rate_damping_exit_rad_s
                                         : w_max > params_.rate_damping_enter_rad_s) {
@@ -101,7 +108,6 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
     mode = error.alpha_c < params_.hold_enter_rad ? Mode::kHold : Mode::kTurn;
   }
   if (mode != Mode::kSearch) state->search_s = 0.0;
-  if (mode != Mode::kWait) state->wait_s = 0.0;
   out.mode = mode;
   out.alpha_c_rad = in.sun_valid ? error.alpha_c : 0.0;
 
@@ -110,6 +116,7 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
     const bool alternate = static_cast<long>(state->search_s / search_turn_s_) % 2 == 1;
     w_cmd = params_.search_rate_rad_s * (alternate ? search_alt_B_ : search_B_);
     state->search_s += params_.period_s;
+    state->search_spent_s += params_.period_s;
   } else if (mode == Mode::kWait) {
     state->wait_s += params_.period_s;  // ω_c = 0: the rates damped to the dead band
   } else if (mode == Mode::kTurn || mode == Mode::kHold) {
@@ -143,9 +150,9 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
 
 int CsoController::Pulses(const ControlOutput& output, std::span<dynamics::Pulse> pulses) const {
   if (pulses.size() < pulse_capacity()) {
-    throw std::length_error(fmt::format(
-        "CsoController::Pulses: a buffer of {} pulses; the {} thrusters need {}", pulses.size(),
-        thrusters_.size(), pulse_capacity()));
+    throw std::length_error(
+        fmt::format("CsoController::Pulses: a buffer of {} pulses; the {} thrusters need {}",
+                    pulses.size(), thrusters_.size(), pulse_capacity()));
   }
   std::size_t n = 0;
   for (int i = 0; i < 3; ++i) {

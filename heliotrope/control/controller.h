@@ -1,6 +1,6 @@
 #pragma once
-/// The CSO control law and its modes (docs/specification.md §5). The paper takes the law from its ref. [6],
-/// which is not available; this is our design, documented in docs/control.md.
+/// The CSO control law and its modes (docs/specification.md §5). The paper takes the law from its
+/// ref. [6], which is not available; this is our design, documented in docs/control.md.
 ///
 /// Per axis i, with J_i the diagonal inertia, ω_n the bandwidth and ζ the damping:
 ///   K_p,i = 4 J_i ω_n², K_d,i = 2 ζ J_i ω_n   (σ ≈ θ/4 for small angles, so the loop is a
@@ -16,9 +16,11 @@
 /// stays at the edge of the field of view) for at most `search_max_turns` revolutions of
 /// search angle, then wait (the rates damped to the dead band and held: no fuel but on rate
 /// damping, for a Sun hidden by an eclipse) until `search_retry_s` has passed, then the
-/// bounded search again; a lit face ends either at once. Rate damping (a rate component
-/// above `rate_damping_enter`, until all are below `rate_damping_exit`), turn, and hold (α_c
-/// below `hold_enter`, until it exceeds `hold_exit`).
+/// bounded search again. A reading ends a search at once, and a wait once it has lasted
+/// `sun_confirm_s`; the bound and the wait count from the last time a reading lasted that
+/// long (or the last retry), so brief readings in the dark do not unbind the search. Rate damping
+/// (a rate component above `rate_damping_enter`, until all are below `rate_damping_exit`), turn,
+/// and hold (α_c below `hold_enter`, until it exceeds `hold_exit`).
 
 #include <Eigen/Core>
 #include <array>
@@ -53,6 +55,10 @@ struct ControllerParams {
   /// one pass of the search pattern, 0.55 turn about each axis (docs/control.md)
   double search_max_turns = 1.1;
   double search_retry_s = 3000.0;  ///< [s] time in wait before the search is tried again
+  /// [s] how long a reading must last without a break to count as the Sun found: only then
+  /// do the bounded search and the wait start afresh, and only then does a reading end a
+  /// wait. Shorter readings (a biased cell's noise in the dark) are spells of the dark.
+  double sun_confirm_s = 2.0;
   double hold_enter_rad = 0.017453292519943295;  ///< [rad] α_c below which the mode is hold (1°)
   double hold_exit_rad = DegToRad(3.0);  ///< [rad] α_c above which hold returns to turn (3°)
   Eigen::Vector3d e_target_B{0.0, 0.0, -1.0};  ///< [-] eq. (8): the commanded Sun direction in B
@@ -75,8 +81,11 @@ struct ControlInput {
 /// The controller's memory between cycles (one per run).
 struct ControllerState {
   Mode mode = Mode::kRateDamping;
-  double search_s = 0.0;               ///< [s] time in the current search (for the axis switch)
-  double wait_s = 0.0;                 ///< [s] time in the current wait
+  double search_s = 0.0;  ///< [s] time in the current search (for the axis switch)
+  /// [s] search time since the Sun was last found (sun_confirm_s) or the last retry: the bound
+  double search_spent_s = 0.0;
+  double wait_s = 0.0;  ///< [s] time in wait since the Sun was last found or the last retry
+  long sun_cycles = 0;  ///< cycles in a row with a reading
   std::array<int, 3> firing{0, 0, 0};  ///< sign of the couple firing on each axis, 0 if none
 };
 
@@ -122,6 +131,7 @@ class CsoController {
   Eigen::Vector3d search_alt_B_;  // unit: boresight × search axis
   double search_turn_s_;          // [s] time on one axis before switching
   double search_limit_s_;         // [s] time of one bounded search
+  long confirm_cycles_;           // cycles in a row of readings that find the Sun
 
   Mode DarkMode(ControllerState* state) const;
 };

@@ -232,6 +232,10 @@ std::vector<Parameter> ControlRows() {
       P<&C::search_retry_s>("control.search_retry_s", "search_retry_s", kSec, Positive(kMaxTimeS),
                             "time in wait before the bounded search is tried again; default "
                             "longer than the longest\nlunar eclipse at 100 km (~48 min)"),
+      P<&C::sun_confirm_s>("control.sun_confirm_s", "sun_confirm_s", kSec, NonNegative(kMaxTimeS),
+                           "a reading that lasts this long without a break finds the Sun: it "
+                           "ends a wait and\nstarts the bounded search afresh; shorter ones "
+                           "(a biased cell's noise in the dark) do not"),
       P<&C::hold_enter_rad>("control.hold_enter_deg", "hold_enter_rad", kDegU, Positive(180.0),
                             "hold starts when the estimated angle to the target is below this"),
       P<&C::hold_exit_rad>("control.hold_exit_deg", "hold_exit_rad", kDegU, Positive(180.0),

@@ -203,12 +203,52 @@ TEST(ControllerTest, TheDarkSearchIsBoundedThenWaitsAndRetriesAndALitFaceEndsIt)
   searched = 2;
   while (c.Step(dark, &s).mode == Mode::kSearch) ASSERT_LT(++searched, 2 * search_cycles);
   EXPECT_NEAR(static_cast<double>(searched), static_cast<double>(search_cycles), 1.0);
-  // A lit face ends the wait at once.
+  // A lit face ends the wait once it has lasted sun_confirm_s (2 s: 20 cycles).
   EXPECT_EQ(s.mode, Mode::kWait);
+  const long confirm_cycles = std::lround(f.params.sun_confirm_s / T);
+  for (long k = 1; k < confirm_cycles; ++k) ASSERT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kWait);
   EXPECT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kTurn);
   // ... and the next dark spell starts a whole bounded search again.
   EXPECT_EQ(c.Step(dark, &s).mode, Mode::kSearch);
   EXPECT_EQ(s.wait_s, 0.0);
+  EXPECT_EQ(s.search_spent_s, T);
+}
+
+// Brief readings in the dark (a cell whose bias puts it near the dark threshold, lit by noise
+// one cycle in ten) end the search each time, as any reading does, but do not unbind it: the
+// search still ends in wait after the bound of search time, and they do not end the wait.
+// A reading one cycle short of sun_confirm_s neither; one that lasts it does, and resets both.
+TEST(ControllerTest, BriefReadingsInTheDarkNeitherUnbindTheSearchNorEndTheWait) {
+  Fixture f;
+  f.params.search_max_turns = 1.0;
+  f.params.search_retry_s = 300.0;
+  const CsoController c(f.params, f.mount, f.body, f.thrusters);
+  const double T = f.params.period_s;
+  const long search_cycles = std::lround(kTwoPi / f.params.search_rate_rad_s / T);  // 7200
+  const long confirm_cycles = std::lround(f.params.sun_confirm_s / T);
+  const ControlInput dark{.sun_valid = false, .sun_S = {}, .w_B = Eigen::Vector3d::Zero()};
+  ControllerState s;
+  long searched = 0;
+  long k = 0;
+  for (; s.mode != Mode::kWait; ++k) {
+    ASSERT_LT(k, 4 * search_cycles);
+    const Mode mode = c.Step(k % 10 == 9 ? SunAt(40, 10) : dark, &s).mode;
+    if (mode == Mode::kSearch) ++searched;
+    if (k % 10 == 9) {
+      ASSERT_EQ(mode, Mode::kTurn) << "a reading ends a search at once";
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(searched), static_cast<double>(search_cycles), 1.0);
+  // In wait: brief readings, and one a cycle short of the confirmation, leave it waiting.
+  for (long n = 0; n < 100; ++n)
+    ASSERT_EQ(c.Step(n % 10 == 8 ? SunAt(40, 10) : dark, &s).mode, Mode::kWait);
+  for (long n = 1; n < confirm_cycles; ++n) ASSERT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kWait);
+  ASSERT_EQ(c.Step(dark, &s).mode, Mode::kWait);
+  ASSERT_GT(s.wait_s, 100 * T);
+  for (long n = 1; n < confirm_cycles; ++n) ASSERT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kWait);
+  EXPECT_EQ(c.Step(SunAt(40, 10), &s).mode, Mode::kTurn);
+  EXPECT_EQ(s.wait_s, 0.0);
+  EXPECT_EQ(s.search_spent_s, 0.0);
 }
 
 TEST(ControllerTest, TheSearchBoundAndRetryAreValidated) {
