@@ -106,6 +106,7 @@ const std::vector<KeyRow>& Rows() {
       {"control.search_axis_b", {"[0, 0, 1]", "[0, 0, 0]"}, "[0, 1, 0]"},
       {"control.search_max_turns", {"0", "-1", "1001"}, "2.5"},
       {"control.search_retry_s", {"0", "-1", "100000000"}, "600"},
+      {"control.sun_confirm_s", {"-1", "100000000"}, "0.5"},
       {"control.hold_enter_deg", {"0", "-1"}, "2"},
       {"control.hold_exit_deg", {"0", "-1", "0.5", "181"}, "5"},
       {"control.e_target_b", {"[0, 0, 0]"}, "[0, 0, 1]"},

@@ -155,6 +155,8 @@ std::vector<ValueRow> GyroToSimRows() {
        [=](const Config& c) { EXPECT_EQ(control(c).search_max_turns, 2.5); }},
       {"control.search_retry_s", "600",
        [=](const Config& c) { EXPECT_EQ(control(c).search_retry_s, 600.0); }},
+      {"control.sun_confirm_s", "0.5",
+       [=](const Config& c) { EXPECT_EQ(control(c).sun_confirm_s, 0.5); }},
       {"control.hold_enter_deg", "2",
        [=](const Config& c) { EXPECT_DOUBLE_EQ(control(c).hold_enter_rad, 2 * deg); }},
       {"control.hold_exit_deg", "5",
