@@ -66,6 +66,10 @@ CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint
   c.inconsistent_readings = r.inconsistent_readings;
   c.eclipse_at_start = r.eclipse_at_start;
   c.eclipse_s = r.eclipse_s;
+  if (s.orbit.central_body != "none") {
+    c.orbit_phase_deg = RadToDeg(WrapTwoPi(s.orbit.true_anomaly_rad));
+    c.epoch_offset_s = s.orbit.epoch_offset_s;
+  }
   c.failure = r.failure;
   return c;
 }

@@ -32,6 +32,13 @@ struct CaseRecord {
   long inconsistent_readings = 0;  ///< sim::RunResult::inconsistent_readings
   bool eclipse_at_start = false;   ///< sim::RunResult::eclipse_at_start
   double eclipse_s = 0.0;          ///< [s] sim::RunResult::eclipse_s
+  /// [deg] With an orbit: the case's orbit.true_anomaly at orbit.epoch_utc, in [0, 360) (the
+  /// drawn orbit phase, or the configured one when dispersion.orbit_phase is off); none
+  /// without an orbit (central_body "none").
+  std::optional<double> orbit_phase_deg;
+  /// [s] With an orbit: the case's orbit.epoch_offset_s (the drawn start within
+  /// dispersion.epoch_window_days, or the configured one); none without an orbit.
+  std::optional<double> epoch_offset_s;
   /// Empty, or why the case failed internally: the error it threw, or a non-finite state
   /// (sim::RunResult::failure). Such a case is recorded as failed and the campaign goes on.
   std::string failure;

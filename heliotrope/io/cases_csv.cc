@@ -8,15 +8,23 @@
 
 namespace heliotrope::io {
 
+namespace {
+
+// An optional number: empty when there is none.
+std::string Optional(const std::optional<double>& value) {
+  return value ? fmt::format("{}", *value) : std::string();
+}
+
+}  // namespace
+
 std::string FormatCaseRow(const campaign::CaseRecord& c) {
   return fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index, c.campaign_seed,
-      c.success ? "true" : "false",
-      c.acquisition_time_s ? fmt::format("{}", *c.acquisition_time_s) : std::string(), c.fuel_kg,
-      c.pulses, c.sun_in_view_at_start ? "true" : "false", c.initial_alpha_deg,
-      c.initial_rate_deg_s, c.max_alpha_err_deg, c.max_phi_err_deg, c.final_pointing_err_deg,
-      c.final_rate_deg_s, c.sim_time_s, c.inconsistent_readings,
-      c.eclipse_at_start ? "true" : "false", c.eclipse_s);
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index, c.campaign_seed,
+      c.success ? "true" : "false", Optional(c.acquisition_time_s), c.fuel_kg, c.pulses,
+      c.sun_in_view_at_start ? "true" : "false", c.initial_alpha_deg, c.initial_rate_deg_s,
+      c.max_alpha_err_deg, c.max_phi_err_deg, c.final_pointing_err_deg, c.final_rate_deg_s,
+      c.sim_time_s, c.inconsistent_readings, c.eclipse_at_start ? "true" : "false", c.eclipse_s,
+      Optional(c.orbit_phase_deg), Optional(c.epoch_offset_s));
 }
 
 namespace {
@@ -79,11 +87,22 @@ std::string CasesHeaderError(std::string_view line) {
       header.substr(line.size() + 1));
 }
 
+// The orbit's columns: both empty (no orbit), or a phase in [0, 360] deg and a finite offset.
+bool ParseOrbitColumns(std::string_view phase, std::string_view offset, campaign::CaseRecord* c) {
+  if (phase.empty() && offset.empty()) return true;
+  double phase_deg = 0.0, offset_s = 0.0;
+  if (!ParseIn(phase, 0.0, 360.0, &phase_deg) || !ParseIn(offset, -kInf, kInf, &offset_s))
+    return false;
+  c->orbit_phase_deg = phase_deg;
+  c->epoch_offset_s = offset_s;
+  return true;
+}
+
 }  // namespace
 
 std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
-  const std::vector<std::string_view> f = Split(line, 18);
-  if (f.size() != 17) return std::nullopt;
+  const std::vector<std::string_view> f = Split(line, 20);
+  if (f.size() != 19) return std::nullopt;
   campaign::CaseRecord c;
   double acquisition = 0.0;
   const bool ok =
@@ -98,7 +117,8 @@ std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
       ParseIn(f[11], 0.0, 180.0, &c.final_pointing_err_deg) &&
       ParseIn(f[12], 0.0, kInf, &c.final_rate_deg_s) && ParseIn(f[13], 0.0, kInf, &c.sim_time_s) &&
       ParseNumber(f[14], &c.inconsistent_readings) && c.inconsistent_readings >= 0 &&
-      ParseBool(f[15], &c.eclipse_at_start) && ParseIn(f[16], 0.0, kInf, &c.eclipse_s);
+      ParseBool(f[15], &c.eclipse_at_start) && ParseIn(f[16], 0.0, kInf, &c.eclipse_s) &&
+      ParseOrbitColumns(f[17], f[18], &c);
   if (!ok || c.success != !f[3].empty()) return std::nullopt;
   if (!f[3].empty()) c.acquisition_time_s = acquisition;
   return c;

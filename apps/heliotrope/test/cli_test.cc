@@ -135,18 +135,26 @@ TEST(CliTest, ResumeRefusesTheCasesOfAnOlderVersion) {
   ASSERT_EQ(RunCli("campaign --cases 3 --out " + dir.string()).status, 0);
   EXPECT_NE(Slurp(dir / "summary.json").find("\"inconsistent_readings\":{\"total\":0,\"cases\":0}"),
             std::string::npos);
-  // cases.csv as the version before the eclipse columns wrote it (the last two).
-  std::istringstream in(Slurp(dir / "cases.csv"));
-  std::string older, line;
-  while (std::getline(in, line)) {
-    line = line.substr(0, line.rfind(','));
-    older += line.substr(0, line.rfind(',')) + "\n";
+  // cases.csv as the versions before the orbit's columns (the last two) and before the eclipse
+  // columns (the two before them) wrote it.
+  const std::string current = Slurp(dir / "cases.csv");
+  for (const auto& [dropped, columns] :
+       std::vector<std::pair<int, std::string>>{
+           {2, "orbit_phase_deg,epoch_offset_s"},
+           {4, "eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s"}}) {
+    std::istringstream in(current);
+    std::string older, line;
+    while (std::getline(in, line)) {
+      for (int k = 0; k < dropped; ++k) line = line.substr(0, line.rfind(','));
+      older += line + "\n";
+    }
+    std::ofstream(dir / "cases.csv") << older;
+    ExpectUsageError("campaign --cases 3 --resume --out " + dir.string(),
+                     "cases.csv:1 is the header of an older version's cases.csv, without the "
+                     "columns " +
+                         columns);
+    EXPECT_EQ(Slurp(dir / "cases.csv"), older);
   }
-  std::ofstream(dir / "cases.csv") << older;
-  ExpectUsageError("campaign --cases 3 --resume --out " + dir.string(),
-                   "cases.csv:1 is the header of an older version's cases.csv, without the "
-                   "columns eclipse_at_start,eclipse_s");
-  EXPECT_EQ(Slurp(dir / "cases.csv"), older);
 }
 
 TEST(CliTest, StudiesWriteTheirExactHeaders) {
@@ -327,7 +335,8 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
       header,
       "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
       "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
-      "s,sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s");
+      "s,sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_"
+      "offset_s");
   const auto rows = SortedRows(one / "cases.csv");
   ASSERT_EQ(rows.size(), 300u);
   EXPECT_EQ(rows, SortedRows(two / "cases.csv"));

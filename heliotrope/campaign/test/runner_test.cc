@@ -57,25 +57,29 @@ TEST(RunnerTest, RowsReadBackExactly) {
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(io::FormatCaseRow(*back), io::FormatCaseRow(r));
   EXPECT_FALSE(io::ParseCaseRow("1,2,true").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0,false,0")
+  EXPECT_FALSE(io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0,false,0,,")
                    .has_value());  // success needs a time
-  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0,false,0").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0,false,0,,").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,").has_value());
   // Nothing non-finite or out of its range reads back.
-  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0").has_value());
+  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,").has_value());
   for (const char* bad :
-       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0,false,0",
-        "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0,false,0",
-        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0,false,0",
-        "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0,false,0",
-        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0,false,0",
-        "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0,false,0",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0,false,0",
+       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0,false,0,,",
+        "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0,false,0,,",
+        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0,false,0,,",
+        "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0,false,0,,",
+        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0,false,0,,",
+        "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0,false,0,,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0,false,0,,",
         // the eclipse columns: a flag and a time >= 0
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,maybe,0",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,-1",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,nan", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0"}) {
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,maybe,0,,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,-1,,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,nan,,", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0",
+        // the orbit's columns: both empty, or a phase 0..360 deg and a finite offset
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,12,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,5", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,361,5",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,-1,5", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,12,inf"}) {
     EXPECT_FALSE(io::ParseCaseRow(bad).has_value()) << bad;
   }
 }
@@ -86,7 +90,7 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   r.eclipse_at_start = true;
   r.eclipse_s = 12.5;
   std::string line = io::FormatCaseRow(r);
-  EXPECT_TRUE(line.ends_with(",17,true,12.5\n")) << line;
+  EXPECT_TRUE(line.ends_with(",17,true,12.5,,\n")) << line;
   line.pop_back();
   const auto back = io::ParseCaseRow(line);
   ASSERT_TRUE(back.has_value());
@@ -94,7 +98,9 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   EXPECT_TRUE(back->eclipse_at_start);
   EXPECT_EQ(back->eclipse_s, 12.5);
   EXPECT_TRUE(
-      std::string(io::kCasesHeader).ends_with(",inconsistent_readings,eclipse_at_start,eclipse_s"));
+      std::string(io::kCasesHeader)
+          .ends_with(",inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,"
+                     "epoch_offset_s"));
   // A row of the earlier format (14 fields, no count) and a count that is not one are refused.
   for (const char* bad :
        {"1,9,false,,0,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,1,1,1,1,1,1,1,-1",
@@ -109,6 +115,42 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   const CampaignSummary s = Summarize(records);
   EXPECT_EQ(s.inconsistent_readings, 40);
   EXPECT_EQ(s.cases_with_inconsistent_readings, 2);
+}
+
+// With an orbit the record holds the case's drawn phase and start, exactly as its scenario has
+// them, and they read back; without one both columns are empty.
+TEST(RunnerTest, TheOrbitColumnsHoldTheCasesDrawnPhaseAndStart) {
+  sim::Scenario base;
+  base.orbit.central_body = "moon";
+  DispersionParams d;
+  d.epoch_window_s = 35.0 * 86400.0;
+  std::vector<double> phases;
+  for (long k = 0; k < 4; ++k) {
+    const sim::Scenario s = MakeCase(base, d, 9, k);
+    const CaseRecord r = MakeRecord(s, sim::RunResult{}, 9, k);
+    ASSERT_TRUE(r.orbit_phase_deg && r.epoch_offset_s);
+    EXPECT_EQ(*r.orbit_phase_deg, RadToDeg(s.orbit.true_anomaly_rad));
+    EXPECT_EQ(*r.epoch_offset_s, s.orbit.epoch_offset_s);
+    EXPECT_TRUE(*r.orbit_phase_deg >= 0.0 && *r.orbit_phase_deg < 360.0) << *r.orbit_phase_deg;
+    EXPECT_TRUE(*r.epoch_offset_s >= 0.0 && *r.epoch_offset_s <= d.epoch_window_s);
+    phases.push_back(*r.orbit_phase_deg);
+    std::string line = io::FormatCaseRow(r);
+    line.pop_back();
+    const auto back = io::ParseCaseRow(line);
+    ASSERT_TRUE(back.has_value()) << line;
+    EXPECT_EQ(back->orbit_phase_deg, r.orbit_phase_deg);
+    EXPECT_EQ(back->epoch_offset_s, r.epoch_offset_s);
+    EXPECT_EQ(io::FormatCaseRow(*back), io::FormatCaseRow(r));
+  }
+  EXPECT_NE(phases[0], phases[1]);  // drawn, not the configured 0
+  // Without the window the start is the configured one; without an orbit there is none.
+  base.orbit.epoch_offset_s = -60.0;
+  EXPECT_EQ(MakeRecord(MakeCase(base, DispersionParams{}, 9, 0), sim::RunResult{}, 9, 0)
+                .epoch_offset_s,
+            -60.0);
+  const CaseRecord none = MakeRecord(MakeCase(sim::Scenario{}, d, 9, 0), sim::RunResult{}, 9, 0);
+  EXPECT_FALSE(none.orbit_phase_deg || none.epoch_offset_s);
+  EXPECT_TRUE(io::FormatCaseRow(none).ends_with(",,\n"));
 }
 
 // The summary splits the cases by eclipse at start: counts and acquisition times of each part.
