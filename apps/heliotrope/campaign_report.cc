@@ -6,6 +6,8 @@
 #include <cmath>
 #include <utility>
 
+#include <Eigen/Geometry>
+
 #include "heliotrope/io/json.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/study/paper_figures.h"
@@ -174,6 +176,34 @@ PaperFigureRow CampaignFigure(long successes, long cases, const std::string& est
           "all cases succeed",
           cases > 0 && successes == cases,
           command};
+}
+
+std::optional<campaign::CaseRecord> MedianEclipseCase(
+    const std::vector<campaign::CaseRecord>& records) {
+  std::vector<const campaign::CaseRecord*> eclipsed;
+  for (const campaign::CaseRecord& c : records) {
+    if (c.success && c.eclipse_at_start && c.acquisition_time_s) eclipsed.push_back(&c);
+  }
+  if (eclipsed.empty()) return std::nullopt;
+  const auto earlier = [](const campaign::CaseRecord* a, const campaign::CaseRecord* b) {
+    return std::pair(*a->acquisition_time_s, a->case_index) <
+           std::pair(*b->acquisition_time_s, b->case_index);
+  };
+  const auto middle = eclipsed.begin() + static_cast<long>((eclipsed.size() - 1) / 2);
+  std::nth_element(eclipsed.begin(), middle, eclipsed.end(), earlier);
+  return **middle;
+}
+
+double PhaseFromMidnightDeg(const environment::OrbitParams& orbit) {
+  const auto world = environment::MakeEnvironment(orbit, 1.0);  // only its start is read
+  const environment::SunSample start = world->At(0.0);
+  // The orbit's normal, p × q of the perifocal axes (it does not depend on the periapsis).
+  const double si = std::sin(orbit.inclination_rad);
+  const Eigen::Vector3d h(si * std::sin(orbit.raan_rad), -si * std::cos(orbit.raan_rad),
+                          std::cos(orbit.inclination_rad));
+  const Eigen::Vector3d midnight = -(start.sun_N - start.sun_N.dot(h) * h);
+  const Eigen::Vector3d& r = start.r_N_km;
+  return RadToDeg(std::atan2(h.dot(midnight.cross(r)), midnight.dot(r)));
 }
 
 io::Json PaperFiguresJson(const std::vector<PaperFigureRow>& rows) {

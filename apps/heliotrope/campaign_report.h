@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "heliotrope/campaign/summary.h"
+#include "heliotrope/environment/environment.h"
 #include "heliotrope/io/json.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/error_map.h"
@@ -55,6 +56,21 @@ std::vector<PaperFigureRow> TurnFigures(const sim::RunResult& turn, const std::s
 /// Row 7: the campaign's successes of `cases`, flown with `estimator`.
 PaperFigureRow CampaignFigure(long successes, long cases, const std::string& estimator,
                               const std::string& command);
+
+/// The case the report's turn through an eclipse reruns (docs/report.md): of the successful
+/// cases that start in an eclipse, the one with the median acquisition time (ordered by time,
+/// then by case number; of an even count the earlier of the middle two). None when no such
+/// case succeeded.
+std::optional<campaign::CaseRecord> MedianEclipseCase(
+    const std::vector<campaign::CaseRecord>& records);
+
+/// [deg] Where the spacecraft of `orbit` is at the run's start (orbit.epoch_offset_s after the
+/// epoch of its elements), as the angle in the orbit plane from orbit midnight (the direction
+/// away from the Sun, projected into the plane) to the spacecraft, positive in the direction
+/// of motion, in [-180, 180]: a case that starts in the shadow has a small |angle|, the
+/// shadow's exit lies ahead of it. 0 when the Sun is along the orbit's normal. `orbit` has a
+/// central body (not "none"); it is validated (environment::MakeEnvironment).
+double PhaseFromMidnightDeg(const environment::OrbitParams& orbit);
 
 /// The rows as manifest.json's "paper_figures" list, and as the text table `report` prints.
 io::Json PaperFiguresJson(const std::vector<PaperFigureRow>& rows);

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -15,8 +16,10 @@
 #include "apps/heliotrope/campaign_report.h"
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/folder_lock.h"
+#include "heliotrope/campaign/dispersion.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/campaign_store.h"
+#include "heliotrope/io/cases_csv.h"
 #include "heliotrope/io/files.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/json.h"
@@ -161,7 +164,65 @@ class Report {
          {"campaign_time", "campaign_fuel", "campaign_time_vs_alpha", "campaign_success"}) {
       Figure(name, campaign);
     }
+    if (orbit_) Figure("campaign_time_vs_phase", campaign);
     campaign_command_ = campaign + args_;
+  }
+
+  // With an orbit, the orbit's pages (docs/report.md): each case's place in its orbit at the
+  // start (campaign_phase.csv) and one turn through an eclipse. Without one, nothing.
+  void WriteOrbitPages(long cases) {
+    if (!orbit_) return;
+    const std::string folder = o_.out + "/campaign";
+    const std::string failures = folder + "/failures.csv";
+    std::error_code error;
+    const io::FinishedCases finished = io::ReadFinishedCases(
+        io::ReadRegularFile(folder + "/cases.csv"),
+        fs::exists(failures, error) ? io::ReadRegularFile(failures) : std::string(),
+        config_.campaign_seed, cases);
+    WritePhases(finished.records);
+    WriteEclipseTurn(finished.records);
+  }
+
+  // campaign_phase.csv: each case's angle from orbit midnight at its start, by case.
+  void WritePhases(std::vector<campaign::CaseRecord> records) {
+    std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) {
+      return a.case_index < b.case_index;
+    });
+    std::string csv = "case,phase_from_midnight_deg\n";
+    for (const campaign::CaseRecord& c : records) {
+      const sim::Scenario s = campaign::MakeCase(config_.scenario, config_.dispersion,
+                                                 config_.campaign_seed, c.case_index);
+      csv += fmt::format("{},{}\n", c.case_index, PhaseFromMidnightDeg(s.orbit));
+    }
+    WriteFileAtomically(o_.out + "/campaign_phase.csv", csv);
+  }
+
+  // One turn through an eclipse: the campaign's case MedianEclipseCase chooses, rerun alone
+  // with its trace.
+  void WriteEclipseTurn(const std::vector<campaign::CaseRecord>& records) {
+    const std::optional<campaign::CaseRecord> chosen = MedianEclipseCase(records);
+    if (!chosen) {
+      fmt::print("report: no case that starts in an eclipse succeeded: no turn through one\n");
+      eclipse_turn_ = nullptr;
+      return;
+    }
+    const long k = chosen->case_index;
+    fmt::print("report: a turn through an eclipse, case {}\n", k);
+    const sim::Scenario s =
+        campaign::MakeCase(config_.scenario, config_.dispersion, config_.campaign_seed, k);
+    EnsureFolder(o_.out + "/turn_eclipse");
+    const sim::RunResult rerun = RunTraced(s, o_.out + "/turn_eclipse/trace.csv");
+    Figure("turn_eclipse", fmt::format("heliotrope simulate --case {} --seed {} --out turn_eclipse",
+                                       k, config_.campaign_seed));
+    eclipse_turn_ = {{"case", k},
+                     {"seed", config_.campaign_seed},
+                     {"chosen", "the successful eclipse-at-start case with the median "
+                                "acquisition time"},
+                     {"eclipse_at_start", chosen->eclipse_at_start},
+                     {"acquisition_time_s", *chosen->acquisition_time_s},
+                     {"eclipse_s", chosen->eclipse_s},
+                     {"rerun_acquisition_time_s", io::ValueOrNull(rerun.acquisition_time_s)},
+                     {"sun_first_visible_s", io::ValueOrNull(rerun.sun_first_visible_s)}};
   }
 
   // The paper's figures beside this run's (docs/report.md): the paper estimator's error map
@@ -187,12 +248,13 @@ class Report {
     io::Json parameters = io::Json::array();
     for (const io::ResolvedKey& key : config_.resolved)
       parameters.push_back({key.key, key.value, key.origin});
-    const io::Json manifest = {
+    io::Json manifest = {
         {"figures", figures_},
         {"parameters", parameters},
         {"command", fmt::format("heliotrope report --out {} --cases {}{}", o_.out, cases, args_)},
         {"estimators", {{"error_maps", error_maps_}, {"turns", turns_}}},
         {"paper_figures", PaperFiguresJson(paper_figures_)}};
+    if (orbit_) manifest["eclipse_turn"] = eclipse_turn_;  // the default report's stays as it was
     WriteFileAtomically(o_.out + "/manifest.json", io::WriteJson(manifest) + "\n");
   }
 
@@ -205,6 +267,7 @@ class Report {
   const io::Config& config_;
   const sensor::PyramidSensor sensor_;
   const std::string args_;  // the --config/--set/--estimator arguments every command repeats
+  const bool orbit_ = config_.scenario.orbit.central_body != "none";  // the lunar pages
   const std::vector<std::string> error_maps_ = SingleReadingEstimatorNames();
   static constexpr const char* kPaper = "paper";                 // the paper's estimator
   const std::vector<std::string> turns_ = {kPaper, "tracking"};  // the paper's; the default
@@ -213,6 +276,7 @@ class Report {
   sim::RunResult paper_turn_;                  // the test turn with the paper's estimator
   std::string campaign_command_;
   std::vector<PaperFigureRow> paper_figures_;
+  io::Json eclipse_turn_ = nullptr;  // manifest.json's "eclipse_turn", with an orbit
 };
 
 void Run(const ReportOptions& o) {
@@ -234,6 +298,7 @@ void Run(const ReportOptions& o) {
   report.WriteStudies();
   report.WriteTurns();
   report.RunReportCampaign(cases);
+  report.WriteOrbitPages(cases);
   report.ComparePaperFigures();
   report.WriteManifest(cases);
   fmt::print("report: drawing the figures ({})\n", Shown({plot[0], plot[1], o.out}));

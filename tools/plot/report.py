@@ -147,6 +147,70 @@ def campaign(out):
     return summary
 
 
+def campaign_time_vs_phase(out):
+    """With an orbit: acquisition time against the orbit phase drawn (cases.csv) and against the
+    place at the start, from orbit midnight (campaign_phase.csv); eclipse at start or not."""
+    rows = read_csv(os.path.join(out, "campaign", "cases.csv"))
+    phase = {r["case"]: r["phase_from_midnight_deg"] for r in read_csv(os.path.join(out, "campaign_phase.csv"))}
+    for r in rows:
+        r["phase_from_midnight_deg"] = phase[r["case"]]
+    groups = [([r for r in rows if r["success"] == "true" and r["eclipse_at_start"] == "false"],
+               dict(s=4, alpha=0.5, color="C1", marker="o"), "sunlit at start"),
+              ([r for r in rows if r["success"] == "true" and r["eclipse_at_start"] == "true"],
+               dict(s=4, alpha=0.5, color="C0", marker="o"), "eclipse at start")]
+    failed = [r for r in rows if r["success"] != "true"]
+    fig, axes = plt.subplots(2, 1, figsize=(7, 7.4))
+    panels = [("orbit_phase_deg", (0, 360), range(0, 361, 45),
+               "drawn orbit phase: true anomaly at orbit.epoch_utc [deg] (cases.csv orbit_phase_deg)"),
+              ("phase_from_midnight_deg", (-180, 180), range(-180, 181, 45),
+               "place at the run's start: angle from orbit midnight, + ahead [deg] (campaign_phase.csv)")]
+    for ax, (key, xlim, ticks, xlabel) in zip(axes, panels):
+        for cases, style, label in groups:
+            ax.scatter(column(cases, key), column(cases, "acquisition_time_s"), label=f"{label} ({len(cases):,})",
+                       **style)
+        if failed:  # no acquisition: shown at the run's end
+            ax.scatter(column(failed, key), column(failed, "sim_time_s"), s=14, marker="x", color="C3",
+                       label=f"failure, at its run's end ({len(failed):,})")
+        ax.set(xlabel=xlabel, ylabel="acquisition time [s]", xlim=xlim, yscale="log")
+        ax.set_ylim(1.0, 2.0e4)  # room below for the legend
+        ax.set_xticks(list(ticks))
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_title(f"Acquisition time (from the Sun first visible) against the orbit phase, {len(rows):,} cases",
+                      fontsize=10)
+    axes[0].legend(loc="lower center", ncol=3, fontsize=8, markerscale=2)
+    save(fig, out, "campaign_time_vs_phase")
+
+
+MODES = ["rate_damping", "search", "turn", "hold", "wait"]
+
+
+def turn_eclipse(out, manifest):
+    """With an orbit: the chosen case's turn through an eclipse, mode, fuel and Sun fraction."""
+    rows = read_csv(os.path.join(out, "turn_eclipse", "trace.csv"))
+    turn = manifest["eclipse_turn"]
+    t = column(rows, "t_s")
+    fig, (mode_ax, fuel_ax, sun_ax) = plt.subplots(3, 1, figsize=(7, 6.4), sharex=True,
+                                                    gridspec_kw={"height_ratios": [1.2, 1, 1]})
+    mode_ax.step(t, [MODES.index(r["mode"]) for r in rows], where="post", color="C0")
+    mode_ax.set_yticks(range(len(MODES)), MODES)
+    visible = turn["sun_first_visible_s"]
+    window = visible + turn["acquisition_time_s"]  # acquisition time counts from the Sun first visible
+    mode_ax.set(ylabel="mode", ylim=(-0.5, len(MODES) - 0.5),
+                title=f"Case {turn['case']}, in the dark at the start: the Sun first visible at {visible:,.1f} s,\n"
+                      f"acquired {turn['acquisition_time_s']:,.1f} s later")
+    mode_ax.title.set_fontsize(10)
+    fuel_ax.plot(t, [1000.0 * x for x in column(rows, "fuel_kg")], color="C4")
+    fuel_ax.set(ylabel="fuel used [g]", ylim=(0, None))
+    sun_ax.plot(t, column(rows, "sun_fraction"), color="C1")
+    sun_ax.set(xlabel="time t [s]", ylabel="visible Sun fraction [-]", ylim=(-0.05, 1.05))
+    for ax in (mode_ax, fuel_ax, sun_ax):
+        ax.axvline(visible, color="C1", lw=0.8, ls=":", label="the Sun first visible")
+        ax.axvline(window, color="k", lw=0.8, ls="--", label="the success window starts")
+        ax.grid(alpha=0.3)
+    sun_ax.legend(loc="center left", fontsize=8)
+    save(fig, out, "turn_eclipse")
+
+
 # ---- The HTML: numbers for people, tables that fit the page ----------------------------------
 # Every number shown comes from summary.json. It is shown rounded (percent with the digits that
 # matter, seconds to 0.1 s, fuel in grams to 4 significant digits) inside a <data> element whose
@@ -335,16 +399,38 @@ CAPTIONS = {
     "campaign_fuel": "Campaign — fuel",
     "campaign_time_vs_alpha": "Campaign — acquisition time against the initial Sun angle",
     "campaign_success": "Campaign — success rate",
+    "campaign_time_vs_phase": "Campaign — acquisition time against the orbit phase",
+    "turn_eclipse": "A turn through an eclipse — modes, fuel and the visible Sun fraction",
 }
+
+
+def eclipse_turn_note(manifest):
+    """Which case the turn through an eclipse is, and why that one."""
+    turn = manifest["eclipse_turn"]
+    dark = html.escape(f"{turn['eclipse_s']:,.1f} s")  # from manifest.json, not summary.json
+    return (f"<p class='note'>Case {html.escape(str(turn['case']))} of the campaign, rerun alone: "
+            f"{html.escape(turn['chosen'])}; its time with the Sun's disc partly or wholly hidden: {dark}.</p>")
+
+
+def phase_note(manifest):
+    return ("<p class='note'>Above, the phase each case draws, at the epoch of its elements; its run starts "
+            "<code>epoch_offset_s</code> later, many orbits on, so that phase does not tell where it starts. "
+            "Below, where it starts: the angle from orbit midnight, computed by the report from each case's "
+            "orbit and the ephemeris at its start (<code>campaign_phase.csv</code>).</p>")
+
+
+NOTES = {"campaign_time_vs_phase": phase_note, "turn_eclipse": eclipse_turn_note}
 
 
 def figures(out, manifest):
     parts = []
     for name, caption in CAPTIONS.items():
+        if name not in manifest["figures"]:
+            continue  # the orbit's figures, only with an orbit
         with open(os.path.join(out, name + ".png"), "rb") as f:
             data = base64.b64encode(f.read()).decode()
         parts.append(f"<h2>{html.escape(caption)}</h2><img alt='{name}' src='data:image/png;base64,{data}'>"
-                     f"<p>Data: <code>{html.escape(manifest['figures'][name])}</code> "
+                     f"{NOTES[name](manifest) if name in NOTES else ''}<p>Data: <code>{html.escape(manifest['figures'][name])}</code> "
                      f"(figure: {name}.png, {name}.svg)</p>")
     return "".join(parts)
 
@@ -380,6 +466,11 @@ def main():
     error_maps(out)
     turns(out)
     summary = campaign(out)
+    manifest = json.load(open(os.path.join(out, "manifest.json")))
+    if "campaign_time_vs_phase" in manifest["figures"]:
+        campaign_time_vs_phase(out)
+    if "turn_eclipse" in manifest["figures"]:
+        turn_eclipse(out, manifest)
     report(out, summary)
 
 

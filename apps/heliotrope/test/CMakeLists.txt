@@ -1,7 +1,8 @@
 # apps/heliotrope/test/cli_run.h is included from the source root.
 include_directories(${PROJECT_SOURCE_DIR})
 heliotrope_test(cli_test cli_test.cc)
-target_compile_definitions(cli_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
+target_compile_definitions(cli_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>"
+                           HELIOTROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test heliotrope_cli)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)  # reads manifest.json
 if(MPI_CXX_FOUND)

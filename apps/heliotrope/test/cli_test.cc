@@ -543,6 +543,12 @@ TEST(CliTest, AReportFolderMayHaveAnyNameAndNoShellSeesIt) {
     EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
   }
   EXPECT_TRUE(fs::is_empty(TempDir() / "cwd"));
+  // Without an orbit, none of the orbit's figures.
+  const auto manifest = nlohmann::json::parse(Slurp(dir / "manifest.json"));
+  EXPECT_FALSE(manifest.contains("eclipse_turn"));
+  EXPECT_FALSE(manifest.at("figures").contains("campaign_time_vs_phase"));
+  EXPECT_FALSE(manifest.at("figures").contains("turn_eclipse"));
+  EXPECT_FALSE(fs::exists(dir / "turn_eclipse"));
   for (const auto& entry : fs::recursive_directory_iterator(TempDir())) {
     const std::string file = entry.path().filename();
     EXPECT_TRUE(file != "PWNED" && file != "PWNED2") << entry.path();
@@ -690,6 +696,130 @@ TEST(CliTest, ReportWritesEveryFigureAndOnlySummaryNumbers) {
   EXPECT_NE(report.find("heliotrope report --out"), std::string::npos);
   EXPECT_NE(report.find("data:image/png;base64,"), std::string::npos);
 }
+
+// A cases.csv as rows of named fields (its header's).
+std::vector<std::map<std::string, std::string>> CaseRows(const fs::path& csv) {
+  std::istringstream in(Slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  const auto fields = [](const std::string& text) {
+    std::vector<std::string> f;
+    std::string field;
+    std::istringstream row(text);
+    while (std::getline(row, field, ',')) f.push_back(field);
+    if (!text.empty() && text.back() == ',') f.push_back("");
+    return f;
+  };
+  const std::vector<std::string> header = fields(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = fields(line);
+    EXPECT_EQ(f.size(), header.size()) << line;
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < std::min(f.size(), header.size()); ++k) row[header[k]] = f[k];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+const std::string kLunar = std::string(HELIOTROPE_SOURCE_DIR) + "/scenarios/lunar_orbit.toml";
+
+TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
+  const fs::path dir = TempDir() / "report_lunar";
+  const Result r =
+      RunCliArgs({"report", "--cases", "20", "--threads", "2", "--config", kLunar, "--out",
+                  dir.string()},
+                 {{"HELIOTROPE_PYTHON", FakePlotter("lunar").string()}});
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto manifest = nlohmann::json::parse(Slurp(dir / "manifest.json"));
+  const auto& figures = manifest.at("figures");
+  EXPECT_EQ(figures.at("campaign_time_vs_phase").get<std::string>(),
+            "heliotrope campaign --cases 20 --out campaign --config " + kLunar);
+  // The chosen case: a success that starts in an eclipse, with the median acquisition time
+  // of those (the earlier of the middle two), and the rerun is that case exactly.
+  const auto& turn = manifest.at("eclipse_turn");
+  const long k = turn.at("case").get<long>();
+  EXPECT_EQ(figures.at("turn_eclipse").get<std::string>(),
+            "heliotrope simulate --case " + std::to_string(k) + " --seed " +
+                std::to_string(turn.at("seed").get<std::uint64_t>()) +
+                " --out turn_eclipse --config " + kLunar);
+  std::vector<std::pair<double, long>> eclipsed;
+  std::map<std::string, std::string> chosen;
+  for (const auto& row : CaseRows(dir / "campaign" / "cases.csv")) {
+    EXPECT_FALSE(row.at("orbit_phase_deg").empty());  // with an orbit every case has both
+    EXPECT_FALSE(row.at("epoch_offset_s").empty());
+    if (row.at("case") == std::to_string(k)) chosen = row;
+    if (row.at("success") == "true" && row.at("eclipse_at_start") == "true")
+      eclipsed.emplace_back(std::stod(row.at("acquisition_time_s")), std::stol(row.at("case")));
+  }
+  ASSERT_GE(eclipsed.size(), 2u) << "the seed's 20 cases should have some eclipses at start";
+  // Each case's place from orbit midnight: one that starts in the shadow is on the night side
+  // (within 90 degrees of midnight, and a little more for the penumbra's spread).
+  const auto phases = CaseRows(dir / "campaign_phase.csv");
+  ASSERT_EQ(phases.size(), 20u);
+  std::map<std::string, double> from_midnight;
+  for (const auto& row : phases) from_midnight[row.at("case")] = std::stod(row.at("phase_from_midnight_deg"));
+  for (const auto& row : CaseRows(dir / "campaign" / "cases.csv")) {
+    ASSERT_EQ(from_midnight.count(row.at("case")), 1u) << row.at("case");
+    const double phase = from_midnight[row.at("case")];
+    EXPECT_TRUE(phase >= -180.0 && phase <= 180.0) << phase;
+    if (row.at("eclipse_at_start") == "true") EXPECT_LT(std::abs(phase), 91.0) << row.at("case");
+  }
+  std::sort(eclipsed.begin(), eclipsed.end());
+  EXPECT_EQ(eclipsed[(eclipsed.size() - 1) / 2].second, k);
+  ASSERT_FALSE(chosen.empty());
+  EXPECT_EQ(chosen.at("eclipse_at_start"), "true");
+  EXPECT_TRUE(turn.at("eclipse_at_start").get<bool>());
+  EXPECT_EQ(turn.at("acquisition_time_s").get<double>(), std::stod(chosen.at("acquisition_time_s")));
+  EXPECT_EQ(turn.at("rerun_acquisition_time_s").get<double>(),
+            turn.at("acquisition_time_s").get<double>());
+  // Its trace starts in the dark, leaves it, and is the one its command writes.
+  const auto trace = CaseRows(dir / "turn_eclipse" / "trace.csv");
+  ASSERT_GT(trace.size(), 10u);
+  EXPECT_LT(std::stod(trace.front().at("sun_fraction")), 1.0);
+  EXPECT_EQ(std::stod(trace.back().at("sun_fraction")), 1.0);
+  const fs::path again = TempDir() / "lunar_turn_again";
+  const Result sim = RunCliArgs({"simulate", "--case", std::to_string(k), "--seed",
+                                 std::to_string(turn.at("seed").get<std::uint64_t>()), "--out",
+                                 again.string(), "--config", kLunar});
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  EXPECT_EQ(Slurp(again / "trace.csv"), Slurp(dir / "turn_eclipse" / "trace.csv"));
+  // With matplotlib, the plotting program draws both figures and shows them in report.html.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
+    const std::string script = RecordedArgs("lunar").at(0);
+    const std::string draw = "/usr/bin/python3 '" + script + "' '" + dir.string() + "'";
+    ASSERT_EQ(std::system(draw.c_str()), 0) << draw;  // both paths without quotes
+    for (const char* name : {"campaign_time_vs_phase", "turn_eclipse"}) {
+      EXPECT_EQ(Slurp(dir / (std::string(name) + ".png")).substr(0, 8),
+                std::string("\x89PNG\r\n\x1a\n", 8))
+          << name;
+      EXPECT_NE(Slurp(dir / "report.html").find("alt='" + std::string(name) + "'"),
+                std::string::npos)
+          << name;
+    }
+  }
+
+  // The orbit's columns round-trip through --resume: a campaign cut to its first successes
+  // and resumed writes the rows of the whole one.
+  const fs::path cut = TempDir() / "lunar_resumed";
+  fs::copy(dir / "campaign", cut);
+  fs::remove(cut / "failures.csv");
+  const auto whole = SortedRows(dir / "campaign" / "cases.csv");
+  std::string kept = Slurp(cut / "cases.csv").substr(0, Slurp(cut / "cases.csv").find('\n') + 1);
+  int left = 8;
+  for (const std::string& row : whole) {
+    const std::size_t success = row.find(',', row.find(',') + 1) + 1;  // the third field
+    if (row.compare(success, 5, "true,") == 0 && left-- > 0) kept += row + "\n";
+  }
+  std::ofstream(cut / "cases.csv", std::ios::trunc) << kept;
+  const Result resumed = RunCliArgs({"campaign", "--cases", "20", "--threads", "2", "--resume",
+                                     "--config", kLunar, "--out", cut.string()});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming: 8 cases done, 12 to run"), std::string::npos)
+      << resumed.err;
+  EXPECT_EQ(SortedRows(cut / "cases.csv"), whole);
+}
+
 
 TEST(CliTest, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);
