@@ -2,11 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 #include "heliotrope/io/json.h"
 #include "heliotrope/math/angles.h"

@@ -185,9 +185,8 @@ class Report {
 
   // campaign_phase.csv: each case's angle from orbit midnight at its start, by case.
   void WritePhases(std::vector<campaign::CaseRecord> records) {
-    std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) {
-      return a.case_index < b.case_index;
-    });
+    std::sort(records.begin(), records.end(),
+              [](const auto& a, const auto& b) { return a.case_index < b.case_index; });
     std::string csv = "case,phase_from_midnight_deg\n";
     for (const campaign::CaseRecord& c : records) {
       const sim::Scenario s = campaign::MakeCase(config_.scenario, config_.dispersion,
@@ -216,8 +215,9 @@ class Report {
                                        k, config_.campaign_seed));
     eclipse_turn_ = {{"case", k},
                      {"seed", config_.campaign_seed},
-                     {"chosen", "the successful eclipse-at-start case with the median "
-                                "acquisition time"},
+                     {"chosen",
+                      "the successful eclipse-at-start case with the median "
+                      "acquisition time"},
                      {"eclipse_at_start", chosen->eclipse_at_start},
                      {"acquisition_time_s", *chosen->acquisition_time_s},
                      {"eclipse_s", chosen->eclipse_s},

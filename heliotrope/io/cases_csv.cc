@@ -18,13 +18,13 @@ std::string Optional(const std::optional<double>& value) {
 }  // namespace
 
 std::string FormatCaseRow(const campaign::CaseRecord& c) {
-  return fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index, c.campaign_seed,
-      c.success ? "true" : "false", Optional(c.acquisition_time_s), c.fuel_kg, c.pulses,
-      c.sun_in_view_at_start ? "true" : "false", c.initial_alpha_deg, c.initial_rate_deg_s,
-      c.max_alpha_err_deg, c.max_phi_err_deg, c.final_pointing_err_deg, c.final_rate_deg_s,
-      c.sim_time_s, c.inconsistent_readings, c.eclipse_at_start ? "true" : "false", c.eclipse_s,
-      Optional(c.orbit_phase_deg), Optional(c.epoch_offset_s));
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index,
+                     c.campaign_seed, c.success ? "true" : "false", Optional(c.acquisition_time_s),
+                     c.fuel_kg, c.pulses, c.sun_in_view_at_start ? "true" : "false",
+                     c.initial_alpha_deg, c.initial_rate_deg_s, c.max_alpha_err_deg,
+                     c.max_phi_err_deg, c.final_pointing_err_deg, c.final_rate_deg_s, c.sim_time_s,
+                     c.inconsistent_readings, c.eclipse_at_start ? "true" : "false", c.eclipse_s,
+                     Optional(c.orbit_phase_deg), Optional(c.epoch_offset_s));
 }
 
 namespace {

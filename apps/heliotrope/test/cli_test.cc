@@ -138,8 +138,7 @@ TEST(CliTest, ResumeRefusesTheCasesOfAnOlderVersion) {
   // cases.csv as the versions before the orbit's columns (the last two) and before the eclipse
   // columns (the two before them) wrote it.
   const std::string current = Slurp(dir / "cases.csv");
-  for (const auto& [dropped, columns] :
-       std::vector<std::pair<int, std::string>>{
+  for (const auto& [dropped, columns] : std::vector<std::pair<int, std::string>>{
            {2, "orbit_phase_deg,epoch_offset_s"},
            {4, "eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s"}}) {
     std::istringstream in(current);
@@ -726,10 +725,9 @@ const std::string kLunar = std::string(HELIOTROPE_SOURCE_DIR) + "/scenarios/luna
 
 TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
   const fs::path dir = TempDir() / "report_lunar";
-  const Result r =
-      RunCliArgs({"report", "--cases", "20", "--threads", "2", "--config", kLunar, "--out",
-                  dir.string()},
-                 {{"HELIOTROPE_PYTHON", FakePlotter("lunar").string()}});
+  const Result r = RunCliArgs(
+      {"report", "--cases", "20", "--threads", "2", "--config", kLunar, "--out", dir.string()},
+      {{"HELIOTROPE_PYTHON", FakePlotter("lunar").string()}});
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   const auto manifest = nlohmann::json::parse(Slurp(dir / "manifest.json"));
   const auto& figures = manifest.at("figures");
@@ -758,7 +756,8 @@ TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
   const auto phases = CaseRows(dir / "campaign_phase.csv");
   ASSERT_EQ(phases.size(), 20u);
   std::map<std::string, double> from_midnight;
-  for (const auto& row : phases) from_midnight[row.at("case")] = std::stod(row.at("phase_from_midnight_deg"));
+  for (const auto& row : phases)
+    from_midnight[row.at("case")] = std::stod(row.at("phase_from_midnight_deg"));
   for (const auto& row : CaseRows(dir / "campaign" / "cases.csv")) {
     ASSERT_EQ(from_midnight.count(row.at("case")), 1u) << row.at("case");
     const double phase = from_midnight[row.at("case")];
@@ -770,7 +769,8 @@ TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
   ASSERT_FALSE(chosen.empty());
   EXPECT_EQ(chosen.at("eclipse_at_start"), "true");
   EXPECT_TRUE(turn.at("eclipse_at_start").get<bool>());
-  EXPECT_EQ(turn.at("acquisition_time_s").get<double>(), std::stod(chosen.at("acquisition_time_s")));
+  EXPECT_EQ(turn.at("acquisition_time_s").get<double>(),
+            std::stod(chosen.at("acquisition_time_s")));
   EXPECT_EQ(turn.at("rerun_acquisition_time_s").get<double>(),
             turn.at("acquisition_time_s").get<double>());
   // Its trace starts in the dark, leaves it, and is the one its command writes.
@@ -819,7 +819,6 @@ TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
       << resumed.err;
   EXPECT_EQ(SortedRows(cut / "cases.csv"), whole);
 }
-
 
 TEST(CliTest, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);

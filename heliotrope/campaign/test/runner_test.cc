@@ -77,9 +77,12 @@ TEST(RunnerTest, RowsReadBackExactly) {
         "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,-1,,",
         "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,nan,,", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0",
         // the orbit's columns: both empty, or a phase 0..360 deg and a finite offset
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,12,",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,5", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,361,5",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,-1,5", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,12,inf"}) {
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,12,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,5",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,361,5",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,-1,5",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,12,inf"}) {
     EXPECT_FALSE(io::ParseCaseRow(bad).has_value()) << bad;
   }
 }
@@ -97,10 +100,9 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   EXPECT_EQ(back->inconsistent_readings, 17);
   EXPECT_TRUE(back->eclipse_at_start);
   EXPECT_EQ(back->eclipse_s, 12.5);
-  EXPECT_TRUE(
-      std::string(io::kCasesHeader)
-          .ends_with(",inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,"
-                     "epoch_offset_s"));
+  EXPECT_TRUE(std::string(io::kCasesHeader)
+                  .ends_with(",inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,"
+                             "epoch_offset_s"));
   // A row of the earlier format (14 fields, no count) and a count that is not one are refused.
   for (const char* bad :
        {"1,9,false,,0,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,1,1,1,1,1,1,1,-1",
@@ -145,9 +147,9 @@ TEST(RunnerTest, TheOrbitColumnsHoldTheCasesDrawnPhaseAndStart) {
   EXPECT_NE(phases[0], phases[1]);  // drawn, not the configured 0
   // Without the window the start is the configured one; without an orbit there is none.
   base.orbit.epoch_offset_s = -60.0;
-  EXPECT_EQ(MakeRecord(MakeCase(base, DispersionParams{}, 9, 0), sim::RunResult{}, 9, 0)
-                .epoch_offset_s,
-            -60.0);
+  EXPECT_EQ(
+      MakeRecord(MakeCase(base, DispersionParams{}, 9, 0), sim::RunResult{}, 9, 0).epoch_offset_s,
+      -60.0);
   const CaseRecord none = MakeRecord(MakeCase(sim::Scenario{}, d, 9, 0), sim::RunResult{}, 9, 0);
   EXPECT_FALSE(none.orbit_phase_deg || none.epoch_offset_s);
   EXPECT_TRUE(io::FormatCaseRow(none).ends_with(",,\n"));
