@@ -183,15 +183,23 @@ class Report {
     WriteEclipseTurn(finished.records);
   }
 
-  // campaign_phase.csv: each case's angle from orbit midnight at its start, by case.
+  // campaign_phase.csv: each case's angle from orbit midnight at its start, by case (empty
+  // for a case whose orbit cannot be made: the campaign recorded it as failed, with why).
   void WritePhases(std::vector<campaign::CaseRecord> records) {
     std::sort(records.begin(), records.end(),
               [](const auto& a, const auto& b) { return a.case_index < b.case_index; });
     std::string csv = "case,phase_from_midnight_deg\n";
     for (const campaign::CaseRecord& c : records) {
-      const sim::Scenario s = campaign::MakeCase(config_.scenario, config_.dispersion,
-                                                 config_.campaign_seed, c.case_index);
-      csv += fmt::format("{},{}\n", c.case_index, PhaseFromMidnightDeg(s.orbit));
+      std::string phase;
+      try {
+        phase = fmt::format(
+            "{}", PhaseFromMidnightDeg(campaign::MakeCase(config_.scenario, config_.dispersion,
+                                                          config_.campaign_seed, c.case_index)
+                                           .orbit));
+      } catch (const std::exception&) {
+        // no phase to give: the campaign recorded this case as failed, with the reason
+      }
+      csv += fmt::format("{},{}\n", c.case_index, phase);
     }
     WriteFileAtomically(o_.out + "/campaign_phase.csv", csv);
   }
