@@ -762,7 +762,9 @@ TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
     ASSERT_EQ(from_midnight.count(row.at("case")), 1u) << row.at("case");
     const double phase = from_midnight[row.at("case")];
     EXPECT_TRUE(phase >= -180.0 && phase <= 180.0) << phase;
-    if (row.at("eclipse_at_start") == "true") EXPECT_LT(std::abs(phase), 91.0) << row.at("case");
+    if (row.at("eclipse_at_start") == "true") {
+      EXPECT_LT(std::abs(phase), 91.0) << row.at("case");
+    }
   }
   std::sort(eclipsed.begin(), eclipsed.end());
   EXPECT_EQ(eclipsed[(eclipsed.size() - 1) / 2].second, k);
