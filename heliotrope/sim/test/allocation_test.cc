@@ -6,12 +6,16 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <new>
 #include <string>
 
 #include "heliotrope/control/controller.h"
+#include "heliotrope/environment/environment.h"
+#include "heliotrope/environment/ephemeris.h"
+#include "heliotrope/environment/time_scales.h"
 #include "heliotrope/estimation/consistency.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
@@ -152,6 +156,45 @@ TEST(AllocationTest, SensorModelAndEstimatorsDoNotAllocate) {
     EXPECT_EQ(Disarm(), 0) << name;
     EXPECT_GT(sink, 0.0);
   }
+}
+
+// scenarios/lunar_orbit.toml's orbit: 100 km, circular, polar, August 2023, a day of its epoch
+// window in.
+environment::OrbitParams LunarOrbit() {
+  environment::OrbitParams p;
+  p.central_body = "moon";
+  p.epoch_utc = "2023-08-17T12:00:00Z";
+  p.epoch_offset_s = 86400.0;
+  p.semi_major_axis_km = 1837.4;
+  p.eccentricity = 0.0;
+  p.inclination_rad = DegToRad(71.215);
+  p.raan_rad = DegToRad(141.610);
+  return p;
+}
+
+// What the simulation asks every control cycle of a run with an orbit: the ephemeris table
+// and the environment built on it (orbit, Sun, eclipse), over the run and a little beyond
+// (the last interval extrapolates).
+TEST(AllocationTest, EphemerisAndEnvironmentDoNotAllocate) {
+  constexpr double kDurationS = 7200.0;  // scenarios/lunar_orbit.toml's time limit
+  const environment::OrbitParams p = LunarOrbit();
+  const environment::EphemerisTable table(
+      environment::AddSeconds(environment::ParseUtc(p.epoch_utc), p.epoch_offset_s), kDurationS);
+  const auto env = environment::MakeEnvironment(p, kDurationS);
+  ASSERT_NE(env, nullptr);
+  double sink = 0.0;
+  double dark_s = 0.0;
+  Arm();
+  for (int k = 0; k <= 7300; ++k) {
+    const double t_s = 1.0 * k;
+    sink += table.At(t_s).sun_km.x() + table.At(t_s).moon_km_s.y();
+    const environment::SunSample sample = env->At(t_s);
+    sink += sample.sun_N.x() + environment::IrradianceScale(sample);
+    if (sample.fraction < 1.0) dark_s += 1.0;
+  }
+  EXPECT_EQ(Disarm(), 0);
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GT(dark_s, 0.0);  // the orbit's eclipse is on the path, its branch measured too
 }
 
 TEST(AllocationTest, TheCounterCounts) {
