@@ -37,12 +37,13 @@ struct DispersionParams {
 };
 
 /// Throws ParameterError naming the member, with its value and range in SI, unless every
-/// spread is in the range of its row of sim::Parameters(): finite and >= 0, with: rate_max at most sim::kMaxRateRadS;
-/// sensor_scale_sigma and inertia_sigma below 0.3; sensor bias and noise at most 1 I_max;
-/// dark_threshold below 1 I_max; the sensor's misalignment at most 180 deg, the thrusters'
-/// at most 30 deg (above about 5 deg some cases lose every thruster within 25 deg of an axis,
-/// and fail with that reason); 0 <= bits min <= max
-/// <= 24.
+/// spread is in the range of its row of sim::Parameters(): finite and >= 0, with: rate_max
+/// at most sim::kMaxRateRadS; sensor_scale_sigma and inertia_sigma below 0.3; sensor bias and
+/// noise at most 1 I_max; dark_threshold below 1 I_max; the sensor's misalignment at most
+/// 180 deg, the thrusters' at most 30 deg (above about 5 deg some cases lose every thruster
+/// within 25 deg of an axis, and fail with that reason); 0 <= bits min <= max <= 24; the
+/// epoch window at most 3,653 days (dispersion.epoch_window_days; epoch_window_s at most
+/// 315,619,200 s, about ten years).
 void ValidateDispersion(const DispersionParams& params);
 
 /// [× I_max] The consistency tolerance (sim::Scenario::consistency_tolerance) for readings of a
