@@ -113,11 +113,7 @@ void ValidateErrorMapGrid(const ErrorMapGrid& grid) {
   CheckGridValue("alpha_min_deg", grid.alpha_min_deg,
                  grid.alpha_min_deg >= 0.0 && grid.alpha_min_deg < grid.alpha_max_deg,
                  "a finite angle in degrees with 0 <= alpha_min < alpha_max");
-  CheckGridValue("alpha_step_deg", grid.alpha_step_deg, grid.alpha_step_deg >= kMinStepDeg,
-                 "a finite step in degrees with alpha_step >= 0.0001");
-  CheckGridValue("phi_step_deg", grid.phi_step_deg,
-                 grid.phi_step_deg >= kMinStepDeg && grid.phi_step_deg <= 360.0,
-                 "a finite step in degrees with 0.0001 <= phi_step <= 360");
+  CheckGridSteps(grid.alpha_step_deg, grid.phi_step_deg);
 }
 
 std::vector<ErrorMapRow> ComputeErrorMap(const sensor::PyramidSensor& sensor,

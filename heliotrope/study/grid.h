@@ -22,6 +22,11 @@ inline constexpr double kGridRoundingDeg = 1e-9;
 /// value, allowed) unless `value` is finite and `ok`.
 void CheckGridValue(const char* field, double value, bool ok, const char* allowed);
 
+/// The steps of an (alpha, phi) grid (the error map's and the swept readings'): throws
+/// ParameterError("alpha_step_deg" or "phi_step_deg", the value, allowed) unless both are
+/// finite, alpha_step_deg >= kMinStepDeg and kMinStepDeg <= phi_step_deg <= 360.
+void CheckGridSteps(double alpha_step_deg, double phi_step_deg);
+
 /// Throws ParameterError("threads", …, "an integer >= 1") unless `threads` ≥ 1.
 void CheckThreads(int threads);
 
