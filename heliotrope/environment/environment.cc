@@ -117,6 +117,11 @@ void ValidateOrbitParams(const OrbitParams& params) {
 
 std::shared_ptr<const Environment> MakeEnvironment(const OrbitParams& params, double duration_s) {
   ValidateOrbitParams(params);
+  return MakeEnvironmentUnchecked(params, duration_s);
+}
+
+std::shared_ptr<const Environment> MakeEnvironmentUnchecked(const OrbitParams& params,
+                                                            double duration_s) {
   const Body central = CentralBody(params);
   if (central == Body::kNone) return nullptr;
   return std::make_shared<const OrbitEnvironment>(params, central, duration_s);

@@ -88,4 +88,13 @@ void ValidateOrbitParams(const OrbitParams& params);
 /// (docs/environment.md gives the interpolation error); the orbit is exact (Kepler).
 std::shared_ptr<const Environment> MakeEnvironment(const OrbitParams& params, double duration_s);
 
+/// MakeEnvironment without its validation, for a caller that has just validated `params`
+/// (sim::SpacecraftModel: its ValidateScenario calls ValidateOrbitParams), so that a case's
+/// orbit is checked once.
+/// \warning Precondition: ValidateOrbitParams(params) returns. Outside it the environment is
+/// unspecified (an eccentricity >= 1 or a periapsis inside the body gives NaN or nonsense);
+/// a caller that has not validated calls MakeEnvironment.
+std::shared_ptr<const Environment> MakeEnvironmentUnchecked(const OrbitParams& params,
+                                                            double duration_s);
+
 }  // namespace heliotrope::environment

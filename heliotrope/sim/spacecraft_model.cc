@@ -17,6 +17,13 @@ const Scenario& Validated(const Scenario& scenario) {
   return scenario;
 }
 
+// Validates the scenario, its orbit with it (ValidateScenario calls ValidateOrbitParams),
+// then builds the orbit's environment without checking the orbit a second time.
+std::shared_ptr<const environment::Environment> ValidatedEnvironment(const Scenario& s) {
+  ValidateScenario(s);
+  return environment::MakeEnvironmentUnchecked(s.orbit, s.time_limit_s);
+}
+
 // B to the sensor's true frame: the nominal mounting, turned by the misalignment.
 Eigen::Matrix3d TrueSensorFrame(const Scenario& s) {
   const double misalignment = s.sensor_misalignment_rad.norm();
@@ -45,11 +52,15 @@ Eigen::Vector3d SunAtStart(const Scenario& s, const environment::Environment* en
 std::int64_t ToNanoseconds(double s) { return std::llround(s * 1e9); }
 
 SpacecraftModel::SpacecraftModel(const Scenario& s)
-    : SpacecraftModel(s, environment::MakeEnvironment(s.orbit, s.time_limit_s)) {}
+    : SpacecraftModel(ScenarioValidated{}, s, ValidatedEnvironment(s)) {}
 
 SpacecraftModel::SpacecraftModel(const Scenario& s,
                                  std::shared_ptr<const environment::Environment> environment_in)
-    : scenario(Validated(s)),
+    : SpacecraftModel(ScenarioValidated{}, Validated(s), std::move(environment_in)) {}
+
+SpacecraftModel::SpacecraftModel(ScenarioValidated /*tag*/, const Scenario& s,
+                                 std::shared_ptr<const environment::Environment> environment_in)
+    : scenario(s),
       sensor(s.sensor),
       R_BS(s.sensor_mount.R_BS),
       R_SB(R_BS.transpose()),

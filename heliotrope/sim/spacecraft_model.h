@@ -58,6 +58,12 @@ struct SpacecraftModel {
   std::int64_t gyro_period_ns;  ///< [ns] gyro sample period, at least 1
   double cos_success_angle;     ///< cos of the success angle
   double max_rate_sq;           ///< [rad²/s²] beyond (1 rad per step)² the run has diverged
+
+ private:
+  // The public constructors validate the scenario once (its orbit with it) and delegate here.
+  struct ScenarioValidated {};
+  SpacecraftModel(ScenarioValidated tag, const Scenario& scenario,
+                  std::shared_ptr<const environment::Environment> environment);
 };
 
 /// The model shared: what a campaign or several threads hand to each run.

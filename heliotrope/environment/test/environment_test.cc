@@ -82,6 +82,24 @@ TEST(EnvironmentTest, NoneBuildsNoEnvironment) {
   EXPECT_THROW(MakeEnvironment(bad, 600.0), ParameterError);
 }
 
+// For an orbit that passes ValidateOrbitParams the unchecked builder builds the same world.
+TEST(EnvironmentTest, TheUncheckedBuilderBuildsTheSameEnvironment) {
+  EXPECT_EQ(MakeEnvironmentUnchecked(OrbitParams{}, 600.0), nullptr);
+  OrbitParams p = Lunar();
+  p.epoch_offset_s = 3000.0;
+  p.true_anomaly_rad = 1.1;
+  const auto checked = MakeEnvironment(p, 7200.0);
+  const auto unchecked = MakeEnvironmentUnchecked(p, 7200.0);
+  ASSERT_NE(unchecked, nullptr);
+  for (const double t_s : {0.0, 1234.5, 7200.0}) {
+    const SunSample a = checked->At(t_s), b = unchecked->At(t_s);
+    EXPECT_EQ(a.sun_N, b.sun_N);
+    EXPECT_EQ(a.r_N_km, b.r_N_km);
+    EXPECT_EQ(a.distance_au, b.distance_au);
+    EXPECT_EQ(a.fraction, b.fraction);
+  }
+}
+
 // The spacecraft follows the Kepler orbit from epoch_utc (offset included); the Sun is the
 // ephemeris' seen from the spacecraft.
 TEST(EnvironmentTest, OrbitAndSunAreTheirSources) {

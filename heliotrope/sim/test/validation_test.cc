@@ -141,6 +141,37 @@ RC_GTEST_PROP(ValidateScenarioProperty, AScenarioThatValidatesRunsWithoutAParame
   }
 }
 
+// The model validates the scenario and its orbit once, before it builds the orbit's
+// environment (which does not check the orbit again): an orbit that cannot be flown is
+// still refused, naming its field, and a good one is built.
+TEST(SpacecraftModelTest, AnOrbitThatCannotBeFlownIsRefused) {
+  const auto refused = [](const Scenario& s) -> std::string {
+    try {
+      BuildSpacecraftModel(s);
+    } catch (const ParameterError& e) {
+      return e.field();
+    }
+    return {};
+  };
+  Scenario s;
+  s.orbit.central_body = "moon";
+  s.time_limit_s = 600.0;
+  EXPECT_EQ(refused(s), "");
+  EXPECT_NE(BuildSpacecraftModel(s)->environment, nullptr);
+  s.orbit.eccentricity = 2.0;
+  EXPECT_EQ(refused(s), "orbit.eccentricity");
+  EXPECT_EQ(RejectedField(s), "orbit.eccentricity");
+  s.orbit.eccentricity = 0.0;
+  s.orbit.semi_major_axis_km = 1700.0;  // inside the Moon
+  EXPECT_EQ(refused(s), "orbit.semi_major_axis_km");
+  s.orbit.semi_major_axis_km = 1837.4;
+  s.orbit.central_body = "mars";
+  EXPECT_EQ(refused(s), "orbit.central_body");
+  s.orbit.central_body = "none";
+  s.orbit.epoch_utc = "2023-08-21";
+  EXPECT_EQ(refused(s), "orbit.epoch_utc");
+}
+
 TEST(SpacecraftModelTest, OneModelServesRunsOnSeveralThreadsAlike) {
   Scenario s;
   s.q_NB = AttitudeFromSunAngles(DegToRad(85.0), DegToRad(30.0), s.sensor_mount.R_BS, s.sun_N);
