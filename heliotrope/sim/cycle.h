@@ -41,8 +41,9 @@ struct RunState {
 struct Cycle {
   std::int64_t t_ns = 0;                               ///< [ns]
   double t_s = 0.0;                                    ///< [s]
-  /// sense: the environment's Sun at t_s (without an environment: the model's fixed sun_N,
-  /// 1 AU, fully visible)
+  /// sense: the environment's Sun at t_s. Without an environment it keeps its defaults, 1 AU
+  /// and fully visible, and its sun_N is not set: the Sun is the model's fixed sun_N then
+  /// (sun_B and sun_S below hold the true Sun in either case).
   environment::SunSample sun;
   Eigen::Vector3d sun_B = Eigen::Vector3d::Zero();     ///< [-] the true Sun in B
   Eigen::Vector3d sun_S = Eigen::Vector3d::Zero();     ///< [-] the true Sun in the nominal S

@@ -71,7 +71,13 @@ void SuccessMonitor::WatchLight(const SpacecraftModel& model, const Cycle& cycle
 
 bool SuccessMonitor::Observe(const SpacecraftModel& model, const RunState& state,
                              const Cycle& cycle) {
-  WatchLight(model, cycle);
+  // Without an environment the Sun is in full light throughout: visible from the first cycle,
+  // never eclipsed (what WatchLight would find, without its work every cycle).
+  if (model.environment) {
+    WatchLight(model, cycle);
+  } else if (first_visible_ns_ < 0) {
+    first_visible_ns_ = cycle.t_ns;
+  }
   const bool good =
       cycle.sun_B.dot(model.controller.params().e_target_B) >= model.cos_success_angle &&
       state.x.w_NB_B.cwiseAbs().maxCoeff() <= model.scenario.success.rate_rad_s &&

@@ -54,6 +54,7 @@ class SuccessMonitor final : public CycleObserver {
   void Report(RunResult* result) override;
 
  private:
+  // With an environment only (without one the light is constant: Observe).
   void WatchLight(const SpacecraftModel& model, const Cycle& cycle);
 
   std::int64_t window_start_ns_ = -1;  // start of the current success window; -1: none

@@ -25,10 +25,10 @@ class Sense final : public CycleStage {
     const Scenario& s = model.scenario;
     if (model.environment) {
       cycle->sun = model.environment->At(cycle->t_s);
-    } else {
-      cycle->sun.sun_N = model.sun_N;
+      cycle->sun_B = state->x.q_NB.conjugate() * cycle->sun.sun_N;
+    } else {  // the fixed Sun; cycle->sun keeps its defaults (Cycle::sun)
+      cycle->sun_B = state->x.q_NB.conjugate() * model.sun_N;
     }
-    cycle->sun_B = state->x.q_NB.conjugate() * cycle->sun.sun_N;
     cycle->sun_S = model.R_SB * cycle->sun_B;  // where the software believes the sensor is
     sensor::Currents& currents = cycle->reading.currents;
     currents = sensor::MeasureCurrents(

@@ -99,7 +99,11 @@ TEST(EclipseTest, AnEnvironmentInFullSunlightAtOneAuChangesNothing) {
     EXPECT_FALSE(with.result.eclipse_at_start);
     EXPECT_EQ(with.result.sun_first_visible_s, 0.0);
     EXPECT_FALSE(with.result.max_reacquisition_after_eclipse_s.has_value());
+    // Without an environment the monitor skips the light's bookkeeping: the same figures.
     EXPECT_EQ(without.result.sun_first_visible_s, 0.0);
+    EXPECT_EQ(without.result.eclipse_s, 0.0);
+    EXPECT_FALSE(without.result.eclipse_at_start);
+    EXPECT_FALSE(without.result.reacquisition_incomplete);
     EXPECT_EQ(without.rows.back().sun_fraction, 1.0);
   }
 }
