@@ -10,6 +10,9 @@ add_executable(heliotrope_cli
   cmd_studies.cc
   cmd_simulate.cc
   cmd_campaign.cc
+  campaign_run.cc
+  cmd_sweep.cc
+  sweep_grid.cc
   cmd_compare.cc
   cmd_report.cc
   cmd_reproduce.cc

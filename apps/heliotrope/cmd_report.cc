@@ -1,4 +1,5 @@
-// `heliotrope report --out DIR [--cases N]`: runs the studies, the test turn and a campaign,
+// `heliotrope report --out DIR [--cases N] [--sweep SWEEP]...`: runs the studies, the test turn
+// and a campaign, and adds the failure envelope of each sweep folder given;
 // writes their data into DIR, then draws the figures and report.html with
 // tools/plot/report.py (Debian's python3-matplotlib). The script only draws what the C++
 // wrote; every figure names the command that made its data (DIR/manifest.json). Last, the
@@ -41,6 +42,7 @@ struct ReportOptions {
   std::string out = "report";
   std::optional<long> cases;
   int threads = DefaultThreads();
+  std::vector<std::string> sweeps;  ///< --sweep DIR: folders `heliotrope sweep` wrote
 };
 
 namespace fs = std::filesystem;
@@ -233,6 +235,29 @@ class Report {
                      {"sun_first_visible_s", io::ValueOrNull(rerun.sun_first_visible_s)}};
   }
 
+  // The failure envelope (docs/envelope.md): each --sweep folder's sweep.csv and sweep.json
+  // copied as envelope_N.csv and envelope_N.json, drawn against its keys.
+  void WriteEnvelopes() {
+    for (std::size_t i = 0; i < o_.sweeps.size(); ++i) {
+      const std::string& dir = o_.sweeps[i];
+      std::string csv, json;
+      try {
+        csv = io::ReadRegularFile(dir + "/sweep.csv");
+        json = io::ReadRegularFile(dir + "/sweep.json");
+      } catch (const io::FileError& e) {
+        throw UsageError(fmt::format("--sweep {}: {} (a folder `heliotrope sweep` finished)",
+                                     ShownPath(dir), e.what()));
+      }
+      const io::Json sweep = io::Json::parse(json);
+      const std::string name = fmt::format("envelope_{}", i + 1);
+      fmt::print("report: the failure envelope of {}\n", dir);
+      WriteFileAtomically(fmt::format("{}/{}.csv", o_.out, name), csv);
+      WriteFileAtomically(fmt::format("{}/{}.json", o_.out, name), json);
+      figures_[name] = sweep.at("command").get<std::string>() + " --out " + dir;
+      envelopes_.push_back({{"name", name}, {"sweep", dir}, {"keys", sweep.at("keys").size()}});
+    }
+  }
+
   // The paper's figures beside this run's (docs/report.md): the paper estimator's error map
   // and test turn, both made above, and the campaign's successes, from its summary.json.
   void ComparePaperFigures() {
@@ -263,6 +288,7 @@ class Report {
         {"estimators", {{"error_maps", error_maps_}, {"turns", turns_}}},
         {"paper_figures", PaperFiguresJson(paper_figures_)}};
     if (orbit_) manifest["eclipse_turn"] = eclipse_turn_;  // the default report's stays as it was
+    if (!envelopes_.empty()) manifest["envelopes"] = envelopes_;  // only with --sweep
     WriteFileAtomically(o_.out + "/manifest.json", io::WriteJson(manifest) + "\n");
   }
 
@@ -285,9 +311,24 @@ class Report {
   std::string campaign_command_;
   std::vector<PaperFigureRow> paper_figures_;
   io::Json eclipse_turn_ = nullptr;  // manifest.json's "eclipse_turn", with an orbit
+  io::Json envelopes_ = io::Json::array();  // manifest.json's "envelopes", with --sweep
 };
 
+// Before any work: each --sweep folder holds a finished sweep.
+void CheckSweeps(const std::vector<std::string>& sweeps) {
+  for (const std::string& dir : sweeps) {
+    for (const char* file : {"sweep.csv", "sweep.json"}) {
+      std::error_code error;
+      if (fs::is_regular_file(fs::path(dir) / file, error)) continue;
+      throw UsageError(fmt::format("--sweep {}: no {} there; give a folder that `heliotrope sweep` "
+                                   "finished (rerun it with --resume to finish it)",
+                                   ShownPath(dir), file));
+    }
+  }
+}
+
 void Run(const ReportOptions& o) {
+  CheckSweeps(o.sweeps);
   const io::Config config = Load(o.config);
   const long cases = o.cases.value_or(config.cases);
   CheckCases(cases);  // before the studies, not after them
@@ -307,6 +348,7 @@ void Run(const ReportOptions& o) {
   report.WriteTurns();
   report.RunReportCampaign(cases);
   report.WriteOrbitPages(cases);
+  report.WriteEnvelopes();
   report.ComparePaperFigures();
   report.WriteManifest(cases);
   fmt::print("report: drawing the figures ({})\n", Shown({plot[0], plot[1], o.out}));
@@ -326,6 +368,10 @@ void AddReportCommand(CLI::App& app) {
   command->add_option("--cases", o->cases, "Campaign cases (default: campaign.cases, 10000)")
       ->check(IntegerIn(1, io::kMaxCases));
   AddThreadsOption(*command, o->threads);
+  command->add_option("--sweep", o->sweeps,
+                      "A folder `heliotrope sweep` wrote: adds its failure envelope "
+                      "(docs/envelope.md); repeatable")
+      ->allow_extra_args(false);
   command->callback([o] { Run(*o); });
 }
 

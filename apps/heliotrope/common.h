@@ -163,6 +163,7 @@ void AddErrmapCommand(CLI::App& app);
 void AddStudiesCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddCampaignCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddReproduceCommand(CLI::App& app);

@@ -57,6 +57,7 @@ void AddCommands(CLI::App& app) {
   AddStudiesCommand(app);
   AddSimulateCommand(app);
   AddCampaignCommand(app);
+  AddSweepCommand(app);
   AddCompareCommand(app);
   AddReportCommand(app);
   AddReproduceCommand(app);

@@ -6,8 +6,9 @@ Usage: report.py DIR
                              before its work, so that a missing matplotlib stops it early)
 
 Reads only the CSV and JSON files the C++ wrote (characteristic.csv, errmap_*.csv,
-turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, manifest.json, whose
-"paper_figures" holds the paper's figures beside this run's); computes no
+turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, envelope_N.csv and .json (with
+`report --sweep`), manifest.json, whose "paper_figures" holds the paper's figures beside
+this run's); computes no
 number of its own beyond what drawing needs (histogram bins) and the rounding of the numbers
 it shows (each keeps its exact value beside it). Writes each figure as PNG and
 SVG, and a self-contained report.html with the figures embedded, the summary tables, the
@@ -234,6 +235,90 @@ img{max-width:100%;height:auto}
 """
 
 
+def envelope_values(rows, key):
+    """A swept key's values in grid order (first seen first), as floats when all are numbers."""
+    values = list(dict.fromkeys(r[key] for r in rows))
+    try:
+        return values, [float(v) for v in values]
+    except ValueError:
+        return values, None
+
+
+def envelope(out, name):
+    """The failure envelope of one sweep: success rate with its Wilson 95% band against the key
+    (one key), or a map of the success rate over two keys; nothing drawn for more keys."""
+    rows = read_csv(os.path.join(out, name + ".csv"))
+    sweep = json.load(open(os.path.join(out, name + ".json")))
+    keys = [k["key"] for k in sweep["keys"]]
+    cases = sweep["cases"]
+    if len(keys) == 1:
+        labels, x = envelope_values(rows, keys[0])
+        at = x if x is not None else list(range(len(labels)))
+        rate, low, high = (column(rows, c) for c in ("success_rate", "wilson_low", "wilson_high"))
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.fill_between(at, [100 * v for v in low], [100 * v for v in high], color="C0", alpha=0.25,
+                        label="Wilson 95% interval")
+        ax.plot(at, [100 * v for v in rate], "o-", color="C0", label="success rate")
+        ax.axhline(99, color="C3", lw=1, ls="--", label="99%")
+        if x is None:
+            ax.set_xticks(at, labels)
+        ax.set(xlabel=keys[0], ylabel="success rate [%]", ylim=(min(90.0, 100 * min(low) - 2), 100.5),
+               title=f"Success against {keys[0]}, {cases:,} cases per point")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower left")
+    elif len(keys) == 2:
+        ys, _ = envelope_values(rows, keys[0])
+        xs, _ = envelope_values(rows, keys[1])
+        grid = [[float("nan")] * len(xs) for _ in ys]
+        for r in rows:
+            grid[ys.index(r[keys[0]])][xs.index(r[keys[1]])] = 100 * float(r["success_rate"])
+        fig, ax = plt.subplots(figsize=(1.2 + 0.8 * len(xs) + 1.5, 1.2 + 0.5 * len(ys) + 1.0))
+        image = ax.imshow(grid, origin="lower", aspect="auto", cmap="RdYlGn", vmin=min(90.0, min(map(min, grid))),
+                          vmax=100)
+        for i, line in enumerate(grid):
+            for j, v in enumerate(line):
+                ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=8)
+        ax.set_xticks(range(len(xs)), xs, rotation=45)
+        ax.set_yticks(range(len(ys)), ys)
+        ax.set(xlabel=keys[1], ylabel=keys[0], title=f"Success rate [%], {cases:,} cases per point")
+        fig.colorbar(image, ax=ax, label="success rate [%]")
+    else:
+        return False
+    save(fig, out, name)
+    return True
+
+
+def envelope_note(out, name):
+    """Under an envelope: each point's successes and Wilson interval, exactly as envelope_N.csv holds them."""
+    rows = read_csv(os.path.join(out, name + ".csv"))
+    keys = list(rows[0].keys())[:list(rows[0].keys()).index("cases")] if rows else []
+    head = "".join(f"<th>{html.escape(k)}</th>" for k in keys)
+    parts = [f"<table><tr>{head}<th>successes</th><th>success rate (Wilson 95%)</th></tr>"]
+    for r in rows:
+        cells = "".join(f"<td><code>{html.escape(r[k])}</code></td>" for k in keys)
+        g = {"successes": int(r["successes"]), "trials": int(r["cases"]), "success_rate": float(r["success_rate"]),
+             "wilson95": [float(r["wilson_low"]), float(r["wilson_high"])]}
+        parts.append(f"<tr>{cells}<td class='n'>{count(g['successes'])} / {count(g['trials'])}</td>"
+                     f"<td class='n'>{rate_with_interval(g)}</td></tr>")
+    return "".join(parts) + "</table>"
+
+
+def envelopes(out, manifest):
+    """The failure envelope section: one figure (or, for more than two keys, the table alone) per sweep."""
+    parts = []
+    for e in manifest.get("envelopes", []):
+        name = e["name"]
+        parts.append(f"<h2>Failure envelope — {html.escape(e['sweep'])}</h2>")
+        png = os.path.join(out, name + ".png")
+        if os.path.exists(png):
+            with open(png, "rb") as f:
+                data = base64.b64encode(f.read()).decode()
+            parts.append(f"<img alt='{name}' src='data:image/png;base64,{data}'>")
+        parts.append(envelope_note(out, name))
+        parts.append(f"<p>Data: <code>{html.escape(manifest['figures'][name])}</code> ({name}.csv, {name}.json)</p>")
+    return "".join(parts)
+
+
 def exact(value):
     """A number exactly as summary.json has it (Python's repr is the shortest round-trip form too)."""
     return repr(value) if isinstance(value, float) else str(value)
@@ -450,6 +535,7 @@ def report(out, summary):
              "acquisitions.</p>", worst_table(summary),
              "<h2>The paper's figures beside this run's</h2>", paper_figures_table(manifest),
              figures(out, manifest),
+             envelopes(out, manifest),
              "<h2>Parameters</h2>", parameters_table(manifest),
              "</body></html>\n"]
     with open(os.path.join(out, "report.html"), "w") as f:
@@ -471,6 +557,8 @@ def main():
         campaign_time_vs_phase(out)
     if "turn_eclipse" in manifest["figures"]:
         turn_eclipse(out, manifest)
+    for e in manifest.get("envelopes", []):
+        envelope(out, e["name"])
     report(out, summary)
 
 

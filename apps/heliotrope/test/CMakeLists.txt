@@ -37,3 +37,11 @@ target_compile_definitions(cli_environment_test PRIVATE
                            HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
 target_link_libraries(cli_environment_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_environment_test heliotrope_cli)
+# The sweep's grid, from the CLI's sources.
+heliotrope_test(sweep_grid_test sweep_grid_test.cc)
+target_sources(sweep_grid_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/heliotrope/sweep_grid.cc)
+target_link_libraries(sweep_grid_test PRIVATE heliotrope_io)
+heliotrope_test(cli_sweep_test cli_sweep_test.cc)
+target_compile_definitions(cli_sweep_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
+target_link_libraries(cli_sweep_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cli_sweep_test heliotrope_cli)
