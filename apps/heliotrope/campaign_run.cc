@@ -151,8 +151,7 @@ void RunCampaignCases(const io::Config& config, std::uint64_t seed, int threads,
                       io::CampaignStore* store, Progress* progress, double* simulated_s) {
   const auto stop = [] { return Interrupted(); };
   if (world.rank() != 0) {
-    mpi::RunCasesOnWorld(world, config.scenario, config.dispersion, seed, todo, threads, {},
-                         stop);
+    mpi::RunCasesOnWorld(world, config.scenario, config.dispersion, seed, todo, threads, {}, stop);
     return;
   }
   const auto hook = [](std::string_view what) {
@@ -167,8 +166,7 @@ void RunCampaignCases(const io::Config& config, std::uint64_t seed, int threads,
     *simulated_s += r.sim_time_s;
     progress->Count(r.success);
   };
-  mpi::RunCasesOnWorld(world, config.scenario, config.dispersion, seed, todo, threads, keep,
-                       stop);
+  mpi::RunCasesOnWorld(world, config.scenario, config.dispersion, seed, todo, threads, keep, stop);
 }
 
 std::unique_ptr<mpi::World> StartWorld() {

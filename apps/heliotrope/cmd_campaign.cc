@@ -39,8 +39,8 @@ void RunAll(const CampaignOptions& o, const io::Config& config, std::uint64_t se
     progress.emplace(static_cast<long>(todo.size()) + store->loaded_cases());
     progress->Already(store->loaded_cases(), store->loaded_successes());
   }
-  RunCampaignCases(config, seed, o.threads, world, todo, store,
-                   progress ? &*progress : nullptr, simulated_s);
+  RunCampaignCases(config, seed, o.threads, world, todo, store, progress ? &*progress : nullptr,
+                   simulated_s);
 }
 
 // The summary: summary.json, the table and where the files are.

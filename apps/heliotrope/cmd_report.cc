@@ -310,7 +310,7 @@ class Report {
   sim::RunResult paper_turn_;                  // the test turn with the paper's estimator
   std::string campaign_command_;
   std::vector<PaperFigureRow> paper_figures_;
-  io::Json eclipse_turn_ = nullptr;  // manifest.json's "eclipse_turn", with an orbit
+  io::Json eclipse_turn_ = nullptr;         // manifest.json's "eclipse_turn", with an orbit
   io::Json envelopes_ = io::Json::array();  // manifest.json's "envelopes", with --sweep
 };
 
@@ -320,9 +320,10 @@ void CheckSweeps(const std::vector<std::string>& sweeps) {
     for (const char* file : {"sweep.csv", "sweep.json"}) {
       std::error_code error;
       if (fs::is_regular_file(fs::path(dir) / file, error)) continue;
-      throw UsageError(fmt::format("--sweep {}: no {} there; give a folder that `heliotrope sweep` "
-                                   "finished (rerun it with --resume to finish it)",
-                                   ShownPath(dir), file));
+      throw UsageError(
+          fmt::format("--sweep {}: no {} there; give a folder that `heliotrope sweep` "
+                      "finished (rerun it with --resume to finish it)",
+                      ShownPath(dir), file));
     }
   }
 }
@@ -368,9 +369,10 @@ void AddReportCommand(CLI::App& app) {
   command->add_option("--cases", o->cases, "Campaign cases (default: campaign.cases, 10000)")
       ->check(IntegerIn(1, io::kMaxCases));
   AddThreadsOption(*command, o->threads);
-  command->add_option("--sweep", o->sweeps,
-                      "A folder `heliotrope sweep` wrote: adds its failure envelope "
-                      "(docs/envelope.md); repeatable")
+  command
+      ->add_option("--sweep", o->sweeps,
+                   "A folder `heliotrope sweep` wrote: adds its failure envelope "
+                   "(docs/envelope.md); repeatable")
       ->allow_extra_args(false);
   command->callback([o] { Run(*o); });
 }

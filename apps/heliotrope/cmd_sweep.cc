@@ -57,6 +57,11 @@ constexpr const char* kFigureColumns =
 // configuration does not give are printed once.
 std::vector<Point> MakePoints(const SweepOptions& o, const std::vector<SweepAxis>& axes,
                               const io::Config& base) {
+  for (const SweepAxis& axis : axes) {
+    if (o.config.estimator && axis.key == "estimator.name")
+      throw UsageError(
+          "--estimator and --key estimator.name=...: give the estimators in --key alone");
+  }
   std::vector<Point> points;
   std::set<std::string> warned(base.warnings.begin(), base.warnings.end());
   const std::vector<std::vector<std::string>> grid = SweepPoints(axes);
@@ -89,9 +94,9 @@ void PrepareSweepFolder(const SweepOptions& o, const std::string& definition,
   std::error_code error;
   if (std::filesystem::exists(stamp, error)) {
     if (!o.resume) {
-      throw UsageError(fmt::format(
-          "{} exists: add --resume to finish that sweep, or choose another --out",
-          ShownPath(stamp)));
+      throw UsageError(
+          fmt::format("{} exists: add --resume to finish that sweep, or choose another --out",
+                      ShownPath(stamp)));
     }
     if (io::ReadRegularFile(stamp) != definition) {
       throw UsageError(fmt::format(
@@ -146,8 +151,9 @@ std::optional<campaign::CampaignSummary> RunPoint(const SweepOptions& o, const P
   if (static_cast<long>(store.records().size()) < o.cases) return std::nullopt;
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const CampaignRun run{o.cases, seed,   o.threads * world.size(), static_cast<long>(todo.size()),
-                        wall_s,  simulated_s, RerunSuffix(p.options)};
+  const CampaignRun run{
+      o.cases, seed,        o.threads * world.size(), static_cast<long>(todo.size()),
+      wall_s,  simulated_s, RerunSuffix(p.options)};
   campaign::CampaignSummary summary = campaign::Summarize(store.records());
   std::error_code error;  // a point finished earlier keeps its summary.json (and its timing)
   if (!todo.empty() || !std::filesystem::exists(store.summary_json(), error))
@@ -195,12 +201,11 @@ std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<Point
   for (std::size_t i = 0; i < points.size(); ++i) {
     for (const std::string& value : points[i].values) csv += CsvField(value) + ",";
     const campaign::Group& g = summaries[i].all;
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", g.success.trials, g.success.successes,
-                       g.success.rate, g.success.low, g.success.high,
-                       Figure(g.acquisition_time_s, g.acquisition_time_s.median),
-                       Figure(g.acquisition_time_s, g.acquisition_time_s.p99),
-                       Figure(g.fuel_kg, g.fuel_kg.median), Figure(g.fuel_kg, g.fuel_kg.p99),
-                       summaries[i].internal_failures);
+    csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{}\n", g.success.trials, g.success.successes, g.success.rate,
+        g.success.low, g.success.high, Figure(g.acquisition_time_s, g.acquisition_time_s.median),
+        Figure(g.acquisition_time_s, g.acquisition_time_s.p99), Figure(g.fuel_kg, g.fuel_kg.median),
+        Figure(g.fuel_kg, g.fuel_kg.p99), summaries[i].internal_failures);
   }
   return csv;
 }
@@ -211,8 +216,8 @@ io::Json OrNull(const stats::Distribution& d, double value) {
 
 std::string SweepJson(const SweepOptions& o, const std::vector<SweepAxis>& axes,
                       const std::vector<Point>& points,
-                      const std::vector<campaign::CampaignSummary>& summaries,
-                      std::uint64_t seed, const std::string& command) {
+                      const std::vector<campaign::CampaignSummary>& summaries, std::uint64_t seed,
+                      const std::string& command) {
   io::Json keys = io::Json::array();
   for (const SweepAxis& axis : axes)
     keys.push_back({{"key", axis.key}, {"spec", axis.spec}, {"values", axis.values}});
@@ -236,8 +241,8 @@ std::string SweepJson(const SweepOptions& o, const std::vector<SweepAxis>& axes,
          {"fuel_p99_kg", OrNull(g.fuel_kg, g.fuel_kg.p99)},
          {"internal_failures", summaries[i].internal_failures}});
   }
-  const io::Json sweep = {{"command", command}, {"cases", o.cases}, {"seed", seed},
-                          {"keys", keys},       {"points", rows}};
+  const io::Json sweep = {
+      {"command", command}, {"cases", o.cases}, {"seed", seed}, {"keys", keys}, {"points", rows}};
   return io::WriteJson(sweep) + "\n";
 }
 
@@ -273,15 +278,15 @@ void RunSweep(const SweepOptions& o) {
   const std::uint64_t seed = o.seed.value_or(base.campaign_seed);
   const std::vector<Point> points = MakePoints(o, axes, base);
   std::optional<FolderLock> lock;
-  PrepareOnRankZero(
-      o, SweepDefinition(axes) + "\n" + io::CampaignFingerprint(base, o.cases, seed), *world,
-      &lock);
+  PrepareOnRankZero(o, SweepDefinition(axes) + "\n" + io::CampaignFingerprint(base, o.cases, seed),
+                    *world, &lock);
   const std::vector<campaign::CampaignSummary> summaries = RunPoints(o, points, seed, *world);
   if (world->rank() != 0) return;
   if (summaries.size() < points.size()) {
-    Note(fmt::format("interrupted: {} of {} points are complete in {}; rerun with --resume to "
-                     "finish\n",
-                     summaries.size(), points.size(), io::OneLine(o.out)));
+    Note(
+        fmt::format("interrupted: {} of {} points are complete in {}; rerun with --resume to "
+                    "finish\n",
+                    summaries.size(), points.size(), io::OneLine(o.out)));
     throw ExitRequest{130};
   }
   WriteFileAtomically(o.out + "/sweep.csv", SweepCsv(axes, points, summaries));
@@ -316,8 +321,7 @@ void AddSweepCommand(CLI::App& app) {
       ->check(IntegerIn(0, io::kMaxSeed));
   AddThreadsOption(*command, o->threads);
   AddEstimatorOption(*command, o->config);
-  command->add_option("--out", o->out, "Folder for sweep.csv, sweep.json and points/")
-      ->required();
+  command->add_option("--out", o->out, "Folder for sweep.csv, sweep.json and points/")->required();
   command->add_flag("--resume", o->resume,
                     "Finish an interrupted sweep in --out: finished points are kept, a partial "
                     "one is finished");

@@ -59,9 +59,9 @@ const sim::Parameter& SweptParameter(std::string_view argument, const std::strin
     throw SweepError(fmt::format("--key '{}': unknown key", io::Shorten(argument)));
   }
   if (key == "campaign.cases" || key == "campaign.seed") {
-    throw SweepError(fmt::format(
-        "--key '{}': {} is the sweep's own (--cases, --seed): every point has the same", 
-        io::Shorten(argument), key));
+    throw SweepError(
+        fmt::format("--key '{}': {} is the sweep's own (--cases, --seed): every point has the same",
+                    io::Shorten(argument), key));
   }
   if (!Numeric(p->kind) && p->kind != sim::Kind::kBool && p->kind != sim::Kind::kString) {
     throw SweepError(fmt::format(
@@ -93,11 +93,12 @@ std::vector<std::string> RangeValues(std::string_view argument, const sim::Param
   }
   const double start = *n[0], stop = *n[1], step = *n[2];
   if (!(step > 0.0)) throw fail(fmt::format("STEP {} is not allowed: STEP > 0", parts[2]));
-  if (stop < start) throw fail(fmt::format("STOP {} is below START {}: STOP >= START", parts[1], parts[0]));
+  if (stop < start)
+    throw fail(fmt::format("STOP {} is below START {}: STOP >= START", parts[1], parts[0]));
   const double count = std::floor((stop - start) / step + kStepTolerance) + 1.0;
   if (!(count <= static_cast<double>(kMaxAxisPoints))) {
-    throw fail(fmt::format("the range gives {:.0f} points; at most {} per key", count,
-                           kMaxAxisPoints));
+    throw fail(
+        fmt::format("the range gives {:.0f} points; at most {} per key", count, kMaxAxisPoints));
   }
   std::vector<std::string> values;
   for (long i = 0; i < static_cast<long>(count); ++i) {
@@ -117,8 +118,8 @@ std::vector<std::string> ListValues(std::string_view argument, const sim::Parame
   for (const std::string& part : parts) {
     std::string value = part;
     if (value.empty()) {
-      throw SweepError(fmt::format("--key '{}': an empty value; a list is v1,v2,...",
-                                   io::Shorten(argument)));
+      throw SweepError(
+          fmt::format("--key '{}': an empty value; a list is v1,v2,...", io::Shorten(argument)));
     }
     const std::optional<double> number = Number(value);
     if (p.kind == sim::Kind::kNumber && number) value = Shortest(*number);
@@ -136,11 +137,11 @@ std::vector<std::string> ListValues(std::string_view argument, const sim::Parame
 SweepAxis ParseSweepKey(std::string_view argument) {
   const std::size_t equals = argument.find('=');
   if (equals == std::string_view::npos || equals == 0 || equals + 1 == argument.size()) {
-    throw SweepError(fmt::format(
-        "--key '{}' is not allowed: KEY=START:STOP:STEP or KEY=v1,v2,...", io::Shorten(argument)));
+    throw SweepError(fmt::format("--key '{}' is not allowed: KEY=START:STOP:STEP or KEY=v1,v2,...",
+                                 io::Shorten(argument)));
   }
-  SweepAxis axis{std::string(argument.substr(0, equals)), std::string(argument.substr(equals + 1)),
-                 {}};
+  SweepAxis axis{
+      std::string(argument.substr(0, equals)), std::string(argument.substr(equals + 1)), {}};
   const bool range = axis.spec.find(':') != std::string::npos;
   const std::vector<std::string> parts = Split(axis.spec, range ? ':' : ',');
   const sim::Parameter& p = SweptParameter(argument, axis.key, parts.front());
@@ -159,15 +160,16 @@ std::vector<SweepAxis> ParseSweepGrid(const std::vector<std::string>& arguments)
     for (const SweepAxis& other : axes) {
       if (other.key == axis.key) {
         throw SweepError(fmt::format("--key '{}': {} is already swept (--key '{}'); each key once",
-                                     io::Shorten(argument), axis.key, io::Shorten(other.key + "=" + other.spec)));
+                                     io::Shorten(argument), axis.key,
+                                     io::Shorten(other.key + "=" + other.spec)));
       }
     }
     points *= static_cast<double>(axis.values.size());
     axes.push_back(std::move(axis));
   }
   if (points > static_cast<double>(kMaxSweepPoints)) {
-    throw SweepError(fmt::format("the grid has {:.0f} points; at most {} in all", points,
-                                 kMaxSweepPoints));
+    throw SweepError(
+        fmt::format("the grid has {:.0f} points; at most {} in all", points, kMaxSweepPoints));
   }
   return axes;
 }

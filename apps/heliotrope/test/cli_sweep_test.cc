@@ -86,9 +86,9 @@ TEST(SweepTest, AnInterruptedSweepResumedGivesTheSameSweepCsv) {
   EXPECT_NE(killed.status, 0);
   EXPECT_FALSE(fs::exists(resumed / "sweep.csv"));
   ExpectUsageError(args + " --out " + resumed.string(), {"sweep.txt exists", "--resume"});
-  ExpectUsageError("sweep --key thrusters.thrust_n=0.5,6 " + kBase + " --resume --out " +
-                       resumed.string(),
-                   {"--resume", "differ", "sweep.txt"});
+  ExpectUsageError(
+      "sweep --key thrusters.thrust_n=0.5,6 " + kBase + " --resume --out " + resumed.string(),
+      {"--resume", "differ", "sweep.txt"});
   const Result again = RunCli(args + " --resume --out " + resumed.string());
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_NE(again.err.find("resuming: 15 cases done, 15 to run"), std::string::npos) << again.err;
