@@ -34,7 +34,8 @@ namespace {
 struct SweepOptions {
   ConfigOptions config;
   std::vector<std::string> keys;
-  long cases = 0;
+  std::optional<long> cases_given;  ///< --cases: required, checked after the configuration
+  long cases = 0;                   ///< the cases of each point
   std::optional<std::uint64_t> seed;
   int threads = DefaultThreads();
   std::string out;
@@ -265,6 +266,21 @@ std::string SweepCommand(const SweepOptions& o, std::uint64_t seed) {
   return command + fmt::format(" --cases {} --seed {}{}", o.cases, seed, RerunSuffix(o.config));
 }
 
+void RunSweep(const SweepOptions& o);
+
+// The configuration is read first (its errors come first, as for every command), then the
+// grid and the required options.
+void CheckAndRunSweep(SweepOptions o) {
+  if (o.keys.empty() || !o.cases_given || o.out.empty()) {
+    Load(o.config);
+    if (o.keys.empty()) ParseSweepGrid(o.keys);  // "--key is required: ..."
+    if (!o.cases_given) throw UsageError("--cases is required: the cases of each point");
+    throw UsageError("--out is required: the sweep's folder");
+  }
+  o.cases = *o.cases_given;
+  RunSweep(o);
+}
+
 void RunSweep(const SweepOptions& o) {
   const WatchInterrupts watch;  // from the start: a signal now still ends the run cleanly
   const std::unique_ptr<mpi::World> world = StartWorld();
@@ -312,20 +328,24 @@ void AddSweepCommand(CLI::App& app) {
                                "at most {} values) or KEY=v1,v2,...; repeat for a grid (at most "
                                "{} points)",
                                kMaxAxisPoints, kMaxSweepPoints))
-      ->required()
       ->allow_extra_args(false);
-  command->add_option("--cases", o->cases, "Cases per point")
-      ->required()
+  command->add_option("--cases", o->cases_given, "Cases per point (required)")
       ->check(IntegerIn(1, io::kMaxCases));
   command->add_option("--seed", o->seed, "The seed of every point (default: campaign.seed, 1)")
       ->check(IntegerIn(0, io::kMaxSeed));
   AddThreadsOption(*command, o->threads);
   AddEstimatorOption(*command, o->config);
-  command->add_option("--out", o->out, "Folder for sweep.csv, sweep.json and points/")->required();
+  command->add_option("--out", o->out, "Folder for sweep.csv, sweep.json and points/ (required)");
   command->add_flag("--resume", o->resume,
                     "Finish an interrupted sweep in --out: finished points are kept, a partial "
                     "one is finished");
-  command->callback([o] { RunSweep(*o); });
+  command->callback([o] {
+    try {
+      CheckAndRunSweep(*o);
+    } catch (const SweepError& error) {
+      throw UsageError(error.what());
+    }
+  });
 }
 
 }  // namespace heliotrope::cli

@@ -309,6 +309,9 @@ const std::vector<IntegerOption>& IntegerOptions() {
       {"errmap", "--threads", "1", "1024", "0", "1025"},
       {"reproduce", "--threads", "1", "1024", "0", "1025"},
       {"studies", "--threads", "1", "1024", "0", "1025"},
+      {"sweep", "--cases", "1", "100000000", "0", "100000001"},
+      {"sweep", "--seed", "0", "9223372036854775807", "-1", "9223372036854775808"},
+      {"sweep", "--threads", "1", "1024", "0", "1025"},
   };
   return options;
 }

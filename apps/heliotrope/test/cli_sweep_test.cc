@@ -113,4 +113,36 @@ TEST(SweepTest, BadGridsAreRefusedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+TEST(SweepTest, TheReportDrawsTheEnvelopeOfEachSweep) {
+  const fs::path grid = TempDir() / "grid", line = TempDir() / "line", report = TempDir() / "rep";
+  ASSERT_EQ(RunCli("sweep --key thrusters.thrust_n=1,5 --key dispersion.rate_max_deg_s=1,2 "
+                   "--cases 4 --threads 2 --out " +
+                   grid.string())
+                .status,
+            0);
+  ASSERT_EQ(
+      RunCli("sweep --key thrusters.thrust_n=1:3:1 --cases 4 --threads 2 --out " + line.string())
+          .status,
+      0);
+  ExpectUsageError(
+      "report --cases 3 --sweep " + (TempDir() / "none").string() + " --out " + report.string(),
+      {"--sweep", "no sweep.csv"});
+  EXPECT_FALSE(fs::exists(report));
+  const Result r = RunCli("report --cases 3 --threads 2 --sweep " + line.string() + " --sweep " +
+                          grid.string() + " --out " + report.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Slurp(report / "envelope_1.csv"), Slurp(line / "sweep.csv"));
+  EXPECT_EQ(Slurp(report / "envelope_2.csv"), Slurp(grid / "sweep.csv"));
+  const nlohmann::json manifest = nlohmann::json::parse(Slurp(report / "manifest.json"));
+  ASSERT_EQ(manifest.at("envelopes").size(), 2u);
+  EXPECT_EQ(manifest.at("envelopes")[1].at("keys"), 2);
+  EXPECT_NE(
+      manifest.at("figures").at("envelope_1").get<std::string>().find("thrusters.thrust_n=1:3:1"),
+      std::string::npos);
+  for (const char* figure : {"envelope_1.png", "envelope_2.png", "envelope_2.svg"})
+    EXPECT_TRUE(fs::exists(report / figure)) << figure;
+  const std::string html = Slurp(report / "report.html");
+  EXPECT_NE(html.find("Failure envelope"), std::string::npos);
+}
+
 }  // namespace
