@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -97,6 +98,19 @@ TEST(SweepTest, AnInterruptedSweepResumedGivesTheSameSweepCsv) {
   ASSERT_EQ(RunCli(args + " --resume --out " + resumed.string()).status, 0);
   EXPECT_EQ(Slurp(resumed / "sweep.csv"), Slurp(whole / "sweep.csv"));
 }
+
+#ifdef HELIOTROPE_MPIRUN
+TEST(SweepTest, TwoMpiRanksWriteTheSameSweepAsThreads) {
+  const fs::path threads = TempDir() / "threads", ranks = TempDir() / "ranks";
+  const std::string args = "sweep " + kKey + " " + kBase;
+  ASSERT_EQ(RunCli(args + " --out " + threads.string()).status, 0);
+  const std::string command = "ASAN_OPTIONS=detect_leaks=0 " + std::string(HELIOTROPE_MPIRUN) +
+                              " --allow-run-as-root --oversubscribe -np 2 " + HELIOTROPE_CLI + " " +
+                              args + " --out " + ranks.string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(Slurp(ranks / "sweep.csv"), Slurp(threads / "sweep.csv"));
+}
+#endif
 
 TEST(SweepTest, BadGridsAreRefusedBeforeAnythingIsWritten) {
   const fs::path dir = TempDir() / "refused";
