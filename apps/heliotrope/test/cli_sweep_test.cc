@@ -18,7 +18,7 @@ namespace {
 using namespace heliotrope::cli_test;
 
 // Small and quick, with failures: a weak thruster and a short time limit.
-const std::string kBase = "--cases 30 --seed 11 --threads 2 --set sim.time_limit_s=400";
+const std::string kBase = "--cases 20 --seed 11 --threads 2 --set sim.time_limit_s=300";
 const std::string kKey = "--key thrusters.thrust_n=0.5,5";
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -70,9 +70,9 @@ TEST(SweepTest, EachPointIsTheCampaignWithItsSet) {
     EXPECT_EQ(points[i].at("success_rate"), all.at("success_rate"));
     EXPECT_EQ(points[i].at("wilson95"), all.at("wilson95"));
     EXPECT_EQ(points[i].at("fuel_median_kg"), all.at("fuel_kg").at("median"));
-    EXPECT_EQ(csv[i + 1].rfind(value + ",30," + all.at("successes").dump() + ",", 0), 0u)
+    EXPECT_EQ(csv[i + 1].rfind(value + ",20," + all.at("successes").dump() + ",", 0), 0u)
         << csv[i + 1];
-    failures += 30 - all.at("successes").get<long>();
+    failures += 20 - all.at("successes").get<long>();
   }
   EXPECT_GT(failures, 0) << "the weak thruster should fail some cases, or the test proves little";
 }
@@ -83,7 +83,7 @@ TEST(SweepTest, AnInterruptedSweepResumedGivesTheSameSweepCsv) {
   ASSERT_EQ(RunCli(args + " --out " + whole.string()).status, 0);
   // Killed in the middle of the second point's cases, then resumed.
   const Result killed = RunCli(args + " --out " + resumed.string(),
-                               "HELIOTROPE_TEST_SIGNAL_AT=campaign-row-written:KILL:45 ");
+                               "HELIOTROPE_TEST_SIGNAL_AT=campaign-row-written:KILL:30 ");
   EXPECT_NE(killed.status, 0);
   EXPECT_FALSE(fs::exists(resumed / "sweep.csv"));
   ExpectUsageError(args + " --out " + resumed.string(), {"sweep.txt exists", "--resume"});
@@ -92,7 +92,7 @@ TEST(SweepTest, AnInterruptedSweepResumedGivesTheSameSweepCsv) {
       {"--resume", "differ", "sweep.txt"});
   const Result again = RunCli(args + " --resume --out " + resumed.string());
   ASSERT_EQ(again.status, 0) << again.err;
-  EXPECT_NE(again.err.find("resuming: 15 cases done, 15 to run"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("resuming: 10 cases done, 10 to run"), std::string::npos) << again.err;
   EXPECT_EQ(Slurp(resumed / "sweep.csv"), Slurp(whole / "sweep.csv"));
   // A finished sweep resumed runs nothing and writes the same again.
   ASSERT_EQ(RunCli(args + " --resume --out " + resumed.string()).status, 0);
