@@ -39,6 +39,7 @@ add_library(heliotrope
   environment/orbit.cc
   environment/eclipse.cc
   environment/environment.cc
+  fault/fault.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>

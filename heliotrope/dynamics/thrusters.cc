@@ -98,9 +98,10 @@ BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters,
     const double on = p.end_s - p.start_s;
     if (on <= 0.0) continue;
     const double flow = thrusters.mass_flow(p.thruster);
-    tally->fuel_kg += flow * on;
+    tally->fuel_kg += flow * on * p.gain;
     tally->pulses += 1;
-    tally->impulse_n_s += thrusters.thrusters()[static_cast<std::size_t>(p.thruster)].thrust_n * on;
+    tally->impulse_n_s +=
+        thrusters.thrusters()[static_cast<std::size_t>(p.thruster)].thrust_n * on * p.gain;
   }
   BodyState x = state;
   std::array<double, 2 * kMaxPulses + 1> edges{};
@@ -126,7 +127,7 @@ BodyState PropagateCycle(const RigidBody& body, const ThrusterSet& thrusters,
       const double mid = 0.5 * (a + b);
       Eigen::Vector3d torque = disturbance_B;
       for (const Pulse& p : pulses) {
-        if (p.start_s <= mid && mid < p.end_s) torque += thrusters.torque(p.thruster);
+        if (p.start_s <= mid && mid < p.end_s) torque += thrusters.torque(p.thruster) * p.gain;
       }
       x = Rk4Step(body, x, torque, b - a);
       a = b;

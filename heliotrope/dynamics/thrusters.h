@@ -76,6 +76,7 @@ struct Pulse {
   int thruster;
   double start_s;
   double end_s;
+  double gain = 1.0;  ///< [-] the thrust's factor (1; an injected fault's, fault.h)
 };
 
 /// The most pulses one cycle may hold: one per thruster (a thruster fires at most once a

@@ -57,6 +57,18 @@ void ValidateThrusters(const Scenario& s) {
   }
 }
 
+// Each fault against the components there are, named by its place: "faults[2].index".
+void ValidateFaults(const Scenario& s) {
+  for (std::size_t i = 0; i < s.faults.size(); ++i) {
+    try {
+      fault::ValidateFault(s.faults[i], static_cast<int>(s.thrusters.size()), kMaxTimeS);
+    } catch (const ParameterError& error) {
+      throw ParameterError(fmt::format("faults[{}].{}", i + 1, error.field()), error.value(),
+                           error.allowed());
+    }
+  }
+}
+
 // Every component's own validator, then the checks between components.
 void ValidateComponents(const Scenario& s) {
   Named("sensor.", [&] { sensor::ValidatePyramidSensorParams(s.sensor); });
@@ -74,6 +86,7 @@ void ValidateComponents(const Scenario& s) {
   const dynamics::RigidBody body(s.inertia_kg_m2);
   if (s.model_inertia_kg_m2) const dynamics::RigidBody model_body(*s.model_inertia_kg_m2);
   ValidateThrusters(s);
+  ValidateFaults(s);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "heliotrope/dynamics/gyro.h"
 #include "heliotrope/dynamics/thrusters.h"
 #include "heliotrope/environment/environment.h"
+#include "heliotrope/fault/fault.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sensor/sensor_errors.h"
@@ -111,6 +112,8 @@ struct Scenario {
   bool stop_at_success = true;  ///< end the run when the success window completes
   double phi_err_min_alpha_rad = 0.08726646259971647;  ///< [rad] φ errors count from α = 5°
   std::uint64_t seed = 1;                              ///< the run's random generator (gyro noise)
+  /// Injected faults (docs/faults.md), in the order they act; none by default
+  std::vector<fault::Fault> faults;
 };
 
 /// One control cycle as the trace records it, at the cycle's start.

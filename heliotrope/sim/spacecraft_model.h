@@ -38,6 +38,7 @@ struct SpacecraftModel {
                               ///< misalignment)
   bool ideal_sensor;          ///< no sensor errors: no noise draws
   bool ideal_gyro;            ///< no gyro errors: no noise draws
+  fault::FaultSummary faults;  ///< which components the scenario's faults touch
 
   // The flight software.
   std::shared_ptr<const estimation::SunEstimator> estimator;

@@ -15,15 +15,61 @@
 namespace heliotrope::sim {
 namespace {
 
+// The four currents for the true Sun in S: through the true, misaligned frame; with an
+// environment scaled by the visible fraction and the distance (IrradianceScale); then the
+// cells' injected scale and noise faults, the sensor's errors (which act on what the cells
+// give), and the channels' dead and stuck faults. Draws sensor noise, then a noisy cell's.
+void SenseCells(const SpacecraftModel& model, RunState* state, Cycle* cycle) {
+  const Scenario& s = model.scenario;
+  sensor::Currents& currents = cycle->reading.currents;
+  currents = sensor::MeasureCurrents(
+      model.sensor, model.misaligned ? model.R_SB_true * cycle->sun_B : cycle->sun_S);
+  if (model.environment) {
+    const double scale = environment::IrradianceScale(cycle->sun);
+    for (double& current : currents) current *= scale;
+  }
+  Rng& rng = state->rng;
+  std::array<double, 4> z{};
+  if (!model.ideal_sensor) z = {rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+  if (model.faults.cells) [[unlikely]] {
+    std::array<double, 4> z_fault{};
+    if (model.faults.cells_noisy && fault::NoisyCellActive(s.faults, cycle->t_s)) {
+      z_fault = {rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+    }
+    fault::ApplyCellFaultsAtCell(s.faults, cycle->t_s, model.sensor.params().i_max, z_fault,
+                                 &currents);
+  }
+  if (!model.ideal_sensor) {
+    currents = sensor::ApplySensorErrors(model.sensor, s.sensor_errors, currents, z);
+  }
+  if (model.faults.cells) [[unlikely]] {
+    fault::ApplyCellFaultsAtOutput(s.faults, cycle->t_s, model.sensor.params().i_max, &currents);
+  }
+}
+
+// The gyro's sample when one is due, with its injected faults. Draws gyro noise, then a noisy
+// gyro fault's.
+void SenseGyro(const SpacecraftModel& model, RunState* state, double t_s) {
+  if (state->t_ns < state->next_gyro_ns) return;
+  const Scenario& s = model.scenario;
+  const Eigen::Vector3d draw = model.ideal_gyro ? Eigen::Vector3d::Zero() : state->rng.Normal3();
+  const Eigen::Vector3d w = dynamics::MeasureRate(s.gyro, state->x.w_NB_B, draw);
+  if (model.faults.gyro) [[unlikely]] {
+    const Eigen::Vector3d z_fault =
+        model.faults.gyro_noisy && fault::NoisyGyroActive(s.faults, t_s) ? state->rng.Normal3()
+                                                                         : Eigen::Vector3d::Zero();
+    state->w_meas_B = fault::ApplyGyroFaults(s.faults, t_s, state->w_meas_B, w, z_fault);
+  } else {
+    state->w_meas_B = w;
+  }
+  state->next_gyro_ns += model.gyro_period_ns;
+}
+
 // The true Sun in B and S (the environment's at the cycle's time, else the fixed one), the
-// four currents (through the true, misaligned frame; with an environment scaled by the
-// visible fraction and the distance, IrradianceScale; then the sensor's errors, which act on
-// what the cells give) and the gyro's sample when one is due. Draws sensor noise, then gyro
-// noise.
+// four currents (SenseCells) and the gyro's sample when one is due (SenseGyro).
 class Sense final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
-    const Scenario& s = model.scenario;
     if (model.environment) {
       cycle->sun = model.environment->At(cycle->t_s);
       cycle->sun_B = state->x.q_NB.conjugate() * cycle->sun.sun_N;
@@ -31,24 +77,8 @@ class Sense final : public CycleStage {
       cycle->sun_B = state->x.q_NB.conjugate() * model.sun_N;
     }
     cycle->sun_S = model.R_SB * cycle->sun_B;  // where the software believes the sensor is
-    sensor::Currents& currents = cycle->reading.currents;
-    currents = sensor::MeasureCurrents(
-        model.sensor, model.misaligned ? model.R_SB_true * cycle->sun_B : cycle->sun_S);
-    if (model.environment) {
-      const double scale = environment::IrradianceScale(cycle->sun);
-      for (double& current : currents) current *= scale;
-    }
-    if (!model.ideal_sensor) {
-      Rng& rng = state->rng;
-      const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
-      currents = sensor::ApplySensorErrors(model.sensor, s.sensor_errors, currents, z);
-    }
-    if (state->t_ns >= state->next_gyro_ns) {
-      const Eigen::Vector3d draw =
-          model.ideal_gyro ? Eigen::Vector3d::Zero() : state->rng.Normal3();
-      state->w_meas_B = dynamics::MeasureRate(s.gyro, state->x.w_NB_B, draw);
-      state->next_gyro_ns += model.gyro_period_ns;
-    }
+    SenseCells(model, state, cycle);
+    SenseGyro(model, state, cycle->t_s);
   }
 };
 
@@ -80,10 +110,21 @@ class Estimate final : public CycleStage {
 };
 
 // The control law and its thruster pulses; with control off, no pulses. A coasting estimate
-// (the tracking estimator through an eclipse) is steered by like an estimate.
+// (the tracking estimator through an eclipse) is steered by like an estimate. Then the
+// thrusters' injected faults, which act whether or not the controller ran (a stuck-on
+// thruster fires regardless).
 class Command final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    Control(model, state, cycle);
+    if (model.faults.thrusters) [[unlikely]] {
+      fault::ApplyThrusterFaults(model.scenario.faults, cycle->t_s, model.scenario.control.period_s,
+                                 state->pulses, &state->n_pulses);
+    }
+  }
+
+ private:
+  static void Control(const SpacecraftModel& model, RunState* state, Cycle* cycle) {
     state->n_pulses = 0;
     cycle->mode = control::Mode::kRateDamping;
     cycle->commanded = model.scenario.control_enabled;

@@ -1,0 +1,1 @@
+heliotrope_test(fault_test fault_test.cc)
