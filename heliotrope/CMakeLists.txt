@@ -53,6 +53,7 @@ target_link_libraries(heliotrope PUBLIC Eigen3::Eigen Threads::Threads
 add_library(heliotrope_io
   io/config.cc
   io/config_builder.cc
+  io/config_faults.cc
   io/toml_screen.cc
   io/files.cc
   io/format.cc

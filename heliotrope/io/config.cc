@@ -102,6 +102,9 @@ void ReadParameter(const Parameter& p, const Builder& b, sim::Settings* s) {
     case Kind::kString:
       *static_cast<std::string*>(m) = b.String(key);
       break;
+    case Kind::kStrings:
+      *static_cast<std::vector<std::string>*>(m) = b.Strings(key);
+      break;
     case Kind::kVector3:
     case Kind::kDirection:
       *static_cast<Eigen::Vector3d*>(m) = ReadVector(p, b);
@@ -174,6 +177,7 @@ void ReadSettings(const Builder& b, sim::Settings* s) {
   });
   WithOrigin(b, *s, "", [&] { dynamics::RigidBody check(scenario.inertia_kg_m2); });
   ReadThrusters(b, &scenario, s->couples);
+  ReadFaults(b, &scenario);
   WithOrigin(b, *s, "gyro.", [&] { dynamics::ValidateGyroParams(scenario.gyro); });
   WithOrigin(b, *s, "dispersion.", [&] { campaign::ValidateDispersion(s->dispersion); });
   ReadAttitude(b, s);

@@ -13,6 +13,7 @@ namespace {
 const toml::array* ElementSchema(const std::string& path) {
   static const toml::table table = toml::parse(R"("initial.attitude" = [0.0]
 "thrusters.custom" = [[0.0]]
+faults = [{component = "cell"}]
 )");
   return table[path].as_array();
 }
@@ -107,12 +108,15 @@ std::string Show(const toml::node& node) {
     for (const toml::node& item : *array) out += (out.size() > 1 ? ", " : "") + Show(item);
     return out + "]";
   }
-  std::ostringstream out;
-  if (node.is_table()) {
-    out << "{...}";
-  } else {
-    node.visit([&](const auto& value) { out << value; });
+  if (const auto* table = node.as_table()) {  // inline, keys in the table's order
+    std::string out;
+    for (const auto& [key, value] : *table) {
+      out += fmt::format("{}{} = {}", out.empty() ? "" : ", ", key.str(), Show(value));
+    }
+    return "{" + out + "}";
   }
+  std::ostringstream out;
+  node.visit([&](const auto& value) { out << value; });
   return out.str();
 }
 

@@ -17,6 +17,7 @@
 #include "heliotrope/io/config.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/toml_screen.h"
+#include "heliotrope/sim/simulation.h"
 
 namespace heliotrope::io {
 
@@ -150,6 +151,13 @@ class Builder {
   std::string String(const std::string& path) const {
     return merged_.at_path(path).value<std::string>().value();
   }
+  std::vector<std::string> Strings(const std::string& path) const {
+    std::vector<std::string> out;
+    for (const toml::node& item : *merged_.at_path(path).as_array()) {
+      out.push_back(item.as_string()->get());  // the schema admits strings alone
+    }
+    return out;
+  }
   bool Bool(const std::string& path) const { return merged_.at_path(path).value<bool>().value(); }
   std::int64_t Integer(const std::string& path) const {
     return merged_.at_path(path).value<std::int64_t>().value();
@@ -202,6 +210,9 @@ class Builder {
     return rows;
   }
 
+  // The merged value of `path`, a key.
+  const toml::node& Node(const std::string& path) const { return *merged_.at_path(path).node(); }
+
   std::vector<ResolvedKey> Resolved() const {
     std::vector<ResolvedKey> resolved;
     for (const std::string& key : LeafKeys(DefaultTable())) {
@@ -220,6 +231,11 @@ class Builder {
   std::map<std::string, std::string> origin_;  // every key's origin, whole
   std::map<std::string, std::string> where_;   // ... as messages show it
 };
+
+/// The key `faults` (an array of inline tables) into `scenario->faults`, each field checked,
+/// errors naming the fault by its place: "faults[2].index = 13 is not allowed: ...". Needs
+/// the scenario's thrusters (a thruster's index) read first.
+void ReadFaults(const Builder& builder, sim::Scenario* scenario);
 
 /// Applies the --set argument `setting` ("key=value": the value as TOML, or as a string when
 /// it is a bare word).

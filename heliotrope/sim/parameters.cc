@@ -1,6 +1,7 @@
 #include "heliotrope/sim/parameters.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -48,6 +49,7 @@ constexpr Kind KindOf() {
   if constexpr (std::is_same_v<T, std::uint64_t>) return Kind::kUint64;
   if constexpr (std::is_same_v<T, bool>) return Kind::kBool;
   if constexpr (std::is_same_v<T, std::string>) return Kind::kString;
+  if constexpr (std::is_same_v<T, std::vector<std::string>>) return Kind::kStrings;
   if constexpr (std::is_same_v<T, Eigen::Vector3d>) return Kind::kVector3;
   if constexpr (std::is_same_v<T, Eigen::Matrix3d>) return Kind::kMatrix3;
 }
@@ -318,6 +320,21 @@ std::vector<Parameter> DispersionRows() {
                             NonNegative(3653.0),
                             "with an orbit: the run starts uniform in [0, this] after "
                             "orbit.epoch_utc; no\norbit: ignored"),
+      P<&D::fault_probability>("dispersion.fault_probability", "fault_probability", kNone,
+                               Between(0.0, 1.0),
+                               "the chance that a case has one injected fault (docs/faults.md); "
+                               "0: no case has one"),
+      P<&D::fault_kinds>("dispersion.fault_kinds", "fault_kinds", kNone, Any(),
+                         "the fault classes a faulty case draws from, uniformly, each "
+                         "\"component:kind\" as in\nthe key faults; a cell, thruster or gyro "
+                         "axis (or all three) uniform, the value as\ndocs/faults.md says",
+                         "each once, at least one"),
+      P<&D::fault_start_min_s>("dispersion.fault_start_min_s", "fault_start_min_s", kSec,
+                               NonNegative(kMaxTimeS),
+                               "the drawn fault starts uniform in [min, max], to 0.1 s"),
+      P<&D::fault_start_max_s>("dispersion.fault_start_max_s", "fault_start_max_s", kSec,
+                               NonNegative(kMaxTimeS), "the end of that window",
+                               "at least fault_start_min_s"),
       P<&CampaignParams::cases>("campaign.cases", "cases", kNone, Integers(1, kMaxCases),
                                 "number of cases"),
       P<&CampaignParams::seed>("campaign.seed", "seed", kNone, Integers(0, kMaxSeed),
@@ -367,10 +384,26 @@ std::vector<Parameter> OrbitRows() {
   };
 }
 
+// The top-level keys, which a file writes before its first table.
+std::vector<Parameter> TopRows() {
+  return {
+      {"faults", "faults", Group::kScenario, Kind::kFaults, kNone, Any(),
+       "Injected faults (docs/faults.md), each an inline table {component, index, kind, "
+       "start_s,\nduration_s, value}: component \"cell\" (index 1-4), \"thruster\" (1-N, the "
+       "order of the list) or\n\"gyro\" (axis 1-3, 0 for all); kind for a cell \"dead\", "
+       "\"stuck\" (reads value x I_max), \"stuck_max\",\n\"scale\" (gain value), \"noisy\" "
+       "(extra sigma value x I_max); for a thruster \"stuck_off\", \"stuck_on\",\n\"scale\" "
+       "(gain value); for the gyro \"stuck\", \"bias_step\" (value deg/s), \"noisy\" (sigma "
+       "value\ndeg/s); start_s [s] when it breaks, duration_s [s] how long (unset: to the end); "
+       "[] for none",
+       "", nullptr},
+  };
+}
+
 std::vector<Parameter> AllRows() {
   std::vector<Parameter> rows;
   for (auto&& part :
-       {SensorAndInitialRows(), BodyRows(), ControlRows(), SimRows(), DispersionRows(),
+       {TopRows(), SensorAndInitialRows(), BodyRows(), ControlRows(), SimRows(), DispersionRows(),
         OrbitRows()}) {
     rows.insert(rows.end(), part.begin(), part.end());
   }
@@ -590,6 +623,9 @@ std::string DefaultValue(const Parameter& p, Settings& defaults) {
       return *static_cast<const bool*>(m) ? "true" : "false";
     case Kind::kString:
       return fmt::format("\"{}\"", *static_cast<const std::string*>(m));
+    case Kind::kStrings:
+      return fmt::format("[\"{}\"]",
+                         fmt::join(*static_cast<const std::vector<std::string>*>(m), "\", \""));
     case Kind::kVector3:
     case Kind::kDirection:
       return numbers(static_cast<const Eigen::Vector3d*>(m)->data(), 3);
@@ -729,7 +765,7 @@ std::string DefaultDocument() {
   std::string_view table;
   for (const Parameter& p : Parameters()) {
     const std::string_view name = p.key.substr(0, p.key.rfind('.'));
-    if (name != table) {
+    if (name != table && name != p.key) {  // (a top-level key comes before every table)
       table = name;
       out += fmt::format("\n[{}]\n", name);
       for (const TableDoc& t : kTables) {

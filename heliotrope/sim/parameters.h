@@ -53,11 +53,13 @@ enum class Kind : std::uint8_t {
   kUint64,     ///< std::uint64_t
   kBool,       ///< bool
   kString,     ///< std::string
+  kStrings,    ///< std::vector<std::string> (rules on its items in code)
   kVector3,    ///< Eigen::Vector3d, each component in the range
   kDirection,  ///< Eigen::Vector3d, finite and not zero (only its sense matters)
   kMatrix3,    ///< Eigen::Matrix3d, row by row, finite (rules beyond in code)
   kAttitude,   ///< initial.attitude: no member, read into Scenario::q_NB
   kThrusters,  ///< thrusters.custom: no member, read into Scenario::thrusters
+  kFaults,     ///< faults: no member, an array of tables read into Scenario::faults
 };
 
 /// A unit: how the file writes it, how the library does, and the factor file → SI.
@@ -87,7 +89,7 @@ struct Parameter {
   Range range;
   std::string_view doc;   ///< what it is (one line; more lines where a note is needed)
   std::string_view rule;  ///< a limit set by other keys, checked in code ("" if none)
-  /// The member inside its group's struct (nullptr for kAttitude and kThrusters).
+  /// The member inside its group's struct (nullptr for kAttitude, kThrusters and kFaults).
   void* (*member)(void* group_object) = nullptr;
 };
 

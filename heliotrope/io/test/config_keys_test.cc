@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "heliotrope/io/config.h"
+#include "heliotrope/io/format.h"
 #include "heliotrope/sim/parameters.h"
 #include "heliotrope/testing/scratch.h"
 
@@ -59,6 +60,26 @@ std::string CouplesAsCustom() {
 
 const std::vector<KeyRow>& Rows() {
   static const std::vector<KeyRow> rows = {
+      // (fields in name order, as messages echo a table)
+      {"faults",
+       {"[{component = \"pump\", index = 1, kind = \"dead\", start_s = 0}]",
+        "[{component = \"cell\", kind = \"dead\", start_s = 0}]",
+        "[{component = \"cell\", index = 5, kind = \"dead\", start_s = 0}]",
+        "[{component = \"cell\", index = 1, kind = \"stuck_on\", start_s = 0}]",
+        "[{component = \"cell\", index = 1, kind = \"dead\", start_s = 0, value = 0.5}]",
+        "[{component = \"cell\", index = 1, kind = \"stuck\", start_s = 0}]",
+        "[{component = \"cell\", index = 1, kind = \"stuck\", start_s = 0, value = 1.5}]",
+        "[{component = \"cell\", index = 1, kind = \"dead\", start_s = -1}]",
+        "[{component = \"cell\", index = 1, kind = \"dead\", start_s = nan}]",
+        "[{component = \"cell\", duration_s = 0, index = 1, kind = \"dead\", start_s = 1}]",
+        "[{component = \"cell\", index = 1, kind = \"dead\", size = 2, start_s = 0}]",
+        "[{component = \"cell\", index = 1.5, kind = \"dead\", start_s = 0}]",
+        "[{component = 3, index = 1, kind = \"dead\", start_s = 0}]",
+        "[{component = \"thruster\", index = 13, kind = \"stuck_on\", start_s = 0}]",
+        "[{component = \"gyro\", index = 4, kind = \"stuck\", start_s = 0}]",
+        "[{component = \"gyro\", index = 1, kind = \"bias_step\", start_s = 0, value = 400}]",
+        "[{component = \"gyro\", index = 1, kind = \"noisy\", start_s = 0, value = -1}]"},
+       "[{component = \"cell\", index = 2, kind = \"stuck\", value = 0.5, start_s = 150.0}]"},
       {"sensor.beta_deg", {"0", "90", "-1", "95"}, "60"},
       {"sensor.alpha_m_deg", {"0", "90", "-5"}, "65"},
       {"sensor.eps_pr_deg", {"0", "90.5", "-1"}, "90"},
@@ -133,6 +154,12 @@ const std::vector<KeyRow>& Rows() {
       {"dispersion.thruster_misalignment_sigma_deg", {"-0.5", "30.5"}, "20"},
       {"dispersion.orbit_phase", {}, "false"},
       {"dispersion.epoch_window_days", {"-1", "3654"}, "30"},
+      {"dispersion.fault_probability", {"-0.1", "1.1"}, "0.5"},
+      {"dispersion.fault_kinds",
+       {"1", "[1]", "[]", "[\"cell:pump\"]", "[\"thruster:dead\"]", "[\"cell:dead\", \"cell:dead\"]"},
+       "[\"cell:dead\", \"gyro:stuck\"]"},
+      {"dispersion.fault_start_min_s", {"-1", "10000001"}, "10"},
+      {"dispersion.fault_start_max_s", {"-1", "10000001"}, "400"},
       {"campaign.cases", {"0", "-1", "100000001"}, "3"},
       {"campaign.seed", {"-1"}, "7"},
       {"success.angle_deg", {"0", "-2", "181"}, "5"},
@@ -307,10 +334,13 @@ TEST(ConfigKeysTest, EveryKeyRefusesItsBadValuesByNameValueAndRange) {
       bool threw = false;
       const std::string setting = row.key + "=" + value;
       const std::string set_error = ErrorOf(std::nullopt, {setting}, &threw);
-      ExpectRefusal(set_error, threw, "--set '" + setting + "'", row.key, value);
+      // (a long setting is named cut short, as every message names it)
+      ExpectRefusal(set_error, threw, "--set '" + Shorten(setting) + "'", row.key, value);
       // The same value from a file names the file and the line.
       const std::string file =
-          Write("bad.toml", "# a comment\n[" + table + "]\n" + leaf + " = " + value + "\n");
+          Write("bad.toml", dot == std::string::npos  // a top-level key, before every table
+                                ? "# a comment\n\n" + leaf + " = " + value + "\n"
+                                : "# a comment\n[" + table + "]\n" + leaf + " = " + value + "\n");
       const std::string file_error = ErrorOf(file, {}, &threw);
       ExpectRefusal(file_error, threw, file + ":3", row.key, value);
       ++checked;

@@ -41,6 +41,18 @@ Eigen::Vector3d InitialSunS(const sim::Scenario& s) {
 
 std::vector<ValueRow> SensorToThrusterRows() {
   return {
+      {"faults",
+       "[{component = \"cell\", index = 2, kind = \"stuck\", value = 0.5, start_s = 150.0}, "
+       "{component = \"gyro\", index = 0, kind = \"bias_step\", value = 0.5, start_s = 10, "
+       "duration_s = 20}, {component = \"thruster\", index = 12, kind = \"stuck_on\", start_s = 0}]",
+       [](const Config& c) {
+         const auto& f = c.scenario.faults;
+         ASSERT_EQ(f.size(), 3u);
+         EXPECT_EQ(fault::Labels(f), "cell2:stuck@150;gyro0:bias_step@10+20;thruster12:stuck_on@0");
+         EXPECT_EQ(f[0].value, 0.5);
+         EXPECT_DOUBLE_EQ(f[1].value, DegToRad(0.5));  // deg/s in the file
+         EXPECT_TRUE(std::isinf(f[2].duration_s));
+       }},
       {"sensor.beta_deg", "60", [](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.sensor.beta, kPi / 3); }},
       {"sensor.alpha_m_deg", "71",
        [](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.sensor.alpha_m, 71.0 * kPi / 180.0); }},
@@ -209,6 +221,16 @@ std::vector<ValueRow> CampaignRows() {
        [](const Config& c) { EXPECT_FALSE(c.dispersion.orbit_phase); }},
       {"dispersion.epoch_window_days", "30",
        [](const Config& c) { EXPECT_EQ(c.dispersion.epoch_window_s, 30 * 86400.0); }},
+      {"dispersion.fault_probability", "0.25",
+       [](const Config& c) { EXPECT_EQ(c.dispersion.fault_probability, 0.25); }},
+      {"dispersion.fault_kinds", "[\"gyro:stuck\", \"cell:dead\"]",
+       [](const Config& c) {
+         EXPECT_EQ(c.dispersion.fault_kinds, (std::vector<std::string>{"gyro:stuck", "cell:dead"}));
+       }},
+      {"dispersion.fault_start_min_s", "12.5",
+       [](const Config& c) { EXPECT_EQ(c.dispersion.fault_start_min_s, 12.5); }},
+      {"dispersion.fault_start_max_s", "40",
+       [](const Config& c) { EXPECT_EQ(c.dispersion.fault_start_max_s, 40.0); }},
       {"campaign.cases", "3", [](const Config& c) { EXPECT_EQ(c.cases, 3); }},
       {"campaign.seed", "7", [](const Config& c) { EXPECT_EQ(c.campaign_seed, 7u); }},
       {"success.angle_deg", "5",
