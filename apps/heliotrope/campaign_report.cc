@@ -61,7 +61,7 @@ io::Json TimingJson(const CampaignRun& run) {
           {"sim_s_per_wall_s", wall_s > 0 ? run.simulated_s / wall_s : 0.0}};
 }
 
-std::string Row(const char* name, const campaign::Group& g) {
+std::string Row(std::string_view name, const campaign::Group& g) {
   const auto& t = g.acquisition_time_s;
   const auto& f = g.fuel_kg;
   return fmt::format(
@@ -238,6 +238,13 @@ std::string RerunCommand(const CampaignRun& run, long case_index) {
                      run.rerun_args);
 }
 
+// The groups by fault class, in the summary's order.
+io::Json ByFaultJson(const campaign::CampaignSummary& s) {
+  io::Json out = io::Json::object();
+  for (const auto& [name, group] : s.by_fault) out[name] = GroupJson(group);
+  return out;
+}
+
 std::string SummaryJson(const campaign::CampaignSummary& s, const CampaignRun& run) {
   const io::Json json = {
       {"cases", run.cases},
@@ -247,6 +254,7 @@ std::string SummaryJson(const campaign::CampaignSummary& s, const CampaignRun& r
       {"sun_not_in_view_at_start", GroupJson(s.sun_not_in_view)},
       {"eclipse_at_start", GroupJson(s.eclipse_at_start)},
       {"sunlit_at_start", GroupJson(s.sunlit_at_start)},
+      {"by_fault", ByFaultJson(s)},
       {"worst", WorstJson(s, run)},
       {"internal_failures", InternalFailuresJson(s, run)},
       {"inconsistent_readings",
@@ -277,6 +285,11 @@ std::string SummaryTable(const campaign::CampaignSummary& s, const CampaignRun& 
   if (s.eclipse_at_start.success.trials > 0) {
     out += Row("eclipse at start", s.eclipse_at_start);
     out += Row("sunlit at start", s.sunlit_at_start);
+  }
+  if (s.by_fault.size() > 1) {  // some case has a fault
+    for (const auto& [name, group] : s.by_fault) {
+      out += Row(name == "none" ? std::string("no fault") : name, group);
+    }
   }
   if (s.internal_failures > 0) {
     out +=

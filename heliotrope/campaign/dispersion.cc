@@ -1,17 +1,25 @@
 #include "heliotrope/campaign/dispersion.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "heliotrope/core/parameter_error.h"
+#include "heliotrope/fault/fault.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
 #include "heliotrope/sim/parameters.h"
 
 namespace heliotrope::campaign {
+
+std::vector<std::string> DispersionParams::DefaultFaultKinds() {
+  std::vector<std::string> names;
+  for (const fault::FaultClass& c : fault::AllClasses()) names.push_back(fault::ClassName(c));
+  return names;
+}
 
 void ValidateDispersion(const DispersionParams& p) {
   // A couple's torque turns by the thrusters' misalignment; the thruster groups need it within
@@ -21,6 +29,25 @@ void ValidateDispersion(const DispersionParams& p) {
   if (p.adc_bits_max < p.adc_bits_min || p.adc_bits_max > 24) {
     throw ParameterError("adc_bits_max", fmt::format("{}", p.adc_bits_max),
                          fmt::format("an integer adc_bits_min..24 ({}..24)", p.adc_bits_min));
+  }
+  if (!(p.fault_start_max_s >= p.fault_start_min_s)) {
+    throw ParameterError("fault_start_max_s", fmt::format("{}", p.fault_start_max_s),
+                         fmt::format("at least fault_start_min_s ({})", p.fault_start_min_s));
+  }
+  const auto fail_kinds = [&](const std::string& why) {
+    throw ParameterError("fault_kinds", fmt::format("[\"{}\"]", fmt::join(p.fault_kinds, "\", \"")),
+                         why);
+  };
+  if (p.fault_kinds.empty()) fail_kinds("at least one fault class, e.g. [\"cell:dead\"]");
+  for (std::size_t i = 0; i < p.fault_kinds.size(); ++i) {
+    if (!fault::ParseClass(p.fault_kinds[i])) {
+      fail_kinds(fmt::format("fault classes \"component:kind\"; \"{}\" is none of {}",
+                             p.fault_kinds[i], fmt::join(DispersionParams::DefaultFaultKinds(), ", ")));
+    }
+    if (std::find(p.fault_kinds.begin(), p.fault_kinds.begin() + static_cast<long>(i),
+                  p.fault_kinds[i]) != p.fault_kinds.begin() + static_cast<long>(i)) {
+      fail_kinds(fmt::format("each class once; \"{}\" is given twice", p.fault_kinds[i]));
+    }
   }
 }
 
@@ -93,6 +120,48 @@ void DisperseOrbit(environment::OrbitParams& orbit, const DispersionParams& d,
   if (d.epoch_window_s > 0.0) orbit.epoch_offset_s = epoch_offset_s;
 }
 
+// The drawn fault's value for its class, from u uniform in [0, 1) (docs/faults.md).
+double FaultValue(const fault::FaultClass& c, double u) {
+  using fault::Component;
+  using fault::Kind;
+  if (c.component == Component::kGyro) {
+    return c.kind == Kind::kBiasStep ? DegToRad(2.0 * u - 1.0)  // ±1 deg/s
+           : c.kind == Kind::kNoisy  ? DegToRad(0.1 * u)        // σ up to 0.1 deg/s
+                                     : 0.0;
+  }
+  if (c.kind == Kind::kScale) return c.component == Component::kCell ? 0.5 + u : u;
+  if (c.kind == Kind::kNoisy) return 0.05 * u;  // σ up to 0.05 I_max
+  if (c.kind == Kind::kStuck) return u;         // anywhere in [0, I_max)
+  return 0.0;
+}
+
+// The case's fault, if it has one, from its own stream; every number is drawn whatever the
+// outcome, in a fixed order.
+void DisperseFault(sim::Scenario& s, const DispersionParams& d, std::uint64_t case_seed) {
+  Rng rng(MixSeed(case_seed, 3));
+  const double u_fault = rng.Uniform();
+  const double u_class = rng.Uniform();
+  const double u_index = rng.Uniform();
+  const double u_start = rng.Uniform();
+  const double u_value = rng.Uniform();
+  if (!(u_fault < d.fault_probability)) return;
+  const std::size_t n_classes = d.fault_kinds.size();
+  const auto pick = std::min(n_classes - 1, static_cast<std::size_t>(u_class * static_cast<double>(n_classes)));
+  const fault::FaultClass c = *fault::ParseClass(d.fault_kinds[pick]);
+  const int lo = c.component == fault::Component::kGyro ? 0 : 1;
+  const int hi = c.component == fault::Component::kCell       ? 4
+                 : c.component == fault::Component::kThruster ? static_cast<int>(s.thrusters.size())
+                                                               : 3;
+  fault::Fault f;
+  f.component = c.component;
+  f.kind = c.kind;
+  f.index = std::min(hi, lo + static_cast<int>(u_index * (hi - lo + 1)));
+  const double start_s = d.fault_start_min_s + u_start * (d.fault_start_max_s - d.fault_start_min_s);
+  f.start_s = std::clamp(std::round(start_s * 10.0) / 10.0, d.fault_start_min_s, d.fault_start_max_s);
+  f.value = FaultValue(c, u_value);
+  s.faults.push_back(f);
+}
+
 }  // namespace
 
 sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
@@ -107,6 +176,7 @@ sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& d,
   s.seed = MixSeed(seed, 1);  // the run's own stream (noise during the run)
   if (d.enabled) DisperseHardware(s, base, d, rng);
   if (s.orbit.central_body != "none") DisperseOrbit(s.orbit, d, seed);
+  if (d.fault_probability > 0.0) DisperseFault(s, d, seed);
   return s;
 }
 

@@ -4,6 +4,8 @@
 /// (S, k) alone, so a case reruns by itself and results do not depend on threads or ranks.
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "heliotrope/sim/simulation.h"
 
@@ -34,6 +36,18 @@ struct DispersionParams {
   /// [s] With an orbit: the run's start (orbit.epoch_offset_s) uniform in [0, this] after
   /// orbit.epoch_utc, so that the Sun's angle to the orbit plane varies. Ignored without one.
   double epoch_window_s = 0.0;
+  /// [-] The probability that a case has one injected fault (docs/faults.md, "In a
+  /// campaign"); 0: none, and nothing drawn changes
+  double fault_probability = 0.0;
+  /// The fault classes to draw from, "cell:dead", ..., as fault::ClassName writes them; each
+  /// faulty case picks one uniformly
+  std::vector<std::string> fault_kinds = DefaultFaultKinds();
+  /// [s] the fault's start uniform in [min, max], rounded to 0.1 s
+  double fault_start_min_s = 0.0;
+  double fault_start_max_s = 300.0;
+
+  /// Every fault class (fault::AllClasses).
+  static std::vector<std::string> DefaultFaultKinds();
 };
 
 /// Throws ParameterError naming the member, with its value and range in SI, unless every
@@ -43,7 +57,9 @@ struct DispersionParams {
 /// 180 deg, the thrusters' at most 30 deg (above about 5 deg some cases lose every thruster
 /// within 25 deg of an axis, and fail with that reason); 0 <= bits min <= max <= 24; the
 /// epoch window at most 3,653 days (dispersion.epoch_window_days; epoch_window_s at most
-/// 315,619,200 s, about ten years).
+/// 315,619,200 s, about ten years); the fault probability in [0, 1], every fault kind a
+/// class fault::ParseClass reads (none twice, at least one), the start window within
+/// [0, sim::kMaxTimeS] with min <= max.
 void ValidateDispersion(const DispersionParams& params);
 
 /// [× I_max] The consistency tolerance (sim::Scenario::consistency_tolerance) for readings of a
@@ -59,7 +75,10 @@ std::uint64_t CaseSeed(std::uint64_t campaign_seed, long case_index);
 /// (when enabled) the dispersed sensor, gyro, inertia and thrusters; its own run seed. With an
 /// orbit, also (enabled or not) its phase and start (orbit_phase, epoch_window_s), from a
 /// stream of their own (MixSeed(case seed, 2)): every other draw is the same as without an
-/// orbit, and without one nothing more is drawn.
+/// orbit, and without one nothing more is drawn. Its fault (fault_probability) from a stream
+/// of its own too (MixSeed(case seed, 3)), always drawn in full, so that the probability and
+/// the kinds change which cases have a fault and nothing else: for a given fault class, case
+/// k's component, start and value are the same at every probability.
 sim::Scenario MakeCase(const sim::Scenario& base, const DispersionParams& dispersion,
                        std::uint64_t campaign_seed, long case_index);
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "heliotrope/core/parallel.h"
+#include "heliotrope/fault/fault.h"
 #include "heliotrope/math/angles.h"
 
 namespace heliotrope::campaign {
@@ -70,6 +71,7 @@ CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint
     c.orbit_phase_deg = RadToDeg(WrapTwoPi(s.orbit.true_anomaly_rad));
     c.epoch_offset_s = s.orbit.epoch_offset_s;
   }
+  c.fault = fault::Labels(s.faults);
   c.failure = r.failure;
   return c;
 }

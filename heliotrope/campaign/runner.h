@@ -39,6 +39,9 @@ struct CaseRecord {
   /// [s] With an orbit: the case's orbit.epoch_offset_s (the drawn start within
   /// dispersion.epoch_window_days, or the configured one); none without an orbit.
   std::optional<double> epoch_offset_s;
+  /// The case's injected faults (fault::Labels: "none", "cell2:stuck@35.2", ...): the
+  /// configured ones, then the drawn one
+  std::string fault = "none";
   /// Empty, or why the case failed internally: the error it threw, or a non-finite state
   /// (sim::RunResult::failure). Such a case is recorded as failed and the campaign goes on.
   std::string failure;

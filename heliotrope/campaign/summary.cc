@@ -1,6 +1,9 @@
 #include "heliotrope/campaign/summary.h"
 
 #include <algorithm>
+#include <set>
+
+#include "heliotrope/fault/fault.h"
 
 namespace heliotrope::campaign {
 namespace {
@@ -26,6 +29,17 @@ Group Collect(const std::vector<CaseRecord>& records, const Keep& keep) {
 
 }  // namespace
 
+std::string FaultClassOf(const CaseRecord& record) {
+  const auto faults = fault::ParseLabels(record.fault);
+  if (!faults) return record.fault;  // not a label (a record that no run made)
+  if (faults->empty()) return "none";
+  std::string out;
+  for (const fault::Fault& f : *faults) {
+    out += (out.empty() ? "" : "+") + fault::ClassName({f.component, f.kind});
+  }
+  return out;
+}
+
 CampaignSummary Summarize(std::vector<CaseRecord> records, std::size_t worst_count) {
   std::sort(records.begin(), records.end(),
             [](const CaseRecord& a, const CaseRecord& b) { return a.case_index < b.case_index; });
@@ -35,6 +49,15 @@ CampaignSummary Summarize(std::vector<CaseRecord> records, std::size_t worst_cou
   s.sun_not_in_view = Collect(records, [](const CaseRecord& c) { return !c.sun_in_view_at_start; });
   s.eclipse_at_start = Collect(records, [](const CaseRecord& c) { return c.eclipse_at_start; });
   s.sunlit_at_start = Collect(records, [](const CaseRecord& c) { return !c.eclipse_at_start; });
+  std::set<std::string> classes;
+  for (const CaseRecord& c : records) classes.insert(FaultClassOf(c));
+  classes.erase("none");
+  s.by_fault.emplace_back("none",
+                          Collect(records, [](const CaseRecord& c) { return FaultClassOf(c) == "none"; }));
+  for (const std::string& name : classes) {
+    s.by_fault.emplace_back(
+        name, Collect(records, [&](const CaseRecord& c) { return FaultClassOf(c) == name; }));
+  }
   std::vector<CaseRecord> order = records;
   std::stable_sort(order.begin(), order.end(), [](const CaseRecord& a, const CaseRecord& b) {
     if (a.success != b.success) return !a.success;

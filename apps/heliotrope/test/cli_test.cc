@@ -135,12 +135,13 @@ TEST(CliTest, ResumeRefusesTheCasesOfAnOlderVersion) {
   ASSERT_EQ(RunCli("campaign --cases 3 --out " + dir.string()).status, 0);
   EXPECT_NE(Slurp(dir / "summary.json").find("\"inconsistent_readings\":{\"total\":0,\"cases\":0}"),
             std::string::npos);
-  // cases.csv as the versions before the orbit's columns (the last two) and before the eclipse
-  // columns (the two before them) wrote it.
+  // cases.csv as the versions before the fault column (the last), before the orbit's columns
+  // (the two before it) and before the eclipse columns (the two before them) wrote it.
   const std::string current = Slurp(dir / "cases.csv");
   for (const auto& [dropped, columns] : std::vector<std::pair<int, std::string>>{
-           {2, "orbit_phase_deg,epoch_offset_s"},
-           {4, "eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s"}}) {
+           {1, "fault"},
+           {3, "orbit_phase_deg,epoch_offset_s,fault"},
+           {5, "eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s,fault"}}) {
     std::istringstream in(current);
     std::string older, line;
     while (std::getline(in, line)) {
@@ -335,7 +336,7 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
       "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
       "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
       "s,sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_"
-      "offset_s");
+      "offset_s,fault");
   const auto rows = SortedRows(one / "cases.csv");
   ASSERT_EQ(rows.size(), 300u);
   EXPECT_EQ(rows, SortedRows(two / "cases.csv"));

@@ -5,12 +5,14 @@
 #include <rapidcheck/gtest.h>
 
 #include <array>
+#include <set>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/model_estimator.h"
+#include "heliotrope/fault/fault.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/math/random.h"
 #include "heliotrope/sensor/sensor_errors.h"
@@ -330,6 +332,123 @@ TEST(DispersionTest, OrbitPhasesAndStartsAreUniform) {
   }
   EXPECT_LT(ChiSquare(phase, 20), kChi2Limit19);
   EXPECT_LT(ChiSquare(start, 20), kChi2Limit19);
+}
+
+}  // namespace
+}  // namespace heliotrope::campaign
+
+namespace heliotrope::campaign {
+namespace {
+
+// With a zero probability nothing is drawn for faults: the case is the one of a campaign
+// without the fault keys, whatever the kinds and the window say.
+TEST(DispersionFaultTest, AZeroProbabilityDrawsNoFaultAndChangesNothing) {
+  DispersionParams d;
+  d.fault_kinds = {"gyro:stuck"};
+  d.fault_start_min_s = 50.0;
+  for (long k = 0; k < 50; ++k) {
+    const sim::Scenario a = MakeCase(sim::Scenario{}, DispersionParams{}, 3, k);
+    const sim::Scenario b = MakeCase(sim::Scenario{}, d, 3, k);
+    EXPECT_TRUE(b.faults.empty());
+    EXPECT_EQ(a.q_NB.coeffs(), b.q_NB.coeffs());
+    EXPECT_EQ(a.w_NB_B, b.w_NB_B);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.sensor_errors.bias, b.sensor_errors.bias);
+  }
+}
+
+// At probability 1 every case has one fault, of a configured class, on a component that
+// exists, starting in the window on the 0.1 s grid, its value in its class's range; every
+// other draw is the fault-free case's. Each class and each index turns up.
+TEST(DispersionFaultTest, AtProbabilityOneEveryCaseHasOneFaultInTheWindow) {
+  DispersionParams d;
+  d.fault_probability = 1.0;
+  d.fault_start_min_s = 20.0;
+  d.fault_start_max_s = 80.0;
+  std::set<std::string> classes, labels_seen;
+  std::set<int> thrusters;
+  for (long k = 0; k < 2000; ++k) {
+    const sim::Scenario clean = MakeCase(sim::Scenario{}, DispersionParams{}, 5, k);
+    const sim::Scenario s = MakeCase(sim::Scenario{}, d, 5, k);
+    ASSERT_EQ(s.faults.size(), 1u);
+    const fault::Fault& f = s.faults[0];
+    EXPECT_EQ(s.q_NB.coeffs(), clean.q_NB.coeffs());
+    EXPECT_EQ(s.sensor_errors.bias, clean.sensor_errors.bias);
+    EXPECT_NO_THROW(sim::ValidateScenario(s)) << fault::Label(f);
+    EXPECT_GE(f.start_s, 20.0);
+    EXPECT_LE(f.start_s, 80.0);
+    EXPECT_EQ(f.start_s, std::round(f.start_s * 10.0) / 10.0) << f.start_s;
+    EXPECT_TRUE(std::isinf(f.duration_s));
+    classes.insert(fault::ClassName({f.component, f.kind}));
+    if (f.component == fault::Component::kThruster) thrusters.insert(f.index);
+    if (f.component == fault::Component::kCell && f.kind == fault::Kind::kScale) {
+      EXPECT_GE(f.value, 0.5);
+      EXPECT_LT(f.value, 1.5);
+    }
+    if (f.component == fault::Component::kGyro && f.kind == fault::Kind::kBiasStep) {
+      EXPECT_LE(std::abs(f.value), DegToRad(1.0));
+    }
+  }
+  EXPECT_EQ(classes.size(), fault::AllClasses().size());
+  EXPECT_EQ(thrusters.size(), 12u);
+}
+
+// Common random numbers: at any probability a faulty case has the fault it has at
+// probability 1, and the share of faulty cases is the probability (binomial, 4 sigma).
+TEST(DispersionFaultTest, TheProbabilityOnlyChoosesWhichCasesHaveTheirFault) {
+  DispersionParams all, some;
+  all.fault_probability = 1.0;
+  some.fault_probability = 0.3;
+  const long n = 4000;
+  long faulty = 0;
+  for (long k = 0; k < n; ++k) {
+    const sim::Scenario s = MakeCase(sim::Scenario{}, some, 8, k);
+    if (s.faults.empty()) continue;
+    ++faulty;
+    EXPECT_EQ(fault::Label(s.faults[0]),
+              fault::Label(MakeCase(sim::Scenario{}, all, 8, k).faults[0]));
+  }
+  const double sigma = std::sqrt(n * 0.3 * 0.7);
+  EXPECT_NEAR(static_cast<double>(faulty), 0.3 * n, 4.0 * sigma);
+}
+
+// A configured fault stays, and the drawn one comes after it.
+TEST(DispersionFaultTest, TheConfiguredFaultsComeFirst) {
+  sim::Scenario base;
+  base.faults.push_back({fault::Component::kCell, 1, fault::Kind::kDead, 5.0});
+  DispersionParams d;
+  d.fault_probability = 1.0;
+  d.fault_kinds = {"thruster:stuck_on"};
+  const sim::Scenario s = MakeCase(base, d, 1, 0);
+  ASSERT_EQ(s.faults.size(), 2u);
+  EXPECT_EQ(fault::Label(s.faults[0]), "cell1:dead@5");
+  EXPECT_EQ(s.faults[1].kind, fault::Kind::kStuckOn);
+}
+
+TEST(DispersionFaultTest, TheFaultKeysAreValidated) {
+  const auto field_of = [](const DispersionParams& d) {
+    try {
+      ValidateDispersion(d);
+    } catch (const ParameterError& error) {
+      return error.field();
+    }
+    return std::string("ok");
+  };
+  DispersionParams d;
+  EXPECT_EQ(field_of(d), "ok");
+  d.fault_kinds = {"cell:dead", "pump:dead"};
+  EXPECT_EQ(field_of(d), "fault_kinds");
+  d.fault_kinds = {"cell:dead", "cell:dead"};
+  EXPECT_EQ(field_of(d), "fault_kinds");
+  d.fault_kinds = {};
+  EXPECT_EQ(field_of(d), "fault_kinds");
+  d = DispersionParams{};
+  d.fault_probability = 1.5;
+  EXPECT_EQ(field_of(d), "fault_probability");
+  d = DispersionParams{};
+  d.fault_start_min_s = 100.0;
+  d.fault_start_max_s = 50.0;
+  EXPECT_EQ(field_of(d), "fault_start_max_s");
 }
 
 }  // namespace

@@ -57,21 +57,21 @@ TEST(RunnerTest, RowsReadBackExactly) {
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(io::FormatCaseRow(*back), io::FormatCaseRow(r));
   EXPECT_FALSE(io::ParseCaseRow("1,2,true").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0,false,0,,")
+  EXPECT_FALSE(io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none")
                    .has_value());  // success needs a time
-  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0,false,0,,").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none").has_value());
   // Nothing non-finite or out of its range reads back.
-  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,").has_value());
+  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none").has_value());
   for (const char* bad :
-       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0,false,0,,",
-        "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0,false,0,,",
-        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0,false,0,,",
-        "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0,false,0,,",
-        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0,false,0,,",
-        "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0,false,0,,",
+       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0,false,0,,,none",
+        "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0,false,0,,,none",
+        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0,false,0,,,none",
+        "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0,false,0,,,none",
+        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0,false,0,,,none",
+        "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none",
         "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0,false,0,,",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0,false,0,,,none",
         // the eclipse columns: a flag and a time >= 0
         "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,maybe,0,,",
         "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,-1,,",
@@ -93,7 +93,7 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   r.eclipse_at_start = true;
   r.eclipse_s = 12.5;
   std::string line = io::FormatCaseRow(r);
-  EXPECT_TRUE(line.ends_with(",17,true,12.5,,\n")) << line;
+  EXPECT_TRUE(line.ends_with(",17,true,12.5,,,none\n")) << line;
   line.pop_back();
   const auto back = io::ParseCaseRow(line);
   ASSERT_TRUE(back.has_value());
@@ -102,7 +102,7 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   EXPECT_EQ(back->eclipse_s, 12.5);
   EXPECT_TRUE(std::string(io::kCasesHeader)
                   .ends_with(",inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,"
-                             "epoch_offset_s"));
+                             "epoch_offset_s,fault"));
   // A row of the earlier format (14 fields, no count) and a count that is not one are refused.
   for (const char* bad :
        {"1,9,false,,0,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,1,1,1,1,1,1,1,-1",
@@ -152,7 +152,7 @@ TEST(RunnerTest, TheOrbitColumnsHoldTheCasesDrawnPhaseAndStart) {
       -60.0);
   const CaseRecord none = MakeRecord(MakeCase(sim::Scenario{}, d, 9, 0), sim::RunResult{}, 9, 0);
   EXPECT_FALSE(none.orbit_phase_deg || none.epoch_offset_s);
-  EXPECT_TRUE(io::FormatCaseRow(none).ends_with(",,\n"));
+  EXPECT_TRUE(io::FormatCaseRow(none).ends_with(",,,none\n"));
 }
 
 // The summary splits the cases by eclipse at start: counts and acquisition times of each part.
@@ -377,6 +377,54 @@ TEST(RunnerTest, SummaryIsIndependentOfOrderAndPutsFailuresFirst) {
   EXPECT_EQ(a.worst[1].case_index, 5);
   for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(a.worst[k].case_index, b.worst[k].case_index);
   EXPECT_EQ(a.all.acquisition_time_s.median, b.all.acquisition_time_s.median);
+}
+
+}  // namespace
+}  // namespace heliotrope::campaign
+
+namespace heliotrope::campaign {
+namespace {
+
+// A case's faults reach its row as labels and read back; the summary splits by their class.
+TEST(RunnerFaultTest, TheFaultColumnNamesTheCasesFaultsAndTheSummarySplitsByThem) {
+  sim::Scenario base;
+  base.time_limit_s = 5.0;
+  DispersionParams d;
+  d.fault_probability = 1.0;
+  d.fault_kinds = {"cell:dead"};
+  d.fault_start_max_s = 2.0;
+  std::vector<CaseRecord> records;
+  for (long k = 0; k < 3; ++k) records.push_back(RunCase(base, d, 4, k));
+  records.push_back(RunCase(base, DispersionParams{}, 4, 3));
+  for (const CaseRecord& r : records) {
+    std::string line = io::FormatCaseRow(r);
+    line.pop_back();
+    const auto back = io::ParseCaseRow(line);
+    ASSERT_TRUE(back) << line;
+    EXPECT_EQ(back->fault, r.fault);
+  }
+  EXPECT_EQ(records[0].fault.rfind("cell", 0), 0u) << records[0].fault;
+  EXPECT_NE(records[0].fault.find(":dead@"), std::string::npos) << records[0].fault;
+  EXPECT_EQ(records[3].fault, "none");
+  EXPECT_EQ(FaultClassOf(records[0]), "cell:dead");
+  const CampaignSummary s = Summarize(records);
+  ASSERT_EQ(s.by_fault.size(), 2u);
+  EXPECT_EQ(s.by_fault[0].first, "none");
+  EXPECT_EQ(s.by_fault[0].second.success.trials, 1);
+  EXPECT_EQ(s.by_fault[1].first, "cell:dead");
+  EXPECT_EQ(s.by_fault[1].second.success.trials, 3);
+  // Two faults: their classes joined in order.
+  CaseRecord two = records[0];
+  two.fault = "thruster3:stuck_on@10;cell1:dead@4.5";
+  EXPECT_EQ(FaultClassOf(two), "thruster:stuck_on+cell:dead");
+  // A label that is not one is refused in a row.
+  for (const char* bad : {"cell2:dead", "cell2:dead@1,x", "", "None"}) {
+    CaseRecord r = records[3];
+    r.fault = bad;
+    std::string line = io::FormatCaseRow(r);
+    line.pop_back();
+    EXPECT_FALSE(io::ParseCaseRow(line)) << line;
+  }
 }
 
 }  // namespace
