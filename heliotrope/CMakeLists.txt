@@ -39,6 +39,7 @@ add_library(heliotrope
   environment/orbit.cc
   environment/eclipse.cc
   environment/environment.cc
+  fault/fault.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>
@@ -52,6 +53,7 @@ target_link_libraries(heliotrope PUBLIC Eigen3::Eigen Threads::Threads
 add_library(heliotrope_io
   io/config.cc
   io/config_builder.cc
+  io/config_faults.cc
   io/toml_screen.cc
   io/files.cc
   io/format.cc
