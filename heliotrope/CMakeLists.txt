@@ -23,6 +23,8 @@ add_library(heliotrope
   estimation/sun_estimate.cc
   estimation/paper_estimator.cc
   estimation/model_estimator.cc
+  estimation/model_three_cells.cc
+  estimation/cell_isolation.cc
   estimation/wls_estimator.cc
   estimation/tracking_estimator.cc
   estimation/registry.cc

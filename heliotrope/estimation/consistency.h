@@ -18,6 +18,11 @@ namespace heliotrope::estimation {
 bool ReproducesReadings(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
                         const Eigen::Vector3d& sun_S, double tolerance);
 
+/// ReproducesReadings on the three faces other than `excluded_face` (0…3), whose current is
+/// unknown and not compared; a value that names no face compares all four.
+bool ReproducesReadings(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                        const Eigen::Vector3d& sun_S, double tolerance, int excluded_face);
+
 /// The sun vector to steer by, and whether it is the estimator's own.
 struct GuardedEstimate {
   Eigen::Vector3d sun_S;  ///< [-] unit, in S
@@ -34,5 +39,11 @@ struct GuardedEstimate {
 /// `estimate` must be ok. Pure, allocation-free.
 GuardedEstimate GuardEstimate(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
                               const SunEstimate& estimate, double tolerance);
+
+/// GuardEstimate from three cells: the estimate is checked on the faces other than
+/// `excluded_face` (ReproducesReadings with it), and the fallback weights only their normals.
+/// A value that names no face is GuardEstimate.
+GuardedEstimate GuardEstimate(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                              const SunEstimate& estimate, double tolerance, int excluded_face);
 
 }  // namespace heliotrope::estimation

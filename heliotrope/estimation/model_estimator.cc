@@ -184,13 +184,13 @@ SunEstimate ModelEstimator::Estimate(const sensor::Currents& currents) const {
   if (!ReadCurrents(currents, sensor_.params().i_max, &e, &readings)) return e;
   ClosedForm(readings, &e);
   e.residual = ModelResidual(sensor_, currents, e.sun_S);
-  if (e.residual > consistency_tolerance_) Search(currents, &e);
+  if (e.residual > consistency_tolerance_) Search(currents, &e, -1);
   return e;
 }
 
 ModelEstimator::Fit ModelEstimator::Evaluate(const sensor::Currents& currents,
-                                             const Eigen::Vector3d& s) const {
-  const FaceMisses m = ModelFaceMisses(sensor_, currents, s);
+                                             const Eigen::Vector3d& s, int excluded) const {
+  const FaceMisses m = ModelFaceMisses(sensor_, currents, s, excluded);
   Fit f{s, 0.0, 0.0};
   for (std::size_t n = 0; n < 4; ++n) {
     const double r = std::min(m.lit[n], m.dark[n]);
@@ -202,7 +202,7 @@ ModelEstimator::Fit ModelEstimator::Evaluate(const sensor::Currents& currents,
 
 ModelEstimator::Fit ModelEstimator::Refine(const sensor::Currents& currents, Fit x,
                                            double* radius_io, double last_radius,
-                                           int iterations) const {
+                                           int iterations, int excluded) const {
   // Sequential linear programming: linearise each face's residual about x in the tangent
   // plane, r_n + J_n·d, and step to the d within |d_i| <= radius that minimises the largest;
   // keep the step if the residual falls (and widen the radius), else narrow it. Unlike a
@@ -214,11 +214,11 @@ ModelEstimator::Fit ModelEstimator::Refine(const sensor::Currents& currents, Fit
     const Eigen::Vector3d t1 = x.s.unitOrthogonal();
     const Eigen::Vector3d t2 = x.s.cross(t1);
     const double h = std::min(1e-6, 0.1 * radius);
-    const FaceMisses m = ModelFaceMisses(sensor_, currents, x.s);
+    const FaceMisses m = ModelFaceMisses(sensor_, currents, x.s, excluded);
     std::array<FaceMisses, 4> around;  // at +h t1, −h t1, +h t2, −h t2
     for (std::size_t q = 0; q < 4; ++q) {
       const Eigen::Vector3d t = (q < 2 ? t1 : t2) * (q % 2 == 0 ? h : -h);
-      around[q] = ModelFaceMisses(sensor_, currents, UnitOrBoresight(x.s + t));
+      around[q] = ModelFaceMisses(sensor_, currents, UnitOrBoresight(x.s + t), excluded);
     }
     std::array<double, 4> r, r_lit;
     std::array<Eigen::Vector2d, 4> j, j_lit;
@@ -237,7 +237,7 @@ ModelEstimator::Fit ModelEstimator::Refine(const sensor::Currents& currents, Fit
       j_lit[n] = switch_face ? g_lit : j[n];
     }
     const auto step = [&](const Eigen::Vector2d& d) {
-      return Evaluate(currents, UnitOrBoresight(x.s + d.x() * t1 + d.y() * t2));
+      return Evaluate(currents, UnitOrBoresight(x.s + d.x() * t1 + d.y() * t2), excluded);
     };
     Fit trial = step(MinimaxStep(r, j, radius));
     if (plateau) {
@@ -256,10 +256,10 @@ ModelEstimator::Fit ModelEstimator::Refine(const sensor::Currents& currents, Fit
 
 int ModelEstimator::SearchStarts(const sensor::Currents& currents,
                                  const Eigen::Vector3d& closed_form,
-                                 std::array<Fit, kSearchStarts>* starts_out) const {
+                                 std::array<Fit, kSearchStarts>* starts_out, int excluded) const {
   std::array<double, kGridPoints> grid_max, grid_sum;
   for (std::size_t m = 0; m < kGridPoints; ++m) {
-    const Fit f = Evaluate(currents, grid_[m]);
+    const Fit f = Evaluate(currents, grid_[m], excluded);
     grid_max[m] = f.max;
     grid_sum[m] = f.sum;
   }
@@ -267,8 +267,8 @@ int ModelEstimator::SearchStarts(const sensor::Currents& currents,
   // ring steps from each other (ordered by the largest face's residual, then by the sum, which
   // tells apart the points of a plateau where a dark face's residual is its reading).
   std::array<Fit, kSearchStarts>& starts = *starts_out;
-  starts[0] = Evaluate(currents, closed_form);
-  starts[1] = Evaluate(currents, Eigen::Vector3d::UnitX());
+  starts[0] = Evaluate(currents, closed_form, excluded);
+  starts[1] = Evaluate(currents, Eigen::Vector3d::UnitX(), excluded);
   int n_starts = 2;
   const double ring_step = sensor_.params().alpha_m / kUnshadedRings;
   const double separation = std::cos(2.0 * ring_step);
@@ -292,9 +292,9 @@ int ModelEstimator::SearchStarts(const sensor::Currents& currents,
   return n_starts;
 }
 
-void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) const {
+void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e, int excluded) const {
   std::array<Fit, kSearchStarts> starts;
-  const int n_starts = SearchStarts(currents, e->sun_S, &starts);
+  const int n_starts = SearchStarts(currents, e->sun_S, &starts, excluded);
   // A local search from every start to 1 mrad, then on from the best. (The closed form's
   // answer is a start, and the search only takes steps that lower the residual: the best fit
   // is never worse than that answer.)
@@ -303,10 +303,11 @@ void ModelEstimator::Search(const sensor::Currents& currents, SunEstimate* e) co
   double best_radius = 0.0;
   for (int k = 0; k < n_starts; ++k) {
     double radius = ring_step;
-    const Fit f = Refine(currents, starts[static_cast<std::size_t>(k)], &radius, 1e-3, 15);
+    const Fit f =
+        Refine(currents, starts[static_cast<std::size_t>(k)], &radius, 1e-3, 15, excluded);
     if (k == 0 || f.Better(best)) best = f, best_radius = radius;
   }
-  best = Refine(currents, best, &best_radius, 1e-10, 60);
+  best = Refine(currents, best, &best_radius, 1e-10, 60, excluded);
   if (best.max <= consistency_tolerance_) {
     SetUniqueFit(best.s, best.max, e);
   } else {

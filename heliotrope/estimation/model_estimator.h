@@ -22,7 +22,24 @@
 /// the best of them. A fit within the tolerance is the answer (unique, one candidate); none
 /// is the status kInconsistent, with the best fit's residual. Never NaN. The search costs
 /// some tens of µs; readings the closed form fits within the tolerance do not need it.
+///
+/// From three cells (Estimate(currents, face), face 0…3 excluded, its current unknown) the
+/// same, with the excluded face free — lit or dark, it costs nothing (ModelResidual with it
+/// excluded) — by the number of the three faces that are lit:
+/// - 3: the same linear solve, unique;
+/// - 2 adjacent: the two-face roots, every root that keeps the third face dark a candidate
+///   (one that lights the excluded face included, so the mirror fits also occur below α_gr);
+/// - 2 opposite (the excluded face and the third one adjacent to both): K X and K (Y, Z)
+///   along the pair fix X and that component; the component across is ±, the root(s)
+///   keeping the third face dark the candidates;
+/// - 1: an arc of fits, as for one lit face, which on the excluded face's side runs on past
+///   where that face lights; found by walking around the lit face's normal; the pick is its
+///   middle, the candidates its ends;
+/// - 0: kNoSun (the Sun may be in front of the excluded face alone).
+/// The search, when needed, fits the three; its answer is its best fit, and `unique` and
+/// `spread_rad` are then the closed form's.
 
+#include <string_view>
 #include <string_view>
 
 #include "heliotrope/estimation/sun_estimate.h"
@@ -40,11 +57,27 @@ class ModelEstimator final : public SunEstimator {
   explicit ModelEstimator(const sensor::PyramidSensor& sensor,
                           double consistency_tolerance = kDefaultConsistencyTolerance,
                           double tolerance = 1e-9);
+  using SunEstimator::Estimate;
   SunEstimate Estimate(const sensor::Currents& currents) const override;
   std::string_view name() const override { return "model"; }
   double consistency_tolerance() const { return consistency_tolerance_; }
 
+ protected:
+  SunEstimate EstimateThreeCells(const sensor::Currents& currents,
+                                 int excluded_face) const override;
+
  private:
+  // Three cells, face `x` excluded: the closed forms by the number of the other faces lit.
+  void TwoFacesWithout(const std::array<double, 4>& g, int a, int b, int x, SunEstimate* e) const;
+  void OppositeFacesWithout(const std::array<double, 4>& g, int a, int b, int x,
+                            SunEstimate* e) const;
+  void OneFaceWithout(const std::array<double, 4>& g, int a, int x, SunEstimate* e) const;
+  // On the level curve K(α) n_a·s = g of one lit face `a` around its normal, at angle `psi`
+  // from the face's azimuth plane (ψ = 0: away from the boresight): the direction into *s,
+  // and whether it fits, i.e. is in view with every face but `a` and `x` dark.
+  bool ArcPoint(int a, double g, int x, double psi, Eigen::Vector3d* s) const;
+  // Face n dark at `s`, within `tolerance_` (in current, through K) of its cut-off.
+  bool FaceDark(const Eigen::Vector3d& s, int n) const;
   void ClosedForm(const LitReadings& readings, SunEstimate* e) const;
   void TwoFaces(const std::array<double, 4>& g, int a, int b, SunEstimate* e) const;
   void OneFace(const std::array<double, 4>& g, int a, SunEstimate* e) const;
@@ -56,17 +89,18 @@ class ModelEstimator final : public SunEstimator {
     double sum = 0.0;
     bool Better(const Fit& o) const { return max < o.max || (max == o.max && sum < o.sum); }
   };
-  Fit Evaluate(const sensor::Currents& currents, const Eigen::Vector3d& s) const;
+  // `excluded`: a face that costs nothing (three cells), or -1.
+  Fit Evaluate(const sensor::Currents& currents, const Eigen::Vector3d& s, int excluded) const;
   // The local search: from `start`, with the trust radius *radius_io [rad], until it is
   // below `last_radius` or after `iterations`.
   Fit Refine(const sensor::Currents& currents, Fit start, double* radius_io, double last_radius,
-             int iterations) const;
-  void Search(const sensor::Currents& currents, SunEstimate* e) const;
+             int iterations, int excluded) const;
+  void Search(const sensor::Currents& currents, SunEstimate* e, int excluded) const;
   // The search's starts: the closed form's answer, the boresight and the best separate grid
   // points; returns how many.
   static constexpr int kSearchStarts = 6;
   int SearchStarts(const sensor::Currents& currents, const Eigen::Vector3d& closed_form,
-                   std::array<Fit, kSearchStarts>* starts) const;
+                   std::array<Fit, kSearchStarts>* starts, int excluded) const;
   // Two lit faces: the roots in X = cos α of their equations on the unit sphere (returns how
   // many), and the grid point nearest a fit for when there is none.
   int TwoFaceRoots(double ga, double gb, std::array<double, 6>* roots, double* best_x) const;

@@ -153,22 +153,30 @@ Eigen::Vector3d PaperEstimator::Recover(const LitReadings& r,
 }
 
 SunEstimate PaperEstimator::EstimateFrom(const sensor::Currents& currents,
-                                         const Eigen::Vector3d* previous) const {
+                                         const Eigen::Vector3d* previous,
+                                         int excluded_face) const {
   SunEstimate estimate;
   LitReadings r;
-  if (!ReadCurrents(currents, sensor_.params().i_max, &estimate, &r)) return estimate;
+  if (!ReadCurrentsExcluding(currents, sensor_.params().i_max, excluded_face, &estimate, &r))
+    return estimate;
   estimate.sun_S = Recover(r, previous);
   return estimate;
 }
 
 SunEstimate PaperEstimator::Estimate(const sensor::Currents& currents) const {
-  return EstimateFrom(currents, nullptr);
+  return EstimateFrom(currents, nullptr, -1);
+}
+
+SunEstimate PaperEstimator::EstimateThreeCells(const sensor::Currents& currents,
+                                               int excluded_face) const {
+  return EstimateFrom(currents, nullptr, excluded_face);
 }
 
 SunEstimate PaperEstimator::Update(const Reading& reading, EstimatorState* state) const {
-  if (rule_.root != TwoFaceRoot::kNearestPrevious) return Estimate(reading.currents);
-  const SunEstimate estimate =
-      EstimateFrom(reading.currents, state->valid ? &state->sun_S : nullptr);
+  if (rule_.root != TwoFaceRoot::kNearestPrevious)
+    return Estimate(reading.currents, reading.excluded_face);
+  const SunEstimate estimate = EstimateFrom(reading.currents, state->valid ? &state->sun_S : nullptr,
+                                            reading.excluded_face);
   if (!estimate.ok()) {
     state->valid = false;  // the Sun is lost: the next estimate starts afresh
     return estimate;

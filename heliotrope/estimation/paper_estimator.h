@@ -12,6 +12,9 @@
 /// - 1 lit: the azimuth of the lit face's normal and α = min(90°, β + arccos(i / I_max)),
 ///   the root consistent with both neighbouring faces dark (the paper gives no method);
 /// and the result is normalised, which makes the 3- and 4-face cases exact under shading.
+/// With a face excluded (Estimate(currents, face), Reading::excluded_face) the same rule runs
+/// on the three other faces, the excluded one neither lit nor read: three lit give the exact
+/// direction, two the two-face line, one the one-face rule (docs/estimators.md).
 /// The status is never kInconsistent (and `residual` is left 0): the paper's answer is not a
 /// fit of the full model, so its miss (ModelResidual at it) says nothing about whether some
 /// direction fits.
@@ -64,6 +67,7 @@ class PaperEstimator final : public SunEstimator {
 
   explicit PaperEstimator(const sensor::PyramidSensor& sensor, PaperRule rule = {});
 
+  using SunEstimator::Estimate;
   SunEstimate Estimate(const sensor::Currents& currents) const override;
   /// kNearestPrevious: the two-face root nearer state->sun_S when state->valid; the state then
   /// holds this answer (valid while the currents are good; a bad or dark reading clears it,
@@ -96,7 +100,10 @@ class PaperEstimator final : public SunEstimator {
   Eigen::Vector3d BisectShading(const LitReadings& r, const Eigen::Vector3d* previous) const;
   // Solve, then the shading inversion when the rule asks for it. Unit.
   Eigen::Vector3d Recover(const LitReadings& r, const Eigen::Vector3d* previous) const;
-  SunEstimate EstimateFrom(const sensor::Currents& currents, const Eigen::Vector3d* previous) const;
+  SunEstimate EstimateFrom(const sensor::Currents& currents, const Eigen::Vector3d* previous,
+                           int excluded_face) const;
+  SunEstimate EstimateThreeCells(const sensor::Currents& currents,
+                                 int excluded_face) const override;
 
   sensor::PyramidSensor sensor_;
   PaperRule rule_;

@@ -16,6 +16,13 @@ void ValidateConsistencyTolerance(double tolerance) {
   }
 }
 
+void ValidateExcludedFace(int face) {
+  if (face != -1 && !NamesFace(face)) {
+    throw ParameterError("excluded_face", fmt::format("{}", face),
+                         "-1 (no face excluded) or a face 0, 1, 2 or 3");
+  }
+}
+
 std::string_view StatusName(EstimateStatus status) {
   switch (status) {
     case EstimateStatus::kOk:
@@ -57,6 +64,13 @@ EstimateStatus CheckCurrents(const sensor::Currents& currents, double i_max, int
   }
   *bad_face = -1;
   return any_lit ? EstimateStatus::kOk : EstimateStatus::kNoSun;
+}
+
+EstimateStatus CheckCurrentsExcluding(const sensor::Currents& currents, double i_max,
+                                      int excluded_face, int* bad_face) {
+  sensor::Currents used = currents;
+  used[static_cast<std::size_t>(excluded_face)] = 0.0;  // not read: a good, dark value
+  return CheckCurrents(used, i_max, bad_face);
 }
 
 std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& currents,
@@ -111,6 +125,33 @@ double ModelResidual(const sensor::PyramidSensor& sensor, const sensor::Currents
   double residual = 0.0;
   for (std::size_t n = 0; n < 4; ++n) residual = std::max(residual, std::min(m.lit[n], m.dark[n]));
   return residual;
+}
+
+FaceMisses ModelFaceMisses(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                           const Eigen::Vector3d& sun_S, int excluded_face) {
+  FaceMisses m = ModelFaceMisses(sensor, currents, sun_S);
+  if (NamesFace(excluded_face)) {
+    m.lit[static_cast<std::size_t>(excluded_face)] = 0.0;
+    m.dark[static_cast<std::size_t>(excluded_face)] = 0.0;
+  }
+  return m;
+}
+
+double ModelResidual(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                     const Eigen::Vector3d& sun_S, int excluded_face) {
+  if (!NamesFace(excluded_face)) return ModelResidual(sensor, currents, sun_S);
+  const FaceMisses m = ModelFaceMisses(sensor, currents, sun_S, excluded_face);
+  double residual = 0.0;
+  for (std::size_t n = 0; n < 4; ++n) residual = std::max(residual, std::min(m.lit[n], m.dark[n]));
+  return residual;
+}
+
+bool ReadCurrentsExcluding(const sensor::Currents& currents, double i_max, int excluded_face,
+                           SunEstimate* estimate, LitReadings* readings) {
+  if (!NamesFace(excluded_face)) return ReadCurrents(currents, i_max, estimate, readings);
+  sensor::Currents used = currents;
+  used[static_cast<std::size_t>(excluded_face)] = 0.0;  // unknown: neither lit nor read
+  return ReadCurrents(used, i_max, estimate, readings);
 }
 
 bool ReadCurrents(const sensor::Currents& currents, double i_max, SunEstimate* estimate,

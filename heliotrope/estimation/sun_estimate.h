@@ -40,6 +40,15 @@ enum class EstimateStatus {
   kCoasting,
 };
 
+/// A face's number (0…3) when `face` names one, false for every other value, -1 (no face
+/// excluded) included. Where an estimator takes an excluded face, a value that names none
+/// means all four cells are used.
+inline bool NamesFace(int face) { return face >= 0 && face < 4; }
+
+/// Throws ParameterError ("excluded_face") unless `face` is -1 (none) or a face, 0…3: for
+/// whatever sets an excluded face from outside the library (a configuration, a command line).
+void ValidateExcludedFace(int face);
+
 /// The status as written in JSON and CSV: "ok", "no_sun", "not_finite", "negative",
 /// "over_range", "inconsistent", "coasting".
 std::string_view StatusName(EstimateStatus status);
@@ -75,6 +84,11 @@ struct SunEstimate {
 /// anything else kOk. On a bad status `bad_face` is set to that face. Pure.
 EstimateStatus CheckCurrents(const sensor::Currents& currents, double i_max, int* bad_face);
 
+/// CheckCurrents on the three faces other than `excluded_face` (0…3), whose current is not
+/// read at all (it may be anything, NaN included): all three zero gives kNoSun.
+EstimateStatus CheckCurrentsExcluding(const sensor::Currents& currents, double i_max,
+                                      int excluded_face, int* bad_face);
+
 /// One line saying why an estimate has its status, naming the current and the allowed
 /// range ("current i3 = -0.2 is negative; currents must be >= 0"), or for an inconsistent
 /// reading the residual and `consistency_tolerance` [× I_max], the estimator's. Empty when ok.
@@ -92,6 +106,11 @@ std::string DescribeStatus(const SunEstimate& estimate, const sensor::Currents& 
 double ModelResidual(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
                      const Eigen::Vector3d& sun_S);
 
+/// ModelResidual with face `excluded_face` (0…3) left out: its current is unknown, so it costs
+/// nothing, whatever it reads; a value that names no face (-1) is ModelResidual itself.
+double ModelResidual(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                     const Eigen::Vector3d& sun_S, int excluded_face);
+
 /// What ModelResidual compares each face's reading with [× I_max]: its miss of the lit state
 /// and of the dark state, each with its cut-off cost. A face's residual is the smaller of
 /// the two; ModelResidual is the largest face's.
@@ -101,6 +120,9 @@ struct FaceMisses {
 };
 FaceMisses ModelFaceMisses(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
                            const Eigen::Vector3d& sun_S);
+/// The same with face `excluded_face` (0…3) costing nothing: both its misses are 0.
+FaceMisses ModelFaceMisses(const sensor::PyramidSensor& sensor, const sensor::Currents& currents,
+                           const Eigen::Vector3d& sun_S, int excluded_face);
 
 /// The readings of a good set of currents, as the estimators use them.
 struct LitReadings {
@@ -115,6 +137,12 @@ struct LitReadings {
 bool ReadCurrents(const sensor::Currents& currents, double i_max, SunEstimate* estimate,
                   LitReadings* readings);
 
+/// ReadCurrents without face `excluded_face` (0…3): CheckCurrentsExcluding, and the readings
+/// of the other three, the excluded face's g set to 0 and left out of `faces` and `count`
+/// (estimate->lit counts the three). A value that names no face is ReadCurrents.
+bool ReadCurrentsExcluding(const sensor::Currents& currents, double i_max, int excluded_face,
+                           SunEstimate* estimate, LitReadings* readings);
+
 /// The least-squares solution of eq. (5) with all four faces lit, in closed form (docs/specification.md §3):
 /// X = Σg / (4 cos β), Y = (g3 − g4) / (2 sin β), Z = (g1 − g2) / (2 sin β). Not normalised.
 Eigen::Vector3d FourFaceLeastSquares(const sensor::PyramidSensor& sensor,
@@ -127,6 +155,9 @@ struct Reading {
   sensor::Currents currents{};                    ///< [current unit] i1…i4
   Eigen::Vector3d w_S = Eigen::Vector3d::Zero();  ///< [rad/s] measured rate of B in N, in S
   double dt_s = 0.0;                              ///< [s] since the previous reading
+  /// The face (0…3) whose current is not to be used (a cell found faulty): its current is
+  /// unknown, not zero, and the estimate is made from the other three. -1: all four.
+  int excluded_face = -1;
 };
 
 /// A run's memory of a stateful estimator (tracking: its track); the snapshot estimators
@@ -147,13 +178,27 @@ class SunEstimator {
   /// One reading with no history (a stateful estimator answers with its snapshot). Never
   /// returns NaN or a non-unit sun_S, whatever the input. Allocation-free.
   virtual SunEstimate Estimate(const sensor::Currents& currents) const = 0;
-  /// One cycle of a run, `state` the run's. The same guarantees as Estimate. The snapshot
-  /// estimators' is Estimate(reading.currents), leaving `state` as it is.
+  /// The same from three cells: face `excluded_face` (0…3) is left out, its current unknown
+  /// (not zero; it is not read, so it may be anything). A value that names no face (-1) is
+  /// Estimate(currents), the four-cell call, bit for bit. The same guarantees as Estimate;
+  /// `lit` counts the three faces used (docs/estimators.md, "Three cells and a faulty cell").
+  SunEstimate Estimate(const sensor::Currents& currents, int excluded_face) const {
+    return NamesFace(excluded_face) ? EstimateThreeCells(currents, excluded_face)
+                                    : Estimate(currents);
+  }
+  /// One cycle of a run, `state` the run's, from the cells reading.excluded_face leaves. The
+  /// same guarantees as Estimate. The snapshot estimators' is Estimate(reading.currents,
+  /// reading.excluded_face), leaving `state` as it is.
   virtual SunEstimate Update(const Reading& reading, EstimatorState* /*state*/) const {
-    return Estimate(reading.currents);
+    return Estimate(reading.currents, reading.excluded_face);
   }
   /// The name that selects it (`--estimator NAME`).
   virtual std::string_view name() const = 0;
+
+ protected:
+  /// Estimate(currents, excluded_face) for a face 0…3.
+  virtual SunEstimate EstimateThreeCells(const sensor::Currents& currents,
+                                         int excluded_face) const = 0;
 };
 
 /// The unit vector along `v` (TryNormalize); the boresight for a zero or non-finite `v`.

@@ -27,6 +27,11 @@ SunEstimate TrackingEstimator::Estimate(const sensor::Currents& currents) const 
   return model_.Estimate(currents);
 }
 
+SunEstimate TrackingEstimator::EstimateThreeCells(const sensor::Currents& currents,
+                                                  int excluded_face) const {
+  return model_.Estimate(currents, excluded_face);
+}
+
 Eigen::Vector3d TrackingEstimator::OntoArc(const Eigen::Vector3d& p, int face, double g) const {
   const Eigen::Vector3d& n = sensor_.normals()[static_cast<std::size_t>(face)];
   Eigen::Vector3d s = p;
@@ -53,21 +58,27 @@ Eigen::Vector3d TrackingEstimator::OntoArc(const Eigen::Vector3d& p, int face, d
 // mirror candidates, the nearest; a unique fit as it is.
 Eigen::Vector3d TrackingEstimator::Correct(const sensor::Currents& currents,
                                            const SunEstimate& snap,
-                                           const Eigen::Vector3d& p) const {
+                                           const Eigen::Vector3d& p, int excluded) const {
   if (snap.arc) {
     int face = 0;
     for (int n = 0; n < 4; ++n) {
-      if (currents[n] > 0.0) face = n;
+      if (n != excluded && currents[n] > 0.0) face = n;
     }
     const Eigen::Vector3d on =
         OntoArc(p, face, std::min(currents[face] / sensor_.params().i_max, 1.0));
     const sensor::Currents check = sensor::MeasureCurrents(sensor_, on);
     bool fits = true;
-    for (int n = 0; n < 4; ++n) fits = fits && ((check[n] > 0.0) == (currents[n] > 0.0));
+    for (int n = 0; n < 4; ++n)
+      fits = fits && (n == excluded || (check[n] > 0.0) == (currents[n] > 0.0));
     if (fits) return on;
-    return AngleBetween(p, snap.candidates[0]) < AngleBetween(p, snap.candidates[1])
-               ? snap.candidates[0]
-               : snap.candidates[1];
+    // The nearer arc end (of two; the later on a tie).
+    int end = 0;
+    for (int k = 1; k < snap.n_candidates; ++k) {
+      if (AngleBetween(p, snap.candidates[static_cast<std::size_t>(k)]) <=
+          AngleBetween(p, snap.candidates[static_cast<std::size_t>(end)]))
+        end = k;
+    }
+    return snap.candidates[static_cast<std::size_t>(end)];
   }
   if (snap.unique) return snap.sun_S;
   int best = 0;
@@ -82,6 +93,11 @@ Eigen::Vector3d TrackingEstimator::Correct(const sensor::Currents& currents,
 
 namespace {
 
+// The face a reading leaves out, or -1.
+int Excluded(const Reading& reading) {
+  return NamesFace(reading.excluded_face) ? reading.excluded_face : -1;
+}
+
 // The Sun turns at −ω_S in S over the reading's interval.
 Eigen::Vector3d Propagate(const Reading& reading, const Eigen::Vector3d& sun_S) {
   const Eigen::Vector3d& w_S = reading.w_S;
@@ -94,10 +110,12 @@ Eigen::Vector3d Propagate(const Reading& reading, const Eigen::Vector3d& sun_S) 
 
 // Whether `currents` are the model's at `p` dimmed by one common factor below 1 (a penumbra),
 // within the consistency tolerance: the least-squares factor f = Σ i m / Σ m².
-bool TrackingEstimator::DimmedAt(const sensor::Currents& currents, const Eigen::Vector3d& p) const {
+bool TrackingEstimator::DimmedAt(const sensor::Currents& currents, const Eigen::Vector3d& p,
+                                 int excluded) const {
   const sensor::Currents m = sensor::MeasureCurrents(sensor_, p);
   double im = 0.0, mm = 0.0;
   for (int n = 0; n < 4; ++n) {
+    if (n == excluded) continue;
     im += currents[n] * m[n];
     mm += m[n] * m[n];
   }
@@ -106,7 +124,7 @@ bool TrackingEstimator::DimmedAt(const sensor::Currents& currents, const Eigen::
   if (!(f < 1.0)) return false;
   const double limit = model_.consistency_tolerance() * sensor_.params().i_max;
   for (int n = 0; n < 4; ++n) {
-    if (!(std::abs(currents[n] - f * m[n]) <= limit)) return false;
+    if (n != excluded && !(std::abs(currents[n] - f * m[n]) <= limit)) return false;
   }
   return true;
 }
@@ -121,7 +139,7 @@ bool TrackingEstimator::Coast(const Reading& reading, EstimatorState* state,
   if (!state->valid || (!dark && snap->status != EstimateStatus::kInconsistent)) return false;
   const Eigen::Vector3d p = UnitOrBoresight(Propagate(reading, state->sun_S));
   if (p.x() < cos_alpha_gr_ || state->coast_s >= coast_max_s_) return false;
-  if (!dark && !DimmedAt(reading.currents, p)) return false;
+  if (!dark && !DimmedAt(reading.currents, p, Excluded(reading))) return false;
   state->coast_s += reading.dt_s;
   state->sun_S = p;
   snap->status = EstimateStatus::kCoasting;
@@ -131,7 +149,8 @@ bool TrackingEstimator::Coast(const Reading& reading, EstimatorState* state,
 
 SunEstimate TrackingEstimator::Update(const Reading& reading, EstimatorState* state) const {
   const sensor::Currents& currents = reading.currents;
-  SunEstimate snap = model_.Estimate(currents);
+  const int excluded = Excluded(reading);
+  SunEstimate snap = model_.Estimate(currents, excluded);
   if (!snap.ok()) {
     if (Coast(reading, state, &snap)) return snap;
     state->valid = false;  // the Sun is lost: the next estimate restarts the track
@@ -148,13 +167,13 @@ SunEstimate TrackingEstimator::Update(const Reading& reading, EstimatorState* st
   // Predict: the Sun turns at −ω_S in S.
   const Eigen::Vector3d p = Propagate(reading, state->sun_S);
 
-  Eigen::Vector3d corrected = Correct(currents, snap, p);
+  Eigen::Vector3d corrected = Correct(currents, snap, p, excluded);
   if (AngleBetween(p, corrected) > reset_angle_) {
     ++state->resets;
     corrected = snap.arc || !snap.unique ? snap.sun_S : corrected;
   }
   if (corrected != snap.sun_S) {
-    const double residual = ModelResidual(sensor_, currents, corrected);
+    const double residual = ModelResidual(sensor_, currents, corrected, excluded);
     if (residual <= model_.consistency_tolerance()) {
       snap.residual = residual;
     } else {

@@ -20,6 +20,11 @@
 /// being propagated with the gyro and is returned with status kCoasting, for at most
 /// `coast_max_s` in a row; then, or when the propagated Sun leaves α ≤ α_gr, the Sun is lost as
 /// above. The estimator is immutable; the track is the run's EstimatorState.
+///
+/// From three cells (Reading::excluded_face 0…3) every step is the same with the excluded
+/// face left out: the snapshot is the model's three-cell estimate, the arc and the dimming
+/// checks and the correction's residual ignore that face, and the track goes on across a
+/// change of the excluded face (docs/estimators.md, "Three cells and a faulty cell").
 
 #include "heliotrope/estimation/model_estimator.h"
 
@@ -42,6 +47,7 @@ class TrackingEstimator final : public SunEstimator {
                              double coast_max_s = kDefaultCoastMaxS);
 
   /// A single reading, no history: the snapshot (ModelEstimator's estimate).
+  using SunEstimator::Estimate;
   SunEstimate Estimate(const sensor::Currents& currents) const override;
   /// One cycle: the track in `state` propagated by `reading.w_S` [rad/s] over
   /// `reading.dt_s`, then corrected by the reading. Allocation-free.
@@ -51,9 +57,12 @@ class TrackingEstimator final : public SunEstimator {
 
  private:
   Eigen::Vector3d OntoArc(const Eigen::Vector3d& p, int face, double g) const;
+  // `excluded`: the face left out (three cells), or -1.
   Eigen::Vector3d Correct(const sensor::Currents& currents, const SunEstimate& snap,
-                          const Eigen::Vector3d& predicted) const;
-  bool DimmedAt(const sensor::Currents& currents, const Eigen::Vector3d& p) const;
+                          const Eigen::Vector3d& predicted, int excluded) const;
+  bool DimmedAt(const sensor::Currents& currents, const Eigen::Vector3d& p, int excluded) const;
+  SunEstimate EstimateThreeCells(const sensor::Currents& currents,
+                                 int excluded_face) const override;
   bool Coast(const Reading& reading, EstimatorState* state, SunEstimate* snap) const;
 
   sensor::PyramidSensor sensor_;

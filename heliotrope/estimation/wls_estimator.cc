@@ -9,6 +9,21 @@ SunEstimate WlsEstimator::Estimate(const sensor::Currents& currents) const {
   SunEstimate e;
   LitReadings r;
   if (!ReadCurrents(currents, sensor_.params().i_max, &e, &r)) return e;
+  Solve(r, &e);
+  return e;
+}
+
+SunEstimate WlsEstimator::EstimateThreeCells(const sensor::Currents& currents,
+                                             int excluded_face) const {
+  SunEstimate e;
+  LitReadings r;
+  if (!ReadCurrentsExcluding(currents, sensor_.params().i_max, excluded_face, &e, &r)) return e;
+  Solve(r, &e);
+  return e;
+}
+
+void WlsEstimator::Solve(const LitReadings& r, SunEstimate* out) const {
+  SunEstimate& e = *out;
   const std::array<double, 4>& g = r.g;
   const std::array<int, 4>& lit = r.faces;
   const auto& normals = sensor_.normals();
@@ -36,7 +51,6 @@ SunEstimate WlsEstimator::Estimate(const sensor::Currents& currents) const {
     v = normals[static_cast<std::size_t>(lit[0])];
   }
   e.sun_S = UnitOrBoresight(v);
-  return e;
 }
 
 }  // namespace heliotrope::estimation
