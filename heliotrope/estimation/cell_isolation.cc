@@ -47,14 +47,13 @@ CellIsolation CellIsolator::Isolate(const sensor::Currents& currents) const {
   if (Consistent(model_.Estimate(currents), &result.residual)) return result;
   for (int n = 0; n < 4; ++n) {
     const auto face = static_cast<std::size_t>(n);
-    result.suspect[face] =
-        Consistent(model_.Estimate(currents, n), &result.residual_without[face]);
+    result.suspect[face] = Consistent(model_.Estimate(currents, n), &result.residual_without[face]);
     if (result.suspect[face]) {
       ++result.n_suspects;
       result.face = n;
-      if (result.likeliest < 0 || result.residual_without[face] <
-                                      result.residual_without[static_cast<std::size_t>(
-                                          result.likeliest)])
+      if (result.likeliest < 0 ||
+          result.residual_without[face] <
+              result.residual_without[static_cast<std::size_t>(result.likeliest)])
         result.likeliest = n;
     }
   }

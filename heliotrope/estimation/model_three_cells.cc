@@ -153,7 +153,9 @@ bool ModelEstimator::ArcPoint(int a, double g, int x, double psi, Eigen::Vector3
                            sensor_.cos_beta() * u.y());
   const Eigen::Vector3d e2(0.0, -u.y(), u.x());
   const Eigen::Vector3d t = std::cos(psi) * e1 + std::sin(psi) * e2;
-  const auto at = [&](double rho) { return Eigen::Vector3d(std::cos(rho) * n + std::sin(rho) * t); };
+  const auto at = [&](double rho) {
+    return Eigen::Vector3d(std::cos(rho) * n + std::sin(rho) * t);
+  };
   const auto above = [&](double rho) {
     return sensor_.IlluminationFromCosAlpha(at(rho).x()) * std::cos(rho) > g;
   };
@@ -186,10 +188,13 @@ void ModelEstimator::OneFaceWithout(const std::array<double, 4>& g, int a, int x
   std::array<bool, kArcSamples> fits{};
   Eigen::Vector3d s;
   const auto psi_of = [](int k) { return kTwoPi * k / kArcSamples - kPi; };
-  for (int k = 0; k < kArcSamples; ++k) fits[static_cast<std::size_t>(k)] = ArcPoint(a, ga, x, psi_of(k), &s);
+  for (int k = 0; k < kArcSamples; ++k)
+    fits[static_cast<std::size_t>(k)] = ArcPoint(a, ga, x, psi_of(k), &s);
   int best_start = -1, best_length = 0;
   for (int k = 0; k < kArcSamples; ++k) {
-    const auto at = [&](int j) { return fits[static_cast<std::size_t>((j + kArcSamples) % kArcSamples)]; };
+    const auto at = [&](int j) {
+      return fits[static_cast<std::size_t>((j + kArcSamples) % kArcSamples)];
+    };
     if (!at(k) || at(k - 1)) continue;  // a run starts at k
     int length = 0;
     while (length < kArcSamples && at(k + length)) ++length;

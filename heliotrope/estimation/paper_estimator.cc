@@ -157,8 +157,12 @@ SunEstimate PaperEstimator::EstimateFrom(const sensor::Currents& currents,
                                          int excluded_face) const {
   SunEstimate estimate;
   LitReadings r;
-  if (!ReadCurrentsExcluding(currents, sensor_.params().i_max, excluded_face, &estimate, &r))
-    return estimate;
+  // Four cells (-1, a constant in Estimate): ReadCurrents itself, the four-cell path as it was.
+  const bool good =
+      NamesFace(excluded_face)
+          ? ReadCurrentsExcluding(currents, sensor_.params().i_max, excluded_face, &estimate, &r)
+          : ReadCurrents(currents, sensor_.params().i_max, &estimate, &r);
+  if (!good) return estimate;
   estimate.sun_S = Recover(r, previous);
   return estimate;
 }

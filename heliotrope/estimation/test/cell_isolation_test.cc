@@ -58,8 +58,8 @@ RC_GTEST_PROP(CellIsolationProperty, AFaultThatIsSeenIsPinnedOnItsCellAndNeverOn
   const Eigen::Vector3d sun = *testing::SunInBand(0.0, DegToRad(89.9));
   const int cell = *rc::gen::inRange(0, 4);
   const auto fault = static_cast<Fault>(*rc::gen::inRange(0, 4));
-  const double value = fault == Fault::kGain ? *testing::UniformReal(0.0, 3.0)
-                                             : *testing::UniformReal(0.0, 1.0);
+  const double value =
+      fault == Fault::kGain ? *testing::UniformReal(0.0, 3.0) : *testing::UniformReal(0.0, 1.0);
   sensor::Currents i = MeasureCurrents(DefaultSensor(), sun);
   const auto c = static_cast<std::size_t>(cell);
   i[c] = Faulty(fault, i[c], value);
@@ -94,8 +94,8 @@ TEST(CellIsolationTest, NoFalseAlarmOnTheWorstSpecifiedSensor) {
       errors.adc_bits = 10;
       errors.dark_threshold = 0.01;
       const std::array<double, 4> z{rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
-      const sensor::Currents i = sensor::ApplySensorErrors(DefaultSensor(), errors,
-                                                           MeasureCurrents(DefaultSensor(), sun), z);
+      const sensor::Currents i = sensor::ApplySensorErrors(
+          DefaultSensor(), errors, MeasureCurrents(DefaultSensor(), sun), z);
       const CellIsolation r = DefaultIsolator().Isolate(i);
       seen += r.status != IsolationStatus::kNoneNeeded;
       EXPECT_EQ(r.status, IsolationStatus::kNoneNeeded)

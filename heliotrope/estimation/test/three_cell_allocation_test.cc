@@ -74,13 +74,15 @@ namespace {
 TEST(ThreeCellAllocationTest, ExcludedFacePathsAndTheIsolationDoNotAllocate) {
   const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
   std::vector<std::unique_ptr<SunEstimator>> estimators;
-  for (const std::string_view name : EstimatorNames()) estimators.push_back(MakeEstimator(name, sensor));
+  for (const std::string_view name : EstimatorNames())
+    estimators.push_back(MakeEstimator(name, sensor));
   const CellIsolator isolator(sensor);
   // Readings of every kind: every band of α, a faulty cell (dead, stuck), nonsense.
   std::vector<sensor::Currents> readings;
   for (double alpha_deg = 0.0; alpha_deg < 90.0; alpha_deg += 15.0) {
     for (double phi_deg = 0.0; phi_deg < 360.0; phi_deg += 67.0) {
-      sensor::Currents i = sensor::MeasureCurrentsAt(sensor, DegToRad(alpha_deg), DegToRad(phi_deg));
+      sensor::Currents i =
+          sensor::MeasureCurrentsAt(sensor, DegToRad(alpha_deg), DegToRad(phi_deg));
       readings.push_back(i);
       i[1] = 0.0;
       readings.push_back(i);

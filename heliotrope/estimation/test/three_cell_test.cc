@@ -40,10 +40,10 @@ std::vector<PyramidSensorParams> Sensors() {
 
 // What the excluded cell reads: anything, a NaN included, since it is not to be read.
 rc::Gen<double> AnyCurrent() {
-  return rc::gen::oneOf(rc::gen::element(std::numeric_limits<double>::quiet_NaN(),
-                                         std::numeric_limits<double>::infinity(), -1.0, 0.0, 1.0,
-                                         7.5),
-                        testing::UniformReal(0.0, 1.0));
+  return rc::gen::oneOf(
+      rc::gen::element(std::numeric_limits<double>::quiet_NaN(),
+                       std::numeric_limits<double>::infinity(), -1.0, 0.0, 1.0, 7.5),
+      testing::UniformReal(0.0, 1.0));
 }
 
 // The four estimators for the default sensor, built once.
@@ -51,7 +51,8 @@ const std::vector<std::unique_ptr<SunEstimator>>& DefaultEstimators() {
   static const auto* estimators = [] {
     const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
     auto* all = new std::vector<std::unique_ptr<SunEstimator>>;
-    for (const std::string_view name : EstimatorNames()) all->push_back(MakeEstimator(name, sensor));
+    for (const std::string_view name : EstimatorNames())
+      all->push_back(MakeEstimator(name, sensor));
     return all;
   }();
   return *estimators;
@@ -108,8 +109,9 @@ RC_GTEST_PROP(ThreeCellProperty, PaperAndWlsAreExactWhereTheThreeCellsAreLit, ()
   for (int n = 0; n < 4; ++n) lit += n != x && i[static_cast<std::size_t>(n)] > 0.0;
   RC_PRE(lit == 3);
   i[static_cast<std::size_t>(x)] = *AnyCurrent();
-  for (const SunEstimate& e : {PaperEstimator(sensor).Estimate(i, x), WlsEstimator(sensor).Estimate(i, x),
-                               TrackingEstimator(sensor).Estimate(i, x)}) {
+  for (const SunEstimate& e :
+       {PaperEstimator(sensor).Estimate(i, x), WlsEstimator(sensor).Estimate(i, x),
+        TrackingEstimator(sensor).Estimate(i, x)}) {
     RC_ASSERT(e.ok());
     RC_ASSERT(e.lit == 3);
     RC_ASSERT(AngleBetween(e.sun_S, sun) < 1e-9);
@@ -145,12 +147,14 @@ RC_GTEST_PROP(ThreeCellProperty, NoFaceExcludedIsTheFourCellCallBitForBit, ()) {
 RC_GTEST_PROP(ThreeCellProperty, NeverNaNWhateverTheCurrents, ()) {
   const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
   sensor::Currents i;
-  for (double& c : i) c = *rc::gen::oneOf(AnyCurrent(), rc::gen::just(0.0), testing::UniformReal(0.0, 0.02));
+  for (double& c : i)
+    c = *rc::gen::oneOf(AnyCurrent(), rc::gen::just(0.0), testing::UniformReal(0.0, 0.02));
   const int x = *rc::gen::inRange(0, 4);
   for (const auto& est : DefaultEstimators()) {
     EstimatorState state;
-    for (const SunEstimate& e : {est->Estimate(i, x), est->Update({i, Eigen::Vector3d(0.01, 0.02, 0), 0.1, x}, &state),
-                                 est->Update({i, Eigen::Vector3d(0.01, 0.02, 0), 0.1, x}, &state)}) {
+    for (const SunEstimate& e :
+         {est->Estimate(i, x), est->Update({i, Eigen::Vector3d(0.01, 0.02, 0), 0.1, x}, &state),
+          est->Update({i, Eigen::Vector3d(0.01, 0.02, 0), 0.1, x}, &state)}) {
       RC_ASSERT(e.sun_S.allFinite());
       RC_ASSERT(std::abs(e.sun_S.norm() - 1.0) < 1e-12);
       RC_ASSERT(!std::isnan(e.residual));
@@ -176,8 +180,6 @@ TEST(ThreeCellTest, TheExcludedCurrentIsNeverRead) {
     EXPECT_EQ(e.lit, 3);
     EXPECT_EQ(e.bad_face, -1);
     EXPECT_LT(AngleBetween(e.sun_S, sun), 1e-12);
-    EXPECT_EQ(ModelResidual(sensor, i, sun, 1), ModelResidual(sensor, i, e.sun_S, 1) * 0.0 +
-                                                    ModelResidual(sensor, i, sun, 1));
     EXPECT_LT(ModelResidual(sensor, i, sun, 1), 1e-12);
     EXPECT_TRUE(ReproducesReadings(sensor, i, sun, 1e-9, 1));
   }
