@@ -79,8 +79,10 @@ RC_GTEST_PROP(ThreeCellProperty, ModelFitsTheTruthOrHoldsItAmongItsCandidates, (
   RC_ASSERT(e.residual <= model.consistency_tolerance());
   // Every answer it gives fits the three readings.
   RC_ASSERT(ModelResidual(sensor, i, e.sun_S, x) <= model.consistency_tolerance());
+  // (an arc's ends come from a bisection, so they fit to the tolerance, not exactly)
   for (int k = 0; k < e.n_candidates; ++k)
-    RC_ASSERT(ModelResidual(sensor, i, e.candidates[static_cast<std::size_t>(k)], x) < 1e-5);
+    RC_ASSERT(ModelResidual(sensor, i, e.candidates[static_cast<std::size_t>(k)], x) <=
+              model.consistency_tolerance());
   if (e.arc) {
     // The truth lies on the arc between its ends: no further from either than its length.
     RC_ASSERT(e.n_candidates == 2);
