@@ -389,12 +389,12 @@ std::vector<Parameter> TopRows() {
   return {
       {"faults", "faults", Group::kScenario, Kind::kFaults, kNone, Any(),
        "Injected faults (docs/faults.md), each an inline table {component, index, kind, "
-       "start_s,\nduration_s, value}: component \"cell\" (index 1-4), \"thruster\" (1-N, the "
-       "order of the list) or\n\"gyro\" (axis 1-3, 0 for all); kind for a cell \"dead\", "
-       "\"stuck\" (reads value x I_max), \"stuck_max\",\n\"scale\" (gain value), \"noisy\" "
-       "(extra sigma value x I_max); for a thruster \"stuck_off\", \"stuck_on\",\n\"scale\" "
+       "start_s, duration_s, value}: component \"cell\" (index 1-4), \"thruster\" (1-N, the "
+       "order of the list) or \"gyro\" (axis 1-3, 0 for all); kind for a cell \"dead\", "
+       "\"stuck\" (reads value x I_max), \"stuck_max\", \"scale\" (gain value), \"noisy\" "
+       "(extra sigma value x I_max); for a thruster \"stuck_off\", \"stuck_on\", \"scale\" "
        "(gain value); for the gyro \"stuck\", \"bias_step\" (value deg/s), \"noisy\" (sigma "
-       "value\ndeg/s); start_s [s] when it breaks, duration_s [s] how long (unset: to the end); "
+       "value deg/s); start_s [s] when it breaks, duration_s [s] how long (unset: to the end); "
        "[] for none",
        "", nullptr},
   };
