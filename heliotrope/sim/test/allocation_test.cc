@@ -11,10 +11,13 @@
 #include <limits>
 #include <new>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "heliotrope/control/controller.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/environment/ephemeris.h"
+#include "heliotrope/fault/fault.h"
 #include "heliotrope/environment/time_scales.h"
 #include "heliotrope/estimation/consistency.h"
 #include "heliotrope/estimation/registry.h"
@@ -103,14 +106,32 @@ sim::Scenario NoisyTurn(const std::string& estimator) {
 
 class SimulationAllocationTest : public ::testing::TestWithParam<std::string_view> {};
 
+// Every kind of injected fault, each for a while (docs/faults.md).
+std::vector<fault::Fault> EveryFault() {
+  using fault::Component;
+  using fault::Kind;
+  return {{Component::kCell, 3, Kind::kNoisy, 100.0, 20.0, 0.02},
+          {Component::kCell, 2, Kind::kScale, 120.0, 20.0, 0.7},
+          {Component::kCell, 1, Kind::kStuck, 140.0, 20.0, 0.3},
+          {Component::kCell, 4, Kind::kDead, 160.0, 20.0},
+          {Component::kCell, 1, Kind::kStuckMax, 180.0, 20.0},
+          {Component::kThruster, 5, Kind::kStuckOn, 100.0, 2.0},
+          {Component::kThruster, 2, Kind::kStuckOff, 0.0},
+          {Component::kThruster, 3, Kind::kScale, 0.0, 900.0, 0.5},
+          {Component::kGyro, 2, Kind::kStuck, 500.0, 20.0},
+          {Component::kGyro, 0, Kind::kBiasStep, 520.0, 20.0, 1e-3},
+          {Component::kGyro, 1, Kind::kNoisy, 540.0, 20.0, 1e-3}};
+}
+
 TEST_P(SimulationAllocationTest, NoCycleOfARealRunAllocates) {
-  for (const bool noisy : {false, true}) {
+  for (const std::string_view variant : {"ideal", "noisy", "faulty"}) {
     sim::Scenario s = NoisyTurn(std::string(GetParam()));
-    if (!noisy) {
+    if (variant == "ideal") {
       s.sensor_errors = {};
       s.sensor_misalignment_rad.setZero();
       s.gyro = {};
     }
+    if (variant == "faulty") s.faults = EveryFault();
     s.stop_at_success = false;
     sim::SimulationRun run(sim::BuildSpacecraftModel(s));  // set-up: allocates
     long cycles = 0;
@@ -118,7 +139,7 @@ TEST_P(SimulationAllocationTest, NoCycleOfARealRunAllocates) {
     while (run.Step()) ++cycles;
     const long allocations = Disarm();
     const sim::RunResult r = run.Result();
-    EXPECT_EQ(allocations, 0) << GetParam() << (noisy ? ", noisy" : ", ideal");
+    EXPECT_EQ(allocations, 0) << GetParam() << ", " << variant;
     EXPECT_GT(cycles, 1000);
     EXPECT_GT(r.pulses, 0);
     EXPECT_GT(r.modes.size(), 1U);
