@@ -42,6 +42,7 @@ add_library(heliotrope
   environment/eclipse.cc
   environment/environment.cc
   fault/fault.cc
+  fault/fdir.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>

@@ -25,7 +25,10 @@ io::Json GroupJson(const campaign::Group& g) {
           {"success_rate", g.success.rate},
           {"wilson95", {g.success.low, g.success.high}},
           {"acquisition_time_s", DistributionJson(g.acquisition_time_s)},
-          {"fuel_kg", DistributionJson(g.fuel_kg)}};
+          {"fuel_kg", DistributionJson(g.fuel_kg)},
+          {"detected", g.detected},
+          {"isolated", g.isolated},
+          {"detection_delay_s", DistributionJson(g.detection_delay_s)}};
 }
 
 io::Json WorstJson(const campaign::CampaignSummary& s, const CampaignRun& run) {
@@ -290,7 +293,18 @@ std::string SummaryTable(const campaign::CampaignSummary& s, const CampaignRun& 
     for (const auto& [name, group] : s.by_fault) {
       out += Row(name == "none" ? std::string("no fault") : name, group);
     }
+    out += fmt::format("fault management (docs/faults.md): {:<22} {:>6} {:>9} {:>9} {:>12}\n", "",
+                       "cases", "detected", "isolated", "median delay");
+    for (const auto& [name, group] : s.by_fault) {
+      if (name == "none") continue;
+      out += fmt::format("{:<35} {:<22} {:>6} {:>9} {:>9} {:>10.1f} s\n", "", name,
+                         group.success.trials, group.detected, group.isolated,
+                         group.detection_delay_s.median);
+    }
   }
+  const auto& none = s.by_fault.front().second;
+  out += fmt::format("fault-free cases with a detection (false alarms): {} of {}\n", none.detected,
+                     none.success.trials);
   if (s.internal_failures > 0) {
     out +=
         fmt::format("internal failures (an error or a non-finite state; recorded as failed): {}\n",

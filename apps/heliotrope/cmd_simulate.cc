@@ -27,7 +27,33 @@ struct SimulateOptions {
   bool json = false;
 };
 
-io::Json SummaryJson(const sim::RunResult& r) {
+// One object per injected fault: what it was and what the FDIR made of it.
+io::Json FaultsJson(const sim::Scenario& s, const sim::RunResult& r) {
+  io::Json out = io::Json::array();
+  for (const fault::FaultDetection& d : fault::MatchDetections(s.faults, r.fdir_events)) {
+    out.push_back({{"component", fault::ComponentName(d.fault.component)},
+                   {"index", d.fault.index},
+                   {"kind", fault::KindName(d.fault.kind)},
+                   {"start_s", d.fault.start_s},
+                   {"detected_s", d.detected ? io::Json(d.detected_s) : io::Json(nullptr)},
+                   {"isolated", d.isolated}});
+  }
+  return out;
+}
+
+// What the FDIR decided: one object per decision, whether or not a fault was injected.
+io::Json DetectionsJson(const sim::RunResult& r) {
+  io::Json out = io::Json::array();
+  for (const fault::FdirEvent& e : r.fdir_events) {
+    out.push_back({{"component", fault::ComponentName(e.component)},
+                   {"index", e.index == 0 ? io::Json(nullptr) : io::Json(e.index)},
+                   {"detected_s", e.detected_s},
+                   {"isolated", e.isolated}});
+  }
+  return out;
+}
+
+io::Json SummaryJson(const sim::Scenario& s, const sim::RunResult& r) {
   return {{"success", r.success},
           {"acquisition_time_s", io::ValueOrNull(r.acquisition_time_s)},
           {"fuel_kg", r.fuel_kg},
@@ -44,7 +70,9 @@ io::Json SummaryJson(const sim::RunResult& r) {
           {"eclipse_s", r.eclipse_s},
           {"sun_first_visible_s", io::ValueOrNull(r.sun_first_visible_s)},
           {"max_reacquisition_after_eclipse_s",
-           io::ValueOrNull(r.max_reacquisition_after_eclipse_s)}};
+           io::ValueOrNull(r.max_reacquisition_after_eclipse_s)},
+          {"faults", FaultsJson(s, r)},
+          {"detections", DetectionsJson(r)}};
 }
 
 // The run in words: the outcome, fuel, errors and the first mode changes.
@@ -70,6 +98,11 @@ void PrintRun(const io::Config& config, const sim::RunResult& result, double wal
         "{} control cycle{} with an inconsistent reading (no Sun direction fits it; not "
         "steered by)\n",
         result.inconsistent_readings, result.inconsistent_readings == 1 ? "" : "s");
+  }
+  for (const fault::FdirEvent& e : result.fdir_events) {
+    fmt::print("fault management: {}{} suspected at {} s{}\n", fault::ComponentName(e.component),
+               e.index > 0 ? fmt::format(" {}", e.index) : std::string(), e.detected_s,
+               e.isolated ? ", isolated" : ", not isolated");
   }
   constexpr std::size_t kShown = 12;
   fmt::print("{} mode change{}:", result.modes.size(), result.modes.size() == 1 ? "" : "s");
@@ -101,7 +134,7 @@ void Run(const SimulateOptions& options) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
-    fmt::print("{}\n", io::WriteJson(SummaryJson(result)));
+    fmt::print("{}\n", io::WriteJson(SummaryJson(scenario, result)));
     return;
   }
   PrintRun(config, result, wall_s);

@@ -7,6 +7,7 @@
 
 #include "heliotrope/core/parallel.h"
 #include "heliotrope/fault/fault.h"
+#include "heliotrope/fault/fdir.h"
 #include "heliotrope/math/angles.h"
 
 namespace heliotrope::campaign {
@@ -72,6 +73,7 @@ CaseRecord MakeRecord(const sim::Scenario& s, const sim::RunResult& r, std::uint
     c.epoch_offset_s = s.orbit.epoch_offset_s;
   }
   c.fault = fault::Labels(s.faults);
+  c.detected = fault::DetectionLabels(r.fdir_events);
   c.failure = r.failure;
   return c;
 }

@@ -42,6 +42,8 @@ struct CaseRecord {
   /// The case's injected faults (fault::Labels: "none", "cell2:stuck@35.2", ...): the
   /// configured ones, then the drawn one
   std::string fault = "none";
+  /// What the FDIR decided (fault::DetectionLabels: "none", "cell2@35.3", "thruster?@41.2")
+  std::string detected = "none";
   /// Empty, or why the case failed internally: the error it threw, or a non-finite state
   /// (sim::RunResult::failure). Such a case is recorded as failed and the campaign goes on.
   std::string failure;

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "heliotrope/fault/fault.h"
+#include "heliotrope/fault/fdir.h"
 
 namespace heliotrope::campaign {
 namespace {
@@ -13,8 +14,8 @@ constexpr long kListedInternalFailures = 20;
 // The group of the records that `keep` accepts.
 template <typename Keep>
 Group Collect(const std::vector<CaseRecord>& records, const Keep& keep) {
-  long successes = 0, trials = 0;
-  std::vector<double> times, fuel;
+  long successes = 0, trials = 0, detected = 0, isolated = 0;
+  std::vector<double> times, fuel, delays;
   for (const CaseRecord& c : records) {
     if (!keep(c)) continue;
     ++trials;
@@ -23,8 +24,21 @@ Group Collect(const std::vector<CaseRecord>& records, const Keep& keep) {
       ++successes;
       times.push_back(*c.acquisition_time_s);
     }
+    const auto events = fault::ParseDetectionLabels(c.detected);
+    const auto faults = fault::ParseLabels(c.fault);
+    if (!events || !faults) continue;
+    if (faults->empty()) {
+      detected += !events->empty();
+      continue;
+    }
+    const fault::FaultDetection d = fault::MatchDetections(*faults, *events).front();
+    if (!d.detected) continue;
+    ++detected;
+    isolated += d.isolated;
+    delays.push_back(d.detected_s - d.fault.start_s);
   }
-  return {stats::WilsonInterval(successes, trials), stats::Describe(times), stats::Describe(fuel)};
+  return {stats::WilsonInterval(successes, trials), stats::Describe(times), stats::Describe(fuel),
+          detected, isolated, stats::Describe(delays)};
 }
 
 }  // namespace

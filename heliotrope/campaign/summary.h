@@ -16,6 +16,12 @@ struct Group {
   stats::Proportion success;
   stats::Distribution acquisition_time_s;  ///< over the successful cases
   stats::Distribution fuel_kg;             ///< over all cases
+  /// The FDIR (CaseRecord::detected): cases with a fault whose first fault it detected (at or
+  /// after the fault's start), and cases without one in which it detected anything (a false
+  /// alarm); of the first, those it isolated; the detection's delay after the fault's start.
+  long detected = 0;
+  long isolated = 0;
+  stats::Distribution detection_delay_s;
 };
 
 struct CampaignSummary {

@@ -13,6 +13,9 @@
 #include "heliotrope/math/rotation.h"
 
 namespace heliotrope::control {
+namespace {
+constexpr std::array<double, 6> kFullGains{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+}  // namespace
 
 std::string_view ModeName(Mode mode) {
   switch (mode) {
@@ -87,6 +90,7 @@ Mode CsoController::DarkMode(ControllerState* state) const {
 
 ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state) const {
   ControlOutput out;
+  out.closed_thrusters = state->closed_thrusters;
   CsoError error;
   if (in.sun_valid) error = ComputeCsoError(R_BS_ * in.sun_S, params_.e_target_B);  // eq. (10)
   const double w_max = in.w_B.cwiseAbs().maxCoeff();
@@ -138,9 +142,15 @@ ControlOutput CsoController::Step(const ControlInput& in, ControllerState* state
     } else {
       firing = 0;
     }
+    double torque = firing != 0 ? thrusters_.group_torque(i, firing) : 0.0;
+    if (firing != 0 && (state->closed_thrusters != 0 || state->group_gain != kFullGains))
+        [[unlikely]] {
+      torque = thrusters_.group_torque(i, firing, state->closed_thrusters) *
+               state->group_gain[static_cast<std::size_t>(2 * i + (firing > 0 ? 0 : 1))];
+      if (!(torque > 0.0)) firing = 0;  // no thruster left for this sense of the axis
+    }
     out.sign[static_cast<std::size_t>(i)] = firing;
     if (firing == 0) continue;
-    const double torque = thrusters_.group_torque(i, firing);
     const double wanted = kd_[i] * std::abs(e) * params_.period_s / torque;
     out.on_time_s[static_cast<std::size_t>(i)] =
         std::clamp(wanted, thrusters_.group_min_on_time(i, firing), params_.period_s);
@@ -158,8 +168,10 @@ int CsoController::Pulses(const ControlOutput& output, std::span<dynamics::Pulse
   for (int i = 0; i < 3; ++i) {
     const int sign = output.sign[static_cast<std::size_t>(i)];
     if (sign == 0) continue;
-    for (int k : thrusters_.group(i, sign))
+    for (int k : thrusters_.group(i, sign)) {
+      if ((output.closed_thrusters >> k & 1U) != 0) continue;
       pulses[n++] = {k, 0.0, output.on_time_s[static_cast<std::size_t>(i)]};
+    }
   }
   return static_cast<int>(n);
 }

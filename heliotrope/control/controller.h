@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <span>
 #include <string_view>
 
@@ -87,6 +88,12 @@ struct ControllerState {
   double wait_s = 0.0;  ///< [s] time in wait since the Sun was last found or the last retry
   long sun_cycles = 0;  ///< cycles in a row with a reading
   std::array<int, 3> firing{0, 0, 0};  ///< sign of the couple firing on each axis, 0 if none
+  /// What the fault management has found (docs/faults.md, "Detection and isolation"); the
+  /// controller allocates around it. Bit k set: thruster k's valve is closed, never fired.
+  std::uint32_t closed_thrusters = 0;
+  /// [-] Each signed axis group's believed effectiveness, +X −X +Y −Y +Z −Z: its torque is
+  /// taken as group_torque × this (a weak or dead thruster found), so on-times lengthen.
+  std::array<double, 6> group_gain{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 };
 
 struct ControlOutput {
@@ -94,6 +101,7 @@ struct ControlOutput {
   double alpha_c_rad = 0.0;           ///< [rad] eq. (12) from the estimate (0 if none)
   std::array<double, 3> on_time_s{};  ///< [s] per axis, from the cycle's start
   std::array<int, 3> sign{};          ///< +1, −1 or 0 per axis
+  std::uint32_t closed_thrusters = 0;  ///< ControllerState's, for Pulses: never fired
 };
 
 /// The control law of one spacecraft: immutable once built, so one instance serves every run
@@ -116,7 +124,8 @@ class CsoController {
   /// One control cycle. Pure but for `state`; allocation-free.
   ControlOutput Step(const ControlInput& input, ControllerState* state) const;
 
-  /// The thruster pulses of `output`, written to the front of `pulses`; returns how many.
+  /// The thruster pulses of `output`, written to the front of `pulses`, but none for a thruster
+  /// whose valve is closed (ControlOutput::closed_thrusters); returns how many.
   /// Throws std::length_error when `pulses` holds fewer than pulse_capacity(), before writing:
   /// a pulse is never dropped. Allocation-free.
   int Pulses(const ControlOutput& output, std::span<dynamics::Pulse> pulses) const;

@@ -25,6 +25,7 @@ enum class Group : std::uint8_t {
   kDispersion,  ///< campaign::DispersionParams
   kCampaign,    ///< CampaignParams
   kOrbit,       ///< environment::OrbitParams (Scenario::orbit)
+  kFdir,        ///< fault::FdirParams (Scenario::fdir)
 };
 
 /// Checks each member of `group` in `object` against its range (in SI) and throws

@@ -82,6 +82,15 @@ ThrusterSet::ThrusterSet(std::vector<Thruster> thrusters) : thrusters_(std::move
   }
 }
 
+double ThrusterSet::group_torque(int axis, int sign, std::uint32_t closed) const {
+  if (closed == 0) return group_torque(axis, sign);
+  double total = 0.0;
+  for (int k : group(axis, sign)) {
+    if ((closed >> k & 1U) == 0) total += sign * torques_[static_cast<std::size_t>(k)][axis];
+  }
+  return total;
+}
+
 std::span<const int> ThrusterSet::group(int axis, int sign) const {
   return groups_[static_cast<std::size_t>(GroupIndex(axis, sign))];
 }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -56,6 +57,9 @@ class ThrusterSet {
   double group_torque(int axis, int sign) const {
     return group_torque_[static_cast<std::size_t>(GroupIndex(axis, sign))];
   }
+  /// [N·m] the same with the thrusters whose bit is set in `closed` (bit k: thruster k) left
+  /// out: what the group still gives with their valves closed; 0 when none is left.
+  double group_torque(int axis, int sign, std::uint32_t closed) const;
   /// [s] the group's minimum on-time (the largest of its thrusters').
   double group_min_on_time(int axis, int sign) const {
     return group_min_on_[static_cast<std::size_t>(GroupIndex(axis, sign))];

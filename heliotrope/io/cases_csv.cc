@@ -7,6 +7,7 @@
 #include <map>
 
 #include "heliotrope/fault/fault.h"
+#include "heliotrope/fault/fdir.h"
 
 namespace heliotrope::io {
 
@@ -20,13 +21,14 @@ std::string Optional(const std::optional<double>& value) {
 }  // namespace
 
 std::string FormatCaseRow(const campaign::CaseRecord& c) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index,
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index,
                      c.campaign_seed, c.success ? "true" : "false", Optional(c.acquisition_time_s),
                      c.fuel_kg, c.pulses, c.sun_in_view_at_start ? "true" : "false",
                      c.initial_alpha_deg, c.initial_rate_deg_s, c.max_alpha_err_deg,
                      c.max_phi_err_deg, c.final_pointing_err_deg, c.final_rate_deg_s, c.sim_time_s,
                      c.inconsistent_readings, c.eclipse_at_start ? "true" : "false", c.eclipse_s,
-                     Optional(c.orbit_phase_deg), Optional(c.epoch_offset_s), c.fault);
+                     Optional(c.orbit_phase_deg), Optional(c.epoch_offset_s), c.fault,
+                     c.detected);
 }
 
 namespace {
@@ -103,8 +105,8 @@ bool ParseOrbitColumns(std::string_view phase, std::string_view offset, campaign
 }  // namespace
 
 std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
-  const std::vector<std::string_view> f = Split(line, 21);
-  if (f.size() != 20) return std::nullopt;
+  const std::vector<std::string_view> f = Split(line, 22);
+  if (f.size() != 21) return std::nullopt;
   campaign::CaseRecord c;
   double acquisition = 0.0;
   const bool ok =
@@ -120,10 +122,12 @@ std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line) {
       ParseIn(f[12], 0.0, kInf, &c.final_rate_deg_s) && ParseIn(f[13], 0.0, kInf, &c.sim_time_s) &&
       ParseNumber(f[14], &c.inconsistent_readings) && c.inconsistent_readings >= 0 &&
       ParseBool(f[15], &c.eclipse_at_start) && ParseIn(f[16], 0.0, kInf, &c.eclipse_s) &&
-      ParseOrbitColumns(f[17], f[18], &c) && fault::ParseLabels(f[19]).has_value();
+      ParseOrbitColumns(f[17], f[18], &c) && fault::ParseLabels(f[19]).has_value() &&
+      fault::ParseDetectionLabels(f[20]).has_value();
   if (!ok || c.success != !f[3].empty()) return std::nullopt;
   if (!f[3].empty()) c.acquisition_time_s = acquisition;
   c.fault = std::string(f[19]);
+  c.detected = std::string(f[20]);
   return c;
 }
 

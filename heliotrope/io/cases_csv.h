@@ -17,17 +17,18 @@ namespace heliotrope::io {
 inline constexpr const char* kCasesHeader =
     "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
     "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_s,"
-    "sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s,fault";
+    "sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s,fault,"
+    "detected";
 inline constexpr const char* kFailuresHeader = "case,seed,reason";
 
 /// One row and its newline; acquisition_time_s is empty for a failed case.
 std::string FormatCaseRow(const campaign::CaseRecord& record);
 
 /// The record of a row (without its newline), or nothing when it is not a well-formed row:
-/// 20 fields, finite numbers in their ranges (angles 0..180 deg, counts and times >= 0), an
+/// 21 fields, finite numbers in their ranges (angles 0..180 deg, counts and times >= 0), an
 /// acquisition time exactly when success is true, the orbit's two columns both empty (no
 /// orbit) or both numbers (a phase 0..360 deg, any finite offset), the faults as
-/// fault::ParseLabels reads them.
+/// fault::ParseLabels reads them, the detections as fault::ParseDetectionLabels does.
 std::optional<campaign::CaseRecord> ParseCaseRow(std::string_view line);
 
 /// The failures.csv row of a record with a failure: case, seed and the reason as a quoted

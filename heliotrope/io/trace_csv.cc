@@ -16,10 +16,17 @@ void AppendTraceRow(const sim::TraceRow& r, std::string* out) {
   } else {
     fmt::format_to(it, ",,");
   }
-  fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.sun_B.x(), r.sun_B.y(),
+  fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},", r.sun_B.x(), r.sun_B.y(),
                  r.sun_B.z(), RadToDeg(r.w_B.x()), RadToDeg(r.w_B.y()), RadToDeg(r.w_B.z()),
                  r.q_NB.w(), r.q_NB.x(), r.q_NB.y(), r.q_NB.z(), control::ModeName(r.mode), r.lit,
                  r.fuel_kg, r.sun_fraction);
+  if (r.fdir_flags == 0) {
+    out->append("ok\n");
+  } else {
+    out->append(fault::FdirStateText(r.fdir_flags, r.fdir_excluded_face, r.fdir_closed,
+                                     r.fdir_testing));
+    out->push_back('\n');
+  }
 }
 
 }  // namespace heliotrope::io

@@ -13,6 +13,7 @@
 #include "heliotrope/dynamics/thrusters.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/estimation/sun_estimate.h"
+#include "heliotrope/fault/fdir.h"
 #include "heliotrope/math/random.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/sim/spacecraft_model.h"
@@ -33,6 +34,12 @@ struct RunState {
   dynamics::ThrusterTally tally;
   std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};  ///< this cycle's, front n_pulses
   int n_pulses = 0;
+  /// The FDIR's memory, and the pulses the controller commanded this cycle (before the
+  /// plant's faults and closed valves: what the flight software knows it asked for)
+  fault::FdirState fdir;
+  std::array<dynamics::Pulse, dynamics::kMaxPulses> commanded{};
+  int n_commanded = 0;
+  bool gyro_sampled = false;  ///< a new gyro sample this cycle
   bool ended = false;   ///< the run is over
   std::string failure;  ///< why it stopped as a failure (RunResult::failure), else empty
 };
@@ -49,6 +56,9 @@ struct Cycle {
   Eigen::Vector3d sun_S = Eigen::Vector3d::Zero();     ///< [-] the true Sun in the nominal S
   estimation::Reading reading;                         ///< sense: the currents (estimate: the rate)
   estimation::SunEstimate estimate;                    ///< estimate
+  /// [rad/s] estimate: the rate the flight software uses, in B: the gyro's, or once the FDIR
+  /// has replaced it, the rate from the Sun fixes
+  Eigen::Vector3d w_fsw_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d guide_S = Eigen::Vector3d::UnitX();  ///< [-] estimate: what to steer by
   bool commanded = false;  ///< command: the controller ran (control enabled)
   control::Mode mode = control::Mode::kRateDamping;  ///< command

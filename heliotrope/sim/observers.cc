@@ -133,7 +133,13 @@ bool TraceRecorder::Observe(const SpacecraftModel& /*model*/, const RunState& st
           .mode = cycle.mode,
           .lit = estimate.lit,
           .fuel_kg = state.tally.fuel_kg,
-          .sun_fraction = cycle.sun.fraction});
+          .sun_fraction = cycle.sun.fraction,
+          .fdir_flags = state.fdir.flags,
+          .fdir_excluded_face = state.fdir.excluded_face,
+          .fdir_closed = state.fdir.closed,
+          .fdir_testing = state.fdir.testing >= 0
+                              ? state.fdir.candidates[static_cast<std::size_t>(state.fdir.testing)]
+                              : -1});
   return false;
 }
 

@@ -39,6 +39,7 @@ constexpr Group GroupOf() {
   if constexpr (std::is_same_v<S, campaign::DispersionParams>) return Group::kDispersion;
   if constexpr (std::is_same_v<S, CampaignParams>) return Group::kCampaign;
   if constexpr (std::is_same_v<S, environment::OrbitParams>) return Group::kOrbit;
+  if constexpr (std::is_same_v<S, fault::FdirParams>) return Group::kFdir;
 }
 
 template <typename T>
@@ -384,6 +385,64 @@ std::vector<Parameter> OrbitRows() {
   };
 }
 
+std::vector<Parameter> FdirRows() {
+  using F = fault::FdirParams;
+  constexpr Unit kNm{"N m", "N m", 1.0};
+  return {
+      P<&F::enabled>("fdir.enabled", "enabled", kNone, Any(),
+                     "the flight software's fault detection, isolation and recovery "
+                     "(docs/faults.md): false, none"),
+      P<&F::cell_confirm>("fdir.cell_confirm", "cell_confirm", kNone, Integers(1, 1000000),
+                          "cells: readings in a row that name suspects (a cell off the track, or "
+                          "an inconsistent\nreading) before a cell is suspected"),
+      P<&F::cell_track_age_s>("fdir.cell_track_age_s", "cell_track_age_s", kSec,
+                              Positive(kMaxTimeS),
+                              "cells: the last good fix, carried by the gyro, predicts the "
+                              "currents for this long"),
+      P<&F::cell_miss>("fdir.cell_miss", "cell_miss", kImax, Between(0.0, 1.0),
+                       "cells: one cell this far from its predicted current, the other three "
+                       "within half of it, is a suspect"),
+      P<&F::cell_track_rad>("fdir.cell_track_deg", "cell_track_rad", kDegU, Positive(180.0),
+                            "cells: of several suspects, the one whose three-cell estimate lies "
+                            "within this of where the\ngyro carried the last good fix is "
+                            "excluded"),
+      P<&F::thruster_window_s>("fdir.thruster_window_s", "thruster_window_s", kSec,
+                               Positive(kMaxTimeS),
+                               "thrusters: the window of the momentum balance (gyro against "
+                               "commands)"),
+      P<&F::thruster_threshold_n_m>("fdir.thruster_threshold_n_m", "thruster_threshold_n_m", kNm,
+                                    Positive(), "thrusters: an unexplained torque, window "
+                                    "average, beyond this ..."),
+      P<&F::thruster_relative>("fdir.thruster_relative", "thruster_relative", kNone,
+                               NonNegative(), "... plus this fraction of the commanded torque's "
+                               "average, is a thruster fault"),
+      P<&F::thruster_confirm_s>("fdir.thruster_confirm_s", "thruster_confirm_s", kSec,
+                                NonNegative(kMaxTimeS),
+                                "thrusters: ... when it lasts a full window and this long"),
+      P<&F::valves_closable>("fdir.valves_closable", "valves_closable", kNone, Any(),
+                             "thrusters: the design can close one thruster's valve (a stuck-on "
+                             "thruster is found\nby closing each candidate in turn, and stays "
+                             "closed); false: it fires on"),
+      P<&F::valve_test_s>("fdir.valve_test_s", "valve_test_s", kSec, Positive(kMaxTimeS),
+                          "thrusters: how long a candidate's valve stays closed for the test",
+                          "at least thruster_window_s + gyro.sample_period_s"),
+      P<&F::gyro_window_s>("fdir.gyro_window_s", "gyro_window_s", kSec, Positive(kMaxTimeS),
+                           "gyro: the Sun fixes this far apart are compared with the gyro's "
+                           "turn between them"),
+      P<&F::gyro_threshold_rad_s>("fdir.gyro_threshold_deg_s", "gyro_threshold_rad_s", kDegS,
+                                  Positive(360.0),
+                                  "gyro: a disagreement across the Sun line beyond this is a "
+                                  "gyro fault ..."),
+      P<&F::gyro_confirm_s>("fdir.gyro_confirm_s", "gyro_confirm_s", kSec, Positive(kMaxTimeS),
+                            "gyro: ... when it lasts this long; then rates from the Sun fixes "
+                            "replace the gyro's"),
+      P<&F::sun_rate_window_s>("fdir.sun_rate_window_s", "sun_rate_window_s", kSec,
+                               Positive(kMaxTimeS),
+                               "gyro replaced: the fixes this far apart give the rate (across "
+                               "the Sun line only)"),
+  };
+}
+
 // The top-level keys, which a file writes before its first table.
 std::vector<Parameter> TopRows() {
   return {
@@ -404,7 +463,7 @@ std::vector<Parameter> AllRows() {
   std::vector<Parameter> rows;
   for (auto&& part :
        {TopRows(), SensorAndInitialRows(), BodyRows(), ControlRows(), SimRows(), DispersionRows(),
-        OrbitRows()}) {
+        OrbitRows(), FdirRows()}) {
     rows.insert(rows.end(), part.begin(), part.end());
   }
   return rows;
@@ -563,6 +622,10 @@ constexpr TableDoc kTables[] = {
     {"success", "docs/specification.md section 5: the run succeeds when the true Sun stays "
                 "within angle_deg of\ne_target and every rate component within rate_deg_s, "
                 "for window_s without a break."},
+    {"fdir", "The flight software's fault detection, isolation and recovery (docs/faults.md, "
+             "\"Detection and\nisolation on board\"): the cells from the model's consistency, "
+             "the thrusters from the momentum\nbalance, the gyro from the Sun's motion. The "
+             "defaults raise no detection in the default campaign."},
 };
 
 // "# " before each line of `text`, long lines wrapped at a space.
@@ -709,6 +772,8 @@ std::string_view GroupPrefix(Group group) {
       return "campaign.";
     case Group::kOrbit:
       return "orbit.";
+    case Group::kFdir:
+      return "fdir.";
   }
   return "";
 }
@@ -737,6 +802,8 @@ void* GroupObject(Settings& s, Group group) {
       return &s.campaign;
     case Group::kOrbit:
       return &s.scenario.orbit;
+    case Group::kFdir:
+      return &s.scenario.fdir;
   }
   return nullptr;
 }

@@ -78,6 +78,8 @@ RunResult SimulationRun::Result() {
   result.final_pointing_err_rad =
       AngleBetween(x.q_NB.conjugate() * sun_N, model.controller.params().e_target_B);
   result.final_rate_rad_s = x.w_NB_B.cwiseAbs().maxCoeff();
+  result.fdir_events.assign(state_.fdir.events.begin(),
+                            state_.fdir.events.begin() + state_.fdir.n_events);
   return result;
 }
 

@@ -87,6 +87,7 @@ void ValidateComponents(const Scenario& s) {
   if (s.model_inertia_kg_m2) const dynamics::RigidBody model_body(*s.model_inertia_kg_m2);
   ValidateThrusters(s);
   ValidateFaults(s);
+  fault::ValidateFdirParams(s.fdir, s.control.period_s, s.gyro.sample_period_s);
 }
 
 }  // namespace

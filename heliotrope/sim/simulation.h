@@ -23,6 +23,7 @@
 #include "heliotrope/dynamics/thrusters.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/fault/fault.h"
+#include "heliotrope/fault/fdir.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sensor/sensor_errors.h"
@@ -114,6 +115,8 @@ struct Scenario {
   std::uint64_t seed = 1;                              ///< the run's random generator (gyro noise)
   /// Injected faults (docs/faults.md), in the order they act; none by default
   std::vector<fault::Fault> faults;
+  /// The flight software's fault detection, isolation and recovery (docs/faults.md)
+  fault::FdirParams fdir;
 };
 
 /// One control cycle as the trace records it, at the cycle's start.
@@ -129,6 +132,12 @@ struct TraceRow {
   int lit;
   double fuel_kg;             ///< [kg] used so far
   double sun_fraction = 1.0;  ///< [-] visible fraction of the solar disc (1 without an environment)
+  /// The FDIR's state (fault::FdirStateText writes it): its flags, the excluded cell, the
+  /// closed valves and the thruster under a valve test (-1 none)
+  std::uint16_t fdir_flags = 0;
+  int fdir_excluded_face = -1;
+  std::uint32_t fdir_closed = 0;
+  int fdir_testing = -1;
 };
 
 struct ModeChange {
@@ -174,6 +183,9 @@ struct RunResult {
   /// an eclipse ended after the first success and no success window completed after it
   /// before the run ended (it is not in reacquisitions_after_eclipse_s)
   bool reacquisition_incomplete = false;
+  /// What the FDIR decided, in order (fault::FdirEvent): a component suspected, when, and
+  /// whether it was isolated; empty when nothing was ever detected
+  std::vector<fault::FdirEvent> fdir_events;
   /// Empty, or why the run stopped early as a failure: the state stopped being finite, or
   /// the body rate exceeded 1 rad per integration step (a torque far beyond the thrusters':
   /// RK4 no longer follows it). The final figures are those of the last good state.

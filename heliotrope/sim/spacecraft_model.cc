@@ -72,6 +72,7 @@ SpacecraftModel::SpacecraftModel(ScenarioValidated /*tag*/, const Scenario& s,
       estimator(estimation::MakeEstimator(s.estimator_name, sensor, s.consistency_tolerance,
                                           s.coast_max_s)),
       controller(MakeController(s)),
+      isolator(sensor, s.consistency_tolerance),
       body(s.inertia_kg_m2),
       thrusters(s.thrusters),
       sun_N(SunAtStart(s, environment_in.get())),
@@ -82,7 +83,18 @@ SpacecraftModel::SpacecraftModel(ScenarioValidated /*tag*/, const Scenario& s,
       gyro_period_ns(std::max<std::int64_t>(1, ToNanoseconds(s.gyro.sample_period_s))),
       // angle(sun_B, e_target) ≤ θ ⇔ cos ≥ cos θ, for unit vectors and θ ∈ (0, π].
       cos_success_angle(std::cos(s.success.angle_rad)),
-      max_rate_sq(1.0 / (s.step_s * s.step_s)) {}
+      max_rate_sq(1.0 / (s.step_s * s.step_s)) {
+  fdir.params = s.fdir;
+  fdir.thrusters = &controller.thrusters();
+  fdir.inertia_kg_m2 = s.model_inertia_kg_m2.value_or(s.inertia_kg_m2);
+  fdir.R_BS = R_BS;
+  fdir.period_s = s.control.period_s;
+  fdir.gyro_period_s = s.gyro.sample_period_s;
+  fdir.isolator = &isolator;
+  fdir.sensor = &sensor;
+  fdir.estimator_fits_model = s.estimator_name == "model" || s.estimator_name == "tracking";
+  fdir.Derive();
+}
 
 std::shared_ptr<const SpacecraftModel> BuildSpacecraftModel(const Scenario& scenario) {
   return std::make_shared<const SpacecraftModel>(scenario);

@@ -12,7 +12,9 @@
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
 #include "heliotrope/environment/environment.h"
+#include "heliotrope/estimation/cell_isolation.h"
 #include "heliotrope/estimation/sun_estimate.h"
+#include "heliotrope/fault/fdir.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sim/simulation.h"
 
@@ -26,6 +28,8 @@ struct SpacecraftModel {
   /// replaces the scenario's orbit: a test's scripted eclipse, say.
   SpacecraftModel(const Scenario& scenario,
                   std::shared_ptr<const environment::Environment> environment);
+  SpacecraftModel(const SpacecraftModel&) = delete;
+  SpacecraftModel& operator=(const SpacecraftModel&) = delete;
 
   Scenario scenario;  ///< the inputs it was built from (validated)
 
@@ -43,6 +47,8 @@ struct SpacecraftModel {
   // The flight software.
   std::shared_ptr<const estimation::SunEstimator> estimator;
   control::CsoController controller;  ///< gains and couples from the model body and thrusters
+  estimation::CellIsolator isolator;  ///< the FDIR's, at the consistency tolerance
+  fault::FdirModel fdir;  ///< what the FDIR knows (it points into this model: not copyable)
 
   // The plant.
   dynamics::RigidBody body;         ///< the true body

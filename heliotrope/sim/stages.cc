@@ -50,7 +50,8 @@ void SenseCells(const SpacecraftModel& model, RunState* state, Cycle* cycle) {
 // The gyro's sample when one is due, with its injected faults. Draws gyro noise, then a noisy
 // gyro fault's.
 void SenseGyro(const SpacecraftModel& model, RunState* state, double t_s) {
-  if (state->t_ns < state->next_gyro_ns) return;
+  state->gyro_sampled = state->t_ns >= state->next_gyro_ns;
+  if (!state->gyro_sampled) return;
   const Scenario& s = model.scenario;
   const Eigen::Vector3d draw = model.ideal_gyro ? Eigen::Vector3d::Zero() : state->rng.Normal3();
   const Eigen::Vector3d w = dynamics::MeasureRate(s.gyro, state->x.w_NB_B, draw);
@@ -96,30 +97,57 @@ class Estimate final : public CycleStage {
       const double full_scale = model.sensor.params().i_max;
       for (double& current : cycle->reading.currents) current = std::min(current * d2, full_scale);
     }
-    cycle->reading.w_S = model.R_SB * state->w_meas_B;
+    fault::FdirState& fdir = state->fdir;
+    const Eigen::Vector3d w_gyro_S = model.R_SB * state->w_meas_B;
+    cycle->reading.excluded_face = fdir.excluded_face;
+    cycle->reading.w_S = fault::RateToUse(fdir, w_gyro_S);
+    cycle->w_fsw_B = (fdir.flags & fault::kGyroReplaced) != 0 ? Eigen::Vector3d(model.R_BS * cycle->reading.w_S)
+                                                                : state->w_meas_B;
     cycle->reading.dt_s = model.scenario.control.period_s;
     cycle->estimate = model.estimator->Update(cycle->reading, &state->estimator);
     cycle->guide_S = cycle->estimate.sun_S;
     if (cycle->estimate.ok() && model.scenario.guard_estimate) {
       cycle->guide_S =
           estimation::GuardEstimate(model.sensor, cycle->reading.currents, cycle->estimate,
-                                    model.scenario.consistency_tolerance)
+                                    model.scenario.consistency_tolerance, fdir.excluded_face)
               .sun_S;
     }
+    fault::MonitorSensors(model.fdir, cycle->t_s, cycle->reading.currents, cycle->estimate,
+                          w_gyro_S, &fdir);
   }
 };
 
-// The control law and its thruster pulses; with control off, no pulses. A coasting estimate
-// (the tracking estimator through an eclipse) is steered by like an estimate. Then the
-// thrusters' injected faults, which act whether or not the controller ran (a stuck-on
-// thruster fires regardless).
+// The control law and its thruster pulses (around the valves the FDIR has closed and with
+// the groups' effectiveness it believes); with control off, no pulses. A coasting estimate
+// (the tracking estimator through an eclipse) is steered by like an estimate. The FDIR's
+// thruster monitor sees the commands; then the thrusters' injected faults act, whether or
+// not the controller ran (a stuck-on thruster fires regardless), and a closed valve stops
+// its thruster, stuck on or not.
 class Command final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    state->controller.closed_thrusters = state->fdir.closed;
+    state->controller.group_gain = state->fdir.group_gain;
     Control(model, state, cycle);
+    if (!fault::RateKnown(model.fdir, state->fdir)) [[unlikely]] state->n_pulses = 0;
+    if (model.fdir.params.enabled) {
+      std::copy_n(state->pulses.begin(), state->n_pulses, state->commanded.begin());
+      state->n_commanded = state->n_pulses;
+      fault::MonitorThrusters(
+          model.fdir, cycle->t_s, state->gyro_sampled, state->w_meas_B,
+          std::span(state->commanded.data(), static_cast<std::size_t>(state->n_commanded)),
+          &state->fdir);
+    }
     if (model.faults.thrusters) [[unlikely]] {
       fault::ApplyThrusterFaults(model.scenario.faults, cycle->t_s, model.scenario.control.period_s,
                                  state->pulses, &state->n_pulses);
+    }
+    if (state->fdir.closed != 0) [[unlikely]] {
+      const std::uint32_t closed = state->fdir.closed;
+      const auto end = std::remove_if(
+          state->pulses.begin(), state->pulses.begin() + state->n_pulses,
+          [closed](const dynamics::Pulse& p) { return (closed >> p.thruster & 1U) != 0; });
+      state->n_pulses = static_cast<int>(end - state->pulses.begin());
     }
   }
 
@@ -133,7 +161,7 @@ class Command final : public CycleStage {
         {.sun_valid = cycle->estimate.ok() ||
                       cycle->estimate.status == estimation::EstimateStatus::kCoasting,
          .sun_S = cycle->guide_S,
-         .w_B = state->w_meas_B},
+         .w_B = cycle->w_fsw_B},
         &state->controller);
     cycle->mode = out.mode;
     state->n_pulses = model.controller.Pulses(out, state->pulses);

@@ -135,13 +135,15 @@ TEST(CliTest, ResumeRefusesTheCasesOfAnOlderVersion) {
   ASSERT_EQ(RunCli("campaign --cases 3 --out " + dir.string()).status, 0);
   EXPECT_NE(Slurp(dir / "summary.json").find("\"inconsistent_readings\":{\"total\":0,\"cases\":0}"),
             std::string::npos);
-  // cases.csv as the versions before the fault column (the last), before the orbit's columns
-  // (the two before it) and before the eclipse columns (the two before them) wrote it.
+  // cases.csv as the versions before the detected column (the last), before the fault column
+  // (the one before it), before the orbit's columns (the two before that) and before the
+  // eclipse columns (the two before them) wrote it.
   const std::string current = Slurp(dir / "cases.csv");
   for (const auto& [dropped, columns] : std::vector<std::pair<int, std::string>>{
-           {1, "fault"},
-           {3, "orbit_phase_deg,epoch_offset_s,fault"},
-           {5, "eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s,fault"}}) {
+           {1, "detected"},
+           {2, "fault,detected"},
+           {4, "orbit_phase_deg,epoch_offset_s,fault,detected"},
+           {6, "eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s,fault,detected"}}) {
     std::istringstream in(current);
     std::string older, line;
     while (std::getline(in, line)) {
@@ -219,8 +221,22 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
       R"("max_angle_err_after_10s_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
       R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"inconsistent_readings":0,)"
       R"("failure":null,"eclipse_s":0(\.0)?,"sun_first_visible_s":0(\.0)?,)"
-      R"("max_reacquisition_after_eclipse_s":null\}\n)");
+      R"("max_reacquisition_after_eclipse_s":null,"faults":\[\],"detections":\[\]\}\n)");
   EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
+  // With a fault: what it was and what the fault management made of it.
+  const Result faulty = RunCli(
+      "simulate --json --set 'faults=[{component=\"thruster\", index=5, kind=\"stuck_on\", "
+      "start_s=30.0}]'");
+  ASSERT_EQ(faulty.status, 0) << faulty.err;
+  const nlohmann::json f = nlohmann::json::parse(faulty.out);
+  ASSERT_EQ(f.at("faults").size(), 1u);
+  EXPECT_EQ(f.at("faults")[0].at("component"), "thruster");
+  EXPECT_EQ(f.at("faults")[0].at("index"), 5);
+  EXPECT_EQ(f.at("faults")[0].at("kind"), "stuck_on");
+  EXPECT_EQ(f.at("faults")[0].at("start_s"), 30.0);
+  EXPECT_GE(f.at("faults")[0].at("detected_s").get<double>(), 30.0);
+  EXPECT_TRUE(f.at("faults")[0].at("isolated").get<bool>());
+  EXPECT_EQ(f.at("detections").size(), 1u);
 
   const fs::path a = TempDir() / "sim_a", b = TempDir() / "sim_b";
   ASSERT_EQ(RunCli("simulate --out " + a.string()).status, 0);
@@ -228,7 +244,7 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
   const std::string trace = Slurp(a / "trace.csv");
   EXPECT_EQ(trace.substr(0, trace.find('\n')),
             "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
-            "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction");
+            "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir");
   EXPECT_EQ(trace, Slurp(b / "trace.csv")) << "the same configuration gives the same trace";
   EXPECT_GT(Lines(trace), 1000);
 
@@ -336,7 +352,7 @@ TEST(CliTest, CampaignIsIndependentOfThreadsAndCasesRerunAlone) {
       "case,seed,success,acquisition_time_s,fuel_kg,pulses,sun_in_view_at_start,initial_alpha_deg,"
       "initial_rate_deg_s,max_alpha_err_deg,max_phi_err_deg,final_pointing_err_deg,final_rate_deg_"
       "s,sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_"
-      "offset_s,fault");
+      "offset_s,fault,detected");
   const auto rows = SortedRows(one / "cases.csv");
   ASSERT_EQ(rows.size(), 300u);
   EXPECT_EQ(rows, SortedRows(two / "cases.csv"));

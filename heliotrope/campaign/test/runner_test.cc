@@ -57,21 +57,24 @@ TEST(RunnerTest, RowsReadBackExactly) {
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(io::FormatCaseRow(*back), io::FormatCaseRow(r));
   EXPECT_FALSE(io::ParseCaseRow("1,2,true").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none")
+  EXPECT_FALSE(io::ParseCaseRow("1,9,true,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,none")
                    .has_value());  // success needs a time
-  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none").has_value());
-  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("1,9,maybe,3,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,none").has_value());
+  EXPECT_FALSE(io::ParseCaseRow("-1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,none").has_value());
   // Nothing non-finite or out of its range reads back.
-  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none").has_value());
+  EXPECT_TRUE(io::ParseCaseRow("1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,none").has_value());
   for (const char* bad :
-       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0,false,0,,,none",
-        "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0,false,0,,,none",
-        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0,false,0,,,none",
-        "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0,false,0,,,none",
-        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0,false,0,,,none",
-        "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,",
-        "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0,false,0,,,none",
+       {"1,9,false,,nan,0,true,1,1,1,1,1,1,1,0,false,0,,,none,none",
+        "1,9,false,,0,0,true,inf,1,1,1,1,1,1,0,false,0,,,none,none",
+        "1,9,false,,0,0,true,181,1,1,1,1,1,1,0,false,0,,,none,none",
+        "1,9,false,,0,-1,true,1,1,1,1,1,1,1,0,false,0,,,none,none",
+        "1,9,false,,-0.5,0,true,1,1,1,1,1,1,1,0,false,0,,,none,none",
+        "1,9,true,-inf,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,none",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,,none",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,-1e-300,0,false,0,,,none,none",
+        // the detected column: fault::ParseDetectionLabels
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,", "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,bogus",
+        "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,false,0,,,none,cell2@-1",
         // the eclipse columns: a flag and a time >= 0
         "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,maybe,0,,",
         "1,9,false,,0,0,true,1,1,1,1,1,1,1,0,true,-1,,",
@@ -93,7 +96,7 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   r.eclipse_at_start = true;
   r.eclipse_s = 12.5;
   std::string line = io::FormatCaseRow(r);
-  EXPECT_TRUE(line.ends_with(",17,true,12.5,,,none\n")) << line;
+  EXPECT_TRUE(line.ends_with(",17,true,12.5,,,none,none\n")) << line;
   line.pop_back();
   const auto back = io::ParseCaseRow(line);
   ASSERT_TRUE(back.has_value());
@@ -102,7 +105,7 @@ TEST(RunnerTest, InconsistentReadingsThenTheEclipseColumnsEndTheRowAndAreSummed)
   EXPECT_EQ(back->eclipse_s, 12.5);
   EXPECT_TRUE(std::string(io::kCasesHeader)
                   .ends_with(",inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,"
-                             "epoch_offset_s,fault"));
+                             "epoch_offset_s,fault,detected"));
   // A row of the earlier format (14 fields, no count) and a count that is not one are refused.
   for (const char* bad :
        {"1,9,false,,0,0,true,1,1,1,1,1,1,1", "1,9,false,,0,0,true,1,1,1,1,1,1,1,-1",
@@ -152,7 +155,7 @@ TEST(RunnerTest, TheOrbitColumnsHoldTheCasesDrawnPhaseAndStart) {
       -60.0);
   const CaseRecord none = MakeRecord(MakeCase(sim::Scenario{}, d, 9, 0), sim::RunResult{}, 9, 0);
   EXPECT_FALSE(none.orbit_phase_deg || none.epoch_offset_s);
-  EXPECT_TRUE(io::FormatCaseRow(none).ends_with(",,,none\n"));
+  EXPECT_TRUE(io::FormatCaseRow(none).ends_with(",,,none,none\n"));
 }
 
 // The summary splits the cases by eclipse at start: counts and acquisition times of each part.

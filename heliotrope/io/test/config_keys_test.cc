@@ -177,6 +177,21 @@ const std::vector<KeyRow>& Rows() {
       {"orbit.arg_periapsis_deg", {}, "10"},
       {"orbit.true_anomaly_deg", {}, "-90"},
       {"orbit.onboard_sun_distance", {}, "false"},
+      {"fdir.enabled", {"1"}, "false"},
+      {"fdir.cell_confirm", {"0", "1000001"}, "3"},
+      {"fdir.cell_track_age_s", {"0", "10000001"}, "5"},
+      {"fdir.cell_miss", {"-0.1", "1.1"}, "0.2"},
+      {"fdir.cell_track_deg", {"0", "181"}, "3"},
+      {"fdir.thruster_window_s", {"0", "10000001"}, "0.5"},
+      {"fdir.thruster_threshold_n_m", {"0", "-1"}, "2"},
+      {"fdir.thruster_relative", {"-0.1"}, "0.3"},
+      {"fdir.thruster_confirm_s", {"-1", "10000001"}, "1"},
+      {"fdir.valves_closable", {"0"}, "false"},
+      {"fdir.valve_test_s", {"0", "10000001"}, "3"},
+      {"fdir.gyro_window_s", {"0", "10000001"}, "3"},
+      {"fdir.gyro_threshold_deg_s", {"0", "361"}, "0.3"},
+      {"fdir.gyro_confirm_s", {"0", "10000001"}, "1"},
+      {"fdir.sun_rate_window_s", {"0", "10000001"}, "1"},
   };
   return rows;
 }

@@ -62,10 +62,13 @@ Flown Fly(const Scenario& s) {
 }
 
 // The default test turn, cut to its first 60 s (a faulty run need not succeed, and the
-// estimator's fits of readings no direction explains are slow in a debug build).
+// estimator's fits of readings no direction explains are slow in a debug build), with the
+// flight software's fault management off: these tests see what the plant does with a fault
+// alone (fdir_run_test.cc, what the FDIR makes of it).
 Scenario Short() {
   Scenario s;
   s.time_limit_s = 60.0;
+  s.fdir.enabled = false;
   return s;
 }
 
@@ -150,6 +153,7 @@ TEST(FaultRunTest, AStuckOnThrusterBurnsItsFlowEvenWithControlOff) {
   s.control_enabled = false;
   s.time_limit_s = 60.0;
   s.w_NB_B.setZero();
+  s.fdir.enabled = false;  // (it would close the valve: fdir_run_test.cc)
   const Flown flown = Fly(WithFault(s, {Component::kThruster, 5, Kind::kStuckOn, 10.0}));
   const dynamics::Thruster& t = s.thrusters[4];
   const double flow = t.thrust_n / (t.isp_s * dynamics::kStandardGravity);

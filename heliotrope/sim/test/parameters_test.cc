@@ -35,6 +35,7 @@ std::function<void()> ValidatorOf(Group group, Settings& s) {
       return [&s] { campaign::ValidateDispersion(s.dispersion); };
     case Group::kScenario:
     case Group::kSuccess:
+    case Group::kFdir:
       return [&s] { ValidateScenario(s.scenario); };
     default:
       return nullptr;
@@ -75,7 +76,9 @@ TEST(ParametersTest, EveryDeclaredNumberBoundIsCheckedByItsValidatorNamingTheMem
         validate();
         ADD_FAILURE() << "accepted";
       } catch (const ParameterError& error) {
-        const std::string prefix(p.group == Group::kSuccess ? "success." : "");
+        const std::string prefix(p.group == Group::kSuccess ? "success."
+                                 : p.group == Group::kFdir  ? "fdir."
+                                                            : "");
         EXPECT_EQ(error.field(), prefix + std::string(p.field)) << error.what();
         EXPECT_NE(std::string(error.what()).find(p.unit.si == "-" ? "" : p.unit.si),
                   std::string::npos)

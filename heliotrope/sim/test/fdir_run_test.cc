@@ -1,0 +1,192 @@
+// The flight software's fault detection, isolation and recovery in the loop (docs/faults.md,
+// "Detection and isolation on board"): it changes nothing while nothing is wrong (bit for
+// bit, and no detection across dispersed cases); it never detects before a fault starts; each
+// monitor finds the faults it is built for and the run recovers.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "heliotrope/campaign/dispersion.h"
+#include "heliotrope/fault/fdir.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/sim/run.h"
+#include "heliotrope/sim/simulation.h"
+
+namespace heliotrope::sim {
+namespace {
+
+using fault::Component;
+using fault::Fault;
+using fault::FdirEvent;
+using fault::Kind;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Flown {
+  RunResult result;
+  std::vector<TraceRow> trace;
+};
+
+Flown Fly(const Scenario& s) {
+  Flown f;
+  f.result = RunSimulation(s, [&f](const TraceRow& row) { f.trace.push_back(row); });
+  return f;
+}
+
+Scenario WithFault(Scenario s, const Fault& f) {
+  s.faults.push_back(f);
+  return s;
+}
+
+// With nothing wrong the FDIR only watches: the run with it is the run without it, every
+// figure and every trace row.
+TEST(FdirRunTest, WithoutAFaultTheRunIsTheOneWithoutFdirBitForBit) {
+  Scenario on;
+  on.time_limit_s = 400.0;
+  Scenario off = on;
+  off.fdir.enabled = false;
+  const Flown a = Fly(on), b = Fly(off);
+  EXPECT_TRUE(a.result.fdir_events.empty());
+  EXPECT_EQ(a.result.success, b.result.success);
+  EXPECT_EQ(a.result.fuel_kg, b.result.fuel_kg);
+  EXPECT_EQ(a.result.acquisition_time_s, b.result.acquisition_time_s);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t k = 0; k < a.trace.size(); ++k) {
+    ASSERT_EQ(a.trace[k].q_NB.coeffs(), b.trace[k].q_NB.coeffs()) << a.trace[k].t_s;
+    ASSERT_EQ(a.trace[k].w_B, b.trace[k].w_B) << a.trace[k].t_s;
+    ASSERT_EQ(a.trace[k].fdir_flags, 0) << a.trace[k].t_s;
+  }
+}
+
+// Dispersed cases (sensor errors, gyro noise and bias, inertia, thrust and alignment errors):
+// the FDIR raises nothing in any of them.
+TEST(FdirRunTest, DispersedFaultFreeCasesRaiseNoDetection) {
+  Scenario base;
+  base.time_limit_s = 600.0;
+  const campaign::DispersionParams dispersion;
+  for (long k = 0; k < 24; ++k) {
+    const RunResult r = RunSimulation(campaign::MakeCase(base, dispersion, 1, k));
+    EXPECT_TRUE(r.fdir_events.empty())
+        << "case " << k << ": " << fault::DetectionLabels(r.fdir_events);
+  }
+}
+
+// Nothing is detected before the fault starts, and what is detected is on the faulty component.
+void ExpectDetectedAfterStart(const RunResult& r, const Fault& f) {
+  ASSERT_FALSE(r.fdir_events.empty()) << "not detected";
+  for (const FdirEvent& e : r.fdir_events) {
+    EXPECT_GE(e.detected_s, f.start_s);
+    EXPECT_EQ(e.component, f.component) << fault::DetectionLabels(r.fdir_events);
+  }
+}
+
+// A stuck-on thruster: an unexplained torque equal to its own; the valve test closes the
+// candidates in turn and keeps the culprit closed; the spacecraft then reaches the Sun.
+TEST(FdirRunTest, AStuckOnThrusterIsFoundByItsValveAndClosed) {
+  for (int index : {1, 6, 11}) {
+    SCOPED_TRACE(index);
+    const Fault f{Component::kThruster, index, Kind::kStuckOn, 30.0};
+    const Flown flown = Fly(WithFault(Scenario{}, f));
+    ExpectDetectedAfterStart(flown.result, f);
+    const auto d = fault::MatchDetections(std::vector{f}, flown.result.fdir_events).front();
+    EXPECT_TRUE(d.detected);
+    EXPECT_LT(d.detected_s - f.start_s, 10.0);
+    EXPECT_TRUE(d.isolated);
+    EXPECT_TRUE(flown.result.success);
+    EXPECT_NE(flown.trace.back().fdir_closed & (1U << (index - 1)), 0U);
+  }
+}
+
+// Without closable valves it is detected but fires on: the couple's two thrusters give the
+// same torque, so which one is not told; the controller flies against it.
+TEST(FdirRunTest, WithoutClosableValvesAStuckOnThrusterIsDetectedNotIsolated) {
+  Scenario s;
+  s.fdir.valves_closable = false;
+  const Fault f{Component::kThruster, 3, Kind::kStuckOn, 30.0};
+  const Flown flown = Fly(WithFault(s, f));
+  ExpectDetectedAfterStart(flown.result, f);
+  const auto d = fault::MatchDetections(std::vector{f}, flown.result.fdir_events).front();
+  EXPECT_FALSE(d.isolated);
+  EXPECT_EQ(flown.trace.back().fdir_closed, 0U);
+}
+
+// A stuck-off thruster: its couple gives half the torque it is commanded to; the group's
+// believed effectiveness drops and the turn goes on with longer pulses.
+TEST(FdirRunTest, AStuckOffThrusterDegradesItsGroupAndTheTurnGoesOn) {
+  Scenario s;
+  s.w_NB_B = Eigen::Vector3d(DegToRad(1.0), DegToRad(-0.8), DegToRad(0.9));  // firing at once
+  for (int index = 1; index <= 12; index += 2) {
+    SCOPED_TRACE(index);
+    const Fault f{Component::kThruster, index, Kind::kStuckOff, 0.0};
+    const Flown flown = Fly(WithFault(s, f));
+    EXPECT_TRUE(flown.result.success);
+    for (const FdirEvent& e : flown.result.fdir_events) EXPECT_EQ(e.component, Component::kThruster);
+  }
+}
+
+// A gyro bias step in hold: the Sun fixes do not move as the gyro says; the gyro is replaced
+// by rates from the fixes, and the spacecraft goes on holding the Sun (the rate about the Sun
+// line, which the fixes cannot see, is not held to the success criterion's bound).
+TEST(FdirRunTest, AGyroBiasStepIsDetectedFromTheSunAndTheGyroReplaced) {
+  Scenario s;
+  s.stop_at_success = false;
+  s.time_limit_s = 600.0;
+  for (int axis : {0, 1, 2}) {
+    SCOPED_TRACE(axis);
+    const Fault f{Component::kGyro, axis, Kind::kBiasStep, 200.0, kInf, DegToRad(0.8)};
+    const Flown flown = Fly(WithFault(s, f));
+    ExpectDetectedAfterStart(flown.result, f);
+    const auto d = fault::MatchDetections(std::vector{f}, flown.result.fdir_events).front();
+    EXPECT_LT(d.detected_s - f.start_s, 15.0);
+    EXPECT_TRUE(d.isolated);
+    EXPECT_NE(flown.trace.back().fdir_flags & fault::kGyroReplaced, 0);
+    EXPECT_LT(flown.result.final_pointing_err_rad, DegToRad(2.0));
+  }
+  // About body Z, the Sun line in hold, the fixes see nothing: a bias there goes undetected
+  // (the controller turns the body about the Sun line to cancel it), and the Sun stays held.
+  const Fault z{Component::kGyro, 3, Kind::kBiasStep, 200.0, kInf, DegToRad(0.8)};
+  const Flown flown = Fly(WithFault(s, z));
+  EXPECT_TRUE(flown.result.fdir_events.empty());
+  EXPECT_LT(flown.result.final_pointing_err_rad, DegToRad(2.0));
+}
+
+// A cell stuck at half scale: readings no direction explains; the cell is found and excluded,
+// and the estimators go on with three.
+TEST(FdirRunTest, AStuckCellIsIsolatedAndExcluded) {
+  for (int cell : {1, 2, 3, 4}) {
+    SCOPED_TRACE(cell);
+    const Fault f{Component::kCell, cell, Kind::kStuck, 20.0, kInf, 0.5};
+    const Flown flown = Fly(WithFault(Scenario{}, f));
+    ExpectDetectedAfterStart(flown.result, f);
+    const auto d = fault::MatchDetections(std::vector{f}, flown.result.fdir_events).front();
+    EXPECT_TRUE(d.isolated);
+    EXPECT_EQ(flown.trace.back().fdir_excluded_face, cell - 1);
+  }
+}
+
+TEST(FdirRunTest, DetectionLabelsReadBackAsTheyWereWritten) {
+  const std::vector<FdirEvent> events{{Component::kCell, 2, 35.3, true},
+                                      {Component::kThruster, 0, 41.25, false},
+                                      {Component::kGyro, 0, 90.0, true}};
+  EXPECT_EQ(fault::DetectionLabels(events), "cell2@35.3;thruster?@41.25;gyro@90");
+  const auto back = fault::ParseDetectionLabels(fault::DetectionLabels(events));
+  ASSERT_TRUE(back.has_value());
+  ASSERT_EQ(back->size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ((*back)[k].component, events[k].component);
+    EXPECT_EQ((*back)[k].index, events[k].index);
+    EXPECT_EQ((*back)[k].detected_s, events[k].detected_s);
+    EXPECT_EQ((*back)[k].isolated, events[k].isolated);
+  }
+  EXPECT_EQ(fault::DetectionLabels({}), "none");
+  EXPECT_TRUE(fault::ParseDetectionLabels("none")->empty());
+  for (const char* bad : {"", "cell2", "cell2@", "cell2@x", "cell2@1;", "gyro3@1", "rocket1@2",
+                          "cell0@1", "cell2@-1", "thruster@5"}) {
+    EXPECT_FALSE(fault::ParseDetectionLabels(bad).has_value()) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace heliotrope::sim
