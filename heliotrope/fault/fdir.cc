@@ -123,11 +123,6 @@ int OffTrackCell(const FdirModel& model, const sensor::Currents& currents,
 void MonitorCells(const FdirModel& model, double t_s, const sensor::Currents& currents,
                   const estimation::SunEstimate& estimate, FdirState* state) {
   if (state->excluded_face >= 0 || model.isolator == nullptr || model.sensor == nullptr) return;
-  if (state->cell_count > 0 && t_s - state->cell_last_s > model.params.cell_track_age_s) {
-    state->cell_count = 0;
-    state->cell_mask = 0xF;
-    state->flags = static_cast<std::uint16_t>(state->flags & ~kCellSuspect);
-  }
   // The track: the last good fix carried by the gyro, while it is recent.
   const bool tracked =
       state->have_good_fix && t_s - state->good_fix_s <= model.params.cell_track_age_s;
@@ -167,7 +162,6 @@ void MonitorCells(const FdirModel& model, double t_s, const sensor::Currents& cu
   }
   state->cell_mask = mask;
   ++state->cell_count;
-  state->cell_last_s = t_s;
   if (state->cell_count < model.params.cell_confirm) return;
   if ((state->flags & kCellSuspect) == 0) {
     state->flags |= kCellSuspect;
@@ -330,12 +324,11 @@ Eigen::Vector3d CommandedMomentum(const FdirModel& model, const FdirState& state
   return total;
 }
 
-void StartValveTest(const FdirModel& model, double t_s, FdirState* state) {
+void StartValveTest(double t_s, FdirState* state) {
   const int k = state->candidates[static_cast<std::size_t>(state->testing)];
   state->closed |= 1U << k;
   state->test_start_s = t_s;
   state->flags |= kValveTest;
-  (void)model;
   RestartBalance(state);
 }
 
@@ -374,7 +367,7 @@ void Decide(const FdirModel& model, double t_s, const WindowBalance& b, FdirStat
   if (state->n_candidates > 0 && model.params.valves_closable) {
     state->testing = 0;
     state->test_residual = torque;
-    StartValveTest(model, t_s, state);
+    StartValveTest(t_s, state);
     return;
   }
   if (state->n_candidates > 0) {  // it fires on: the balance counts it from now on
@@ -408,7 +401,7 @@ void EndValveTest(const FdirModel& model, double t_s, const WindowBalance& b, Fd
   }
   state->closed &= ~(1U << k);
   if (++state->testing < state->n_candidates) {
-    StartValveTest(model, t_s, state);
+    StartValveTest(t_s, state);
     return;
   }
   // No valve took it away: not a stuck-on thruster; a weak group, or left counted.
@@ -485,8 +478,10 @@ void MonitorSensors(const FdirModel& model, double t_s, const sensor::Currents& 
   // ambiguities near the field's edge, lean on the gyro themselves).
   fix.valid = e.ok() && e.unique && !e.arc && e.lit >= 3;
   fix.lit = 0;
+  const double lit_floor = model.params.gyro_fix_min_current * model.sensor->params().i_max;
   for (int n = 0; n < 4; ++n) {
-    if (currents[static_cast<std::size_t>(n)] > 0.0) fix.lit |= static_cast<std::uint8_t>(1U << n);
+    if (currents[static_cast<std::size_t>(n)] > lit_floor)
+      fix.lit |= static_cast<std::uint8_t>(1U << n);
   }
   MonitorCells(model, t_s, currents, e, state);
   MonitorGyro(model, t_s, state);
@@ -496,15 +491,9 @@ void MonitorThrusters(const FdirModel& model, double t_s, bool sampled,
                       const Eigen::Vector3d& w_gyro_B, std::span<const dynamics::Pulse> commanded,
                       FdirState* state) {
   if (!model.params.enabled || model.thrusters == nullptr) return;
-  if ((state->flags & kGyroReplaced) != 0) {  // no balance without the gyro: the commands only
-    std::array<double, 6> group_h{};
-    const Eigen::Vector3d dh = CommandedMomentum(model, *state, commanded, &group_h);
-    state->dw_cmd_S[static_cast<std::size_t>(Slot(state->cycles))] =
-        model.R_BS.transpose() * (model.inertia_inv * dh);
-    return;
-  }
+  const bool balance = (state->flags & kGyroReplaced) == 0;  // no balance without the gyro
   FdirState::Balance& pending = state->pending;
-  if (sampled) {
+  if (balance && sampled) {
     pending.w_B = w_gyro_B;
     if (state->balance_n == 0) pending = {w_gyro_B, Eigen::Vector3d::Zero(), {}, 0.0};
     state->balance[static_cast<std::size_t>(Slot(state->balance_n++))] = pending;
@@ -533,11 +522,19 @@ void MonitorThrusters(const FdirModel& model, double t_s, bool sampled,
       }
     }
   }
+  // This cycle's commanded rate change, every cycle: the Sun-fix rates' window reaches back
+  // to before the gyro was replaced.
+  std::array<double, 6> unused{};
+  const Eigen::Vector3d dh_cmd =
+      CommandedMomentum(model, *state, commanded, balance ? &pending.group_h : &unused);
+  state->dw_cmd_S[static_cast<std::size_t>(Slot(state->cycles))] =
+      model.R_BS.transpose() * (model.inertia_inv * dh_cmd);
+  if (!balance) return;
   // What this cycle's commands add before the next sample, with the gyroscopic torque and a
   // torque known to act (a stuck-on thruster that fires on).
   const Eigen::Vector3d h = model.inertia_kg_m2 * pending.w_B;
   pending.dh_pred += (state->known_torque_B - pending.w_B.cross(h)) * model.period_s;
-  pending.dh_pred += CommandedMomentum(model, *state, commanded, &pending.group_h);
+  pending.dh_pred += dh_cmd;
   pending.dt_s += model.period_s;
 }
 

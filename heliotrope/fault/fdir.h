@@ -70,6 +70,9 @@ struct FdirParams {
   bool valves_closable = true;  ///< the design can close one thruster's valve
   double valve_test_s = 2.0;    ///< [s] how long each candidate's valve stays closed for a test
   double gyro_window_s = 5.0;   ///< [s] the Sun fixes compared
+  /// [× I_max] the gyro's fixes: every face reads above this (a dark face reads its bias and
+  /// noise, so "non-zero" is not "lit"; with two faces truly lit the direction is loose)
+  double gyro_fix_min_current = 0.05;
   double gyro_threshold_rad_s = 0.003490658503988659;  ///< [rad/s] 0.2°/s across the Sun line
   double gyro_confirm_s = 2.0;      ///< [s] the disagreement beyond its threshold this long
   double sun_rate_window_s = 2.0;   ///< [s] the fixes a replacement rate is differenced over
@@ -109,6 +112,8 @@ enum FdirFlag : std::uint16_t {
 
 /// One run's FDIR memory. Fixed size.
 struct FdirState {
+  FdirState() { dw_cmd_S.fill(Eigen::Vector3d::Zero()); }
+
   std::uint16_t flags = 0;
   int excluded_face = -1;  ///< the cell left out (0…3), -1 none
   std::uint32_t closed = 0;  ///< bit k: thruster k's valve closed (for good or for a test)
@@ -118,7 +123,6 @@ struct FdirState {
 
   // cells
   int cell_count = 0;
-  double cell_last_s = 0.0;
   std::uint8_t cell_mask = 0xF;  ///< the suspects' intersection
 
   // The gyro-integrated frame (S relative to an inertial frame), its ring of the last fixes.
@@ -127,7 +131,7 @@ struct FdirState {
     Eigen::Quaterniond q{1.0, 0.0, 0.0, 0.0};
     Eigen::Vector3d s_S = Eigen::Vector3d::UnitX();
     bool valid = false;
-    std::uint8_t lit = 0;  ///< the lit faces (bit n: face n reads light)
+    std::uint8_t lit = 0;  ///< bit n: face n reads above gyro_fix_min_current
   };
   std::array<Fix, kMaxFdirWindow> fixes{};
   long cycles = 0;               ///< cycles seen
@@ -139,7 +143,8 @@ struct FdirState {
   long sun_rate_cycle = 0;  ///< the cycle it was last measured in
   /// [rad/s] per cycle, in S: the rate change the commands of that cycle give (the believed
   /// inertia), which carries the fixes' rate, measured at the middle of its window, to now
-  std::array<Eigen::Vector3d, kMaxFdirWindow> dw_cmd_S{};
+  /// (Eigen leaves a default-constructed vector unset: FdirState() zeroes the ring.)
+  std::array<Eigen::Vector3d, kMaxFdirWindow> dw_cmd_S;
 
   // thrusters: rings of the measured rate and of the cycle's predicted momentum change
   struct Balance {
@@ -183,9 +188,6 @@ struct FdirModel {
   /// Fills the derived members from params and period_s (validates: ValidateFdirParams).
   void Derive();
 };
-
-/// Before the estimator: the cell to leave out. Cheap.
-inline int ExcludedFace(const FdirState& state) { return state.excluded_face; }
 
 /// The rate the flight software uses in S: the gyro's, or its replacement once the gyro is
 /// found faulty.

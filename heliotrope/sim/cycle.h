@@ -34,11 +34,7 @@ struct RunState {
   dynamics::ThrusterTally tally;
   std::array<dynamics::Pulse, dynamics::kMaxPulses> pulses{};  ///< this cycle's, front n_pulses
   int n_pulses = 0;
-  /// The FDIR's memory, and the pulses the controller commanded this cycle (before the
-  /// plant's faults and closed valves: what the flight software knows it asked for)
-  fault::FdirState fdir;
-  std::array<dynamics::Pulse, dynamics::kMaxPulses> commanded{};
-  int n_commanded = 0;
+  fault::FdirState fdir;  ///< the fault management's memory
   bool gyro_sampled = false;  ///< a new gyro sample this cycle
   bool ended = false;   ///< the run is over
   std::string failure;  ///< why it stopped as a failure (RunResult::failure), else empty

@@ -429,6 +429,10 @@ std::vector<Parameter> FdirRows() {
       P<&F::gyro_window_s>("fdir.gyro_window_s", "gyro_window_s", kSec, Positive(kMaxTimeS),
                            "gyro: the Sun fixes this far apart are compared with the gyro's "
                            "turn between them"),
+      P<&F::gyro_fix_min_current>("fdir.gyro_fix_min_current", "gyro_fix_min_current", kImax,
+                                  Between(0.0, 1.0),
+                                  "gyro: only fixes whose four currents all read above this are "
+                                  "compared (a dark face\nreads its noise)"),
       P<&F::gyro_threshold_rad_s>("fdir.gyro_threshold_deg_s", "gyro_threshold_rad_s", kDegS,
                                   Positive(360.0),
                                   "gyro: a disagreement across the Sun line beyond this is a "

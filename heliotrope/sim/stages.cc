@@ -101,8 +101,9 @@ class Estimate final : public CycleStage {
     const Eigen::Vector3d w_gyro_S = model.R_SB * state->w_meas_B;
     cycle->reading.excluded_face = fdir.excluded_face;
     cycle->reading.w_S = fault::RateToUse(fdir, w_gyro_S);
-    cycle->w_fsw_B = (fdir.flags & fault::kGyroReplaced) != 0 ? Eigen::Vector3d(model.R_BS * cycle->reading.w_S)
-                                                                : state->w_meas_B;
+    cycle->w_fsw_B = (fdir.flags & fault::kGyroReplaced) != 0
+                         ? Eigen::Vector3d(model.R_BS * cycle->reading.w_S)
+                         : state->w_meas_B;
     cycle->reading.dt_s = model.scenario.control.period_s;
     cycle->estimate = model.estimator->Update(cycle->reading, &state->estimator);
     cycle->guide_S = cycle->estimate.sun_S;
@@ -130,14 +131,11 @@ class Command final : public CycleStage {
     state->controller.group_gain = state->fdir.group_gain;
     Control(model, state, cycle);
     if (!fault::RateKnown(model.fdir, state->fdir)) [[unlikely]] state->n_pulses = 0;
-    if (model.fdir.params.enabled) {
-      std::copy_n(state->pulses.begin(), state->n_pulses, state->commanded.begin());
-      state->n_commanded = state->n_pulses;
-      fault::MonitorThrusters(
-          model.fdir, cycle->t_s, state->gyro_sampled, state->w_meas_B,
-          std::span(state->commanded.data(), static_cast<std::size_t>(state->n_commanded)),
-          &state->fdir);
-    }
+    // The monitor sees the pulses as commanded, before the plant's faults and closed valves.
+    fault::MonitorThrusters(
+        model.fdir, cycle->t_s, state->gyro_sampled, state->w_meas_B,
+        std::span(state->pulses.data(), static_cast<std::size_t>(state->n_pulses)),
+        &state->fdir);
     if (model.faults.thrusters) [[unlikely]] {
       fault::ApplyThrusterFaults(model.scenario.faults, cycle->t_s, model.scenario.control.period_s,
                                  state->pulses, &state->n_pulses);

@@ -139,7 +139,7 @@ TEST_P(SimulationAllocationTest, NoCycleOfARealRunAllocates) {
     while (run.Step()) ++cycles;
     const long allocations = Disarm();
     const sim::RunResult r = run.Result();
-    EXPECT_EQ(allocations, 0) << GetParam() << ", " << variant;
+    EXPECT_EQ(allocations, 0) << GetParam() << ", " << variant << ": " << r.failure;
     EXPECT_GT(cycles, 1000);
     EXPECT_GT(r.pulses, 0);
     EXPECT_GT(r.modes.size(), 1U);

@@ -6,10 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <string>
+#include <string_view>
+#include <new>
 #include <vector>
 
 #include "heliotrope/campaign/dispersion.h"
+#include "heliotrope/estimation/registry.h"
 #include "heliotrope/fault/fdir.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sim/run.h"
@@ -38,6 +43,20 @@ Flown Fly(const Scenario& s) {
 Scenario WithFault(Scenario s, const Fault& f) {
   s.faults.push_back(f);
   return s;
+}
+
+// A run's FDIR memory starts known, whatever the memory held before: built over bytes that
+// read as NaN, every ring is zero (the commands' rate changes, read back once the gyro is
+// replaced, reach before its replacement; unset, they made a case's result depend on the
+// cases run before it on the same thread).
+TEST(FdirRunTest, TheFdirStateStartsZeroedOverDirtyMemory) {
+  alignas(fault::FdirState) static unsigned char buffer[sizeof(fault::FdirState)];
+  std::memset(buffer, 0xFF, sizeof(buffer));
+  auto* state = new (buffer) fault::FdirState;
+  for (const Eigen::Vector3d& dw : state->dw_cmd_S) ASSERT_EQ(dw, Eigen::Vector3d::Zero());
+  for (const auto& b : state->balance) ASSERT_EQ(b.dh_pred, Eigen::Vector3d::Zero());
+  EXPECT_EQ(state->sun_rate_S, Eigen::Vector3d::Zero());
+  state->~FdirState();
 }
 
 // With nothing wrong the FDIR only watches: the run with it is the run without it, every
@@ -70,6 +89,27 @@ TEST(FdirRunTest, DispersedFaultFreeCasesRaiseNoDetection) {
     const RunResult r = RunSimulation(campaign::MakeCase(base, dispersion, 1, k));
     EXPECT_TRUE(r.fdir_events.empty())
         << "case " << k << ": " << fault::DetectionLabels(r.fdir_events);
+  }
+}
+
+// The test turn with sensor noise, a misaligned sensor and a noisy, biased gyro, with every
+// estimator: no detection. (A dark face reads its noise: counted as lit, its fixes fit a band
+// of directions and once blamed the gyro for the estimate's wander.)
+TEST(FdirRunTest, ANoisyTestTurnRaisesNoDetectionWithAnyEstimator) {
+  for (const std::string_view name : estimation::EstimatorNames()) {
+    SCOPED_TRACE(name);
+    Scenario s;
+    s.estimator_name = std::string(name);
+    s.sensor_errors.noise_sigma = 1e-3;
+    s.sensor_misalignment_rad = Eigen::Vector3d(1e-3, -2e-3, 5e-4);
+    s.gyro.arw_rad_sqrt_s = 1e-5;
+    s.gyro.bias_rad_s = Eigen::Vector3d(1e-6, 0.0, -2e-6);
+    s.consistency_tolerance = estimation::kDefaultConsistencyTolerance;  // for the noise
+    s.stop_at_success = false;
+    s.time_limit_s = 900.0;
+    const RunResult r = RunSimulation(s);
+    EXPECT_TRUE(r.fdir_events.empty()) << fault::DetectionLabels(r.fdir_events);
+    EXPECT_TRUE(r.success);
   }
 }
 
