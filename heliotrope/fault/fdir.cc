@@ -189,6 +189,15 @@ Eigen::Vector3d RateFromFixes(const Eigen::Vector3d& cur_S, const Eigen::Vector3
   return c / sin_angle * (std::atan2(sin_angle, cur_S.dot(old_S)) / span_s);
 }
 
+// The gyro found faulty: rates from the Sun fixes replace it from now on.
+void ReplaceGyro(const FdirModel& model, double t_s, FdirState* state) {
+  state->flags = static_cast<std::uint16_t>((state->flags & ~kGyroSuspect) | kGyroReplaced);
+  AddEvent(state, Component::kGyro, t_s);
+  if (FdirEvent* e = LastEvent(state, Component::kGyro)) e->isolated = true;
+  state->sun_rate_S = Eigen::Vector3d::Zero();  // until a pair of fixes measures it
+  state->sun_rate_cycle = state->cycles - 2 * model.sun_rate_window - 1;
+}
+
 void MonitorGyro(const FdirModel& model, double t_s, FdirState* state) {
   const FdirState::Fix& cur = state->fixes[static_cast<std::size_t>(Slot(state->cycles))];
   if ((state->flags & kGyroReplaced) != 0) {
@@ -238,11 +247,7 @@ void MonitorGyro(const FdirModel& model, double t_s, FdirState* state) {
   ++state->gyro_over;
   state->flags |= kGyroSuspect;
   if (state->gyro_over < model.gyro_confirm) return;
-  state->flags = static_cast<std::uint16_t>((state->flags & ~kGyroSuspect) | kGyroReplaced);
-  AddEvent(state, Component::kGyro, t_s);
-  if (FdirEvent* e = LastEvent(state, Component::kGyro)) e->isolated = true;
-  state->sun_rate_S = Eigen::Vector3d::Zero();  // until a pair of fixes measures it
-  state->sun_rate_cycle = state->cycles - 2 * model.sun_rate_window - 1;
+  ReplaceGyro(model, t_s, state);
 }
 
 // ---- Thrusters -------------------------------------------------------------------------
@@ -282,6 +287,22 @@ WindowBalance Balance(const FdirModel& model, const FdirState& state) {
   }
   for (double h : b.group_h) b.commanded += h;
   return b;
+}
+
+// The gyro axes whose reading has not changed at all over the balance's window (bit n: axis
+// n): with the commands' momentum beyond the threshold on such an axis, the gyro is frozen.
+// A working gyro's reading moves with any torque that large, noise or no noise.
+unsigned FrozenGyroAxes(const FdirModel& model, const FdirState& state) {
+  const int m = model.thruster_window;
+  const auto& cur = state.balance[static_cast<std::size_t>(Slot(state.balance_n - 1))];
+  unsigned frozen = 0b111;
+  for (long j = state.balance_n - 1 - m; j < state.balance_n - 1 && frozen != 0; ++j) {
+    const auto& s = state.balance[static_cast<std::size_t>(Slot(j))];
+    for (int i = 0; i < 3; ++i) {
+      if (s.w_B[i] != cur.w_B[i]) frozen &= ~(1U << i);
+    }
+  }
+  return frozen;
 }
 
 // The open thrusters whose torque the unexplained one matches (within 25° and a factor of 2),
@@ -347,10 +368,16 @@ bool Degrade(const FdirModel& model, const WindowBalance& b, FdirState* state) {
     }
   }
   if (best < 0 || best_loss < 0.1) return false;
-  double& gain = state->group_gain[static_cast<std::size_t>(best)];
-  gain = std::max(0.0, gain * (1.0 - std::min(best_loss, 1.0)));
-  state->flags |= kGroupDegraded;
   const auto group = model.thrusters->group(best / 2, best % 2 == 0 ? 1 : -1);
+  // Never below what one failed thruster leaves of the group ((n − 1)/n; half of a single
+  // thruster's): a group is not given up on the balance's word. A belief below the truth
+  // fires that sense too long and leaves the other sense to cancel it, and once a stuck
+  // gyro's balance took a couple's gain to zero and the body spun up.
+  const double n = static_cast<double>(group.size());
+  const double floor = group.size() >= 2 ? (n - 1.0) / n : 0.5;
+  double& gain = state->group_gain[static_cast<std::size_t>(best)];
+  gain = std::max(floor, gain * (1.0 - std::min(best_loss, 1.0)));
+  state->flags |= kGroupDegraded;
   if (group.size() == 1) {
     if (FdirEvent* e = LastEvent(state, Component::kThruster)) {
       e->index = group[0] + 1;
@@ -361,8 +388,21 @@ bool Degrade(const FdirModel& model, const WindowBalance& b, FdirState* state) {
 }
 
 void Decide(const FdirModel& model, double t_s, const WindowBalance& b, FdirState* state) {
-  AddEvent(state, Component::kThruster, t_s);
   const Eigen::Vector3d torque = b.residual / b.span_s;
+  // Most of the unexplained torque on gyro axes that read the same all window: the gyro.
+  const unsigned frozen = FrozenGyroAxes(model, *state);
+  if (frozen != 0) {
+    double on_frozen_sq = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      if ((frozen >> i & 1U) != 0) on_frozen_sq += torque[i] * torque[i];
+    }
+    if (on_frozen_sq >= 0.5 * torque.squaredNorm()) {
+      ReplaceGyro(model, t_s, state);
+      RestartBalance(state);
+      return;
+    }
+  }
+  AddEvent(state, Component::kThruster, t_s);
   StuckOnCandidates(model, torque, state);
   if (state->n_candidates > 0 && model.params.valves_closable) {
     state->testing = 0;

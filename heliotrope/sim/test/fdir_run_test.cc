@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -163,6 +164,45 @@ TEST(FdirRunTest, AStuckOffThrusterDegradesItsGroupAndTheTurnGoesOn) {
     const Flown flown = Fly(WithFault(s, f));
     EXPECT_TRUE(flown.result.success);
     for (const FdirEvent& e : flown.result.fdir_events) EXPECT_EQ(e.component, Component::kThruster);
+  }
+}
+
+// Both thrusters of a couple at a tenth of their thrust (two faults, beyond the single
+// failure the design is for): the balance lowers the group's believed effectiveness, but never
+// below the half one failed thruster leaves; the feedback flies through the rest.
+TEST(FdirRunTest, ADegradedGroupKeepsAtLeastWhatOneFailedThrusterLeaves) {
+  Scenario s;
+  s.stop_at_success = false;
+  s.time_limit_s = 600.0;
+  s.faults = {{Component::kThruster, 1, Kind::kScale, 0.0, kInf, 0.1},
+              {Component::kThruster, 2, Kind::kScale, 0.0, kInf, 0.1}};
+  SimulationRun run(BuildSpacecraftModel(s));
+  double lowest = 1.0;
+  while (run.Step()) {
+    for (double gain : run.state().fdir.group_gain) lowest = std::min(lowest, gain);
+  }
+  EXPECT_LT(lowest, 1.0);  // degraded
+  EXPECT_GE(lowest, 0.5);
+  EXPECT_TRUE(run.Result().success);
+}
+
+// A gyro axis frozen during the turn, while the thrusters fire: the momentum balance sees
+// torque the gyro does not, on an axis whose reading never changes. The gyro is blamed and
+// replaced — not a thruster, whose group a stuck gyro's balance would degrade to nothing —
+// and the Sun is held.
+TEST(FdirRunTest, AFrozenGyroAxisIsBlamedOnTheGyroNotOnAThruster) {
+  Scenario s;
+  s.stop_at_success = false;
+  s.time_limit_s = 600.0;
+  for (int axis : {1, 2}) {
+    SCOPED_TRACE(axis);
+    const Fault f{Component::kGyro, axis, Kind::kStuck, 30.0};
+    const Flown flown = Fly(WithFault(s, f));
+    ExpectDetectedAfterStart(flown.result, f);
+    const auto d = fault::MatchDetections(std::vector{f}, flown.result.fdir_events).front();
+    EXPECT_TRUE(d.isolated);
+    EXPECT_TRUE(flown.result.failure.empty()) << flown.result.failure;
+    EXPECT_LT(flown.result.final_pointing_err_rad, DegToRad(2.0));
   }
 }
 
