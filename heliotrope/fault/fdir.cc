@@ -191,8 +191,10 @@ Eigen::Vector3d RateFromFixes(const Eigen::Vector3d& cur_S, const Eigen::Vector3
 
 // The gyro found faulty: rates from the Sun fixes replace it from now on.
 void ReplaceGyro(const FdirModel& model, double t_s, FdirState* state) {
-  state->flags = static_cast<std::uint16_t>((state->flags & ~kGyroSuspect) | kGyroReplaced);
-  AddEvent(state, Component::kGyro, t_s);
+  state->flags = static_cast<std::uint16_t>(
+      (state->flags & ~(kGyroSuspect | kGyroCorrected)) | kGyroReplaced);
+  // One decision per gyro fault: a correction that did not suffice is the same one.
+  if (LastEvent(state, Component::kGyro) == nullptr) AddEvent(state, Component::kGyro, t_s);
   if (FdirEvent* e = LastEvent(state, Component::kGyro)) e->isolated = true;
   state->sun_rate_S = Eigen::Vector3d::Zero();  // until a pair of fixes measures it
   state->sun_rate_cycle = state->cycles - 2 * model.sun_rate_window - 1;
@@ -237,6 +239,8 @@ void MonitorGyro(const FdirModel& model, double t_s, FdirState* state) {
       cur.s_S.x() < model.cos_alpha_gr || old.s_S.x() < model.cos_alpha_gr) {
     return;
   }
+  // The fixes' frame came from rates the last correction has since changed: not comparable.
+  if (state->cycles - m <= state->gyro_corrected_cycle) return;
   const Eigen::Vector3d predicted_S = cur.q.conjugate() * (old.q * old.s_S);
   const double miss_rad_s = AngleBetween(predicted_S, cur.s_S) / (m * model.period_s);
   if (!(miss_rad_s > model.params.gyro_threshold_rad_s)) {
@@ -247,7 +251,21 @@ void MonitorGyro(const FdirModel& model, double t_s, FdirState* state) {
   ++state->gyro_over;
   state->flags |= kGyroSuspect;
   if (state->gyro_over < model.gyro_confirm) return;
-  ReplaceGyro(model, t_s, state);
+  if (state->gyro_corrections >= kMaxGyroCorrections) {
+    ReplaceGyro(model, t_s, state);
+    return;
+  }
+  // A bias b turns the gyro's prediction from the fix by b × span: the rate that turns the
+  // fix into the prediction is b across the Sun line, which the correction removes.
+  if (state->gyro_corrections == 0) {
+    AddEvent(state, Component::kGyro, t_s);
+    if (FdirEvent* e = LastEvent(state, Component::kGyro)) e->isolated = true;
+  }
+  state->gyro_bias_S += RateFromFixes(predicted_S, cur.s_S, m * model.period_s);
+  ++state->gyro_corrections;
+  state->gyro_corrected_cycle = state->cycles;
+  state->gyro_over = 0;
+  state->flags = static_cast<std::uint16_t>((state->flags & ~kGyroSuspect) | kGyroCorrected);
 }
 
 // ---- Thrusters -------------------------------------------------------------------------
@@ -490,7 +508,9 @@ void FdirModel::Derive() {
 }
 
 Eigen::Vector3d RateToUse(const FdirState& state, const Eigen::Vector3d& w_gyro_S) {
-  return (state.flags & kGyroReplaced) != 0 ? state.sun_rate_S : w_gyro_S;
+  if ((state.flags & kGyroReplaced) != 0) return state.sun_rate_S;
+  if ((state.flags & kGyroCorrected) != 0) [[unlikely]] return w_gyro_S - state.gyro_bias_S;
+  return w_gyro_S;
 }
 
 bool RateKnown(const FdirModel& model, const FdirState& state) {
@@ -597,6 +617,7 @@ std::string FdirStateText(std::uint16_t flags, int excluded_face, std::uint32_t 
   }
   if ((flags & kGroupDegraded) != 0) add("group_degraded");
   if ((flags & kGyroSuspect) != 0) add("gyro_suspect");
+  if ((flags & kGyroCorrected) != 0) add("gyro_corrected");
   if ((flags & kGyroReplaced) != 0) add("gyro_replaced");
   return out.empty() ? "ok" : out;
 }

@@ -24,7 +24,8 @@
 ///   of the boresight, the same faces lit at both ends) the last fix,
 ///   turned by the gyro's rates, must land on the new fix. When it does not, the gyro is
 ///   replaced by rates from successive Sun fixes, which see only the two axes across the Sun
-///   line; the rate the fixes give belongs to the middle of their window, and the commands
+///   line (first, while a bias explains it, the gyro is kept and the bias across the Sun
+///   line, measured from the miss, subtracted); the rate the fixes give belongs to the middle of their window, and the commands
 ///   since then (their torque over the believed inertia) carry it to the present, as they
 ///   carry it through cycles without a pair of fixes. About the Sun line only the commands
 ///   are known.
@@ -108,7 +109,13 @@ enum FdirFlag : std::uint16_t {
   kGroupDegraded = 1U << 5,    ///< a group's believed effectiveness below 1
   kGyroSuspect = 1U << 6,      ///< the gyro disagrees with the Sun
   kGyroReplaced = 1U << 7,     ///< rates from the Sun fixes instead of the gyro
+  kGyroCorrected = 1U << 8,    ///< the gyro's rates less a bias the Sun fixes measured
 };
+
+/// Corrections of a gyro bias before the gyro is replaced: a bias step is corrected (and
+/// a step that begins inside a window needs a second look); a gyro that needs more is not
+/// biased but broken.
+inline constexpr int kMaxGyroCorrections = 3;
 
 /// One run's FDIR memory. Fixed size.
 struct FdirState {
@@ -139,6 +146,10 @@ struct FdirState {
   Fix good_fix;
   double good_fix_s = 0.0;       ///< [s] when it was taken
   int gyro_over = 0;             ///< cycles in a row beyond the gyro threshold
+  /// [rad/s] in S, across the Sun line: the gyro's bias as the fixes measured it (subtracted)
+  Eigen::Vector3d gyro_bias_S = Eigen::Vector3d::Zero();
+  int gyro_corrections = 0;
+  long gyro_corrected_cycle = -1;  ///< the cycle of the last correction (older fixes: stale)
   Eigen::Vector3d sun_rate_S = Eigen::Vector3d::Zero();  ///< [rad/s] the replacement rate
   long sun_rate_cycle = 0;  ///< the cycle it was last measured in
   /// [rad/s] per cycle, in S: the rate change the commands of that cycle give (the believed
@@ -217,7 +228,7 @@ std::string FdirStateText(std::uint16_t flags, int excluded_face, std::uint32_t 
 
 /// What the FDIR decided, as cases.csv's `detected` column writes it: "none", or one label per
 /// event joined by ';': the component, its number when isolated ("?" when it was not told:
-/// "thruster?"; the gyro, replaced as a whole, has none), '@' and the time [s]:
+/// "thruster?"; the gyro, corrected or replaced as a whole, has none), '@' and the time [s]:
 /// "cell2@35.3", "thruster?@41.2;gyro@90".
 std::string DetectionLabels(std::span<const FdirEvent> events);
 /// The events of such a text (index 0 where not isolated, and for the gyro), or nothing
@@ -225,7 +236,7 @@ std::string DetectionLabels(std::span<const FdirEvent> events);
 std::optional<std::vector<FdirEvent>> ParseDetectionLabels(std::string_view text);
 
 /// The detection of each injected fault: the first event on its component at or after its
-/// start; `isolated` when that event named the fault's part (for the gyro, the gyro replaced).
+/// start; `isolated` when that event named the fault's part (for the gyro, the gyro corrected or replaced).
 struct FaultDetection {
   Fault fault;
   bool detected = false;

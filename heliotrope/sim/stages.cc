@@ -101,7 +101,7 @@ class Estimate final : public CycleStage {
     const Eigen::Vector3d w_gyro_S = model.R_SB * state->w_meas_B;
     cycle->reading.excluded_face = fdir.excluded_face;
     cycle->reading.w_S = fault::RateToUse(fdir, w_gyro_S);
-    cycle->w_fsw_B = (fdir.flags & fault::kGyroReplaced) != 0
+    cycle->w_fsw_B = (fdir.flags & (fault::kGyroReplaced | fault::kGyroCorrected)) != 0
                          ? Eigen::Vector3d(model.R_BS * cycle->reading.w_S)
                          : state->w_meas_B;
     cycle->reading.dt_s = model.scenario.control.period_s;

@@ -206,10 +206,12 @@ TEST(FdirRunTest, AFrozenGyroAxisIsBlamedOnTheGyroNotOnAThruster) {
   }
 }
 
-// A gyro bias step in hold: the Sun fixes do not move as the gyro says; the gyro is replaced
-// by rates from the fixes, and the spacecraft goes on holding the Sun (the rate about the Sun
-// line, which the fixes cannot see, is not held to the success criterion's bound).
-TEST(FdirRunTest, AGyroBiasStepIsDetectedFromTheSunAndTheGyroReplaced) {
+// A gyro bias step in hold: the Sun fixes do not move as the gyro says; the bias across the
+// Sun line is measured from the miss and subtracted, the gyro kept, and the spacecraft goes on
+// holding the Sun on a few grams of fuel. Across the Sun line (X, Y) every rate is then
+// within the success criterion's bound; a bias on all three axes leaves its part about the
+// Sun line, which the fixes cannot see.
+TEST(FdirRunTest, AGyroBiasStepIsMeasuredFromTheSunAndCorrected) {
   Scenario s;
   s.stop_at_success = false;
   s.time_limit_s = 600.0;
@@ -221,8 +223,13 @@ TEST(FdirRunTest, AGyroBiasStepIsDetectedFromTheSunAndTheGyroReplaced) {
     const auto d = fault::MatchDetections(std::vector{f}, flown.result.fdir_events).front();
     EXPECT_LT(d.detected_s - f.start_s, 15.0);
     EXPECT_TRUE(d.isolated);
-    EXPECT_NE(flown.trace.back().fdir_flags & fault::kGyroReplaced, 0);
+    EXPECT_NE(flown.trace.back().fdir_flags & fault::kGyroCorrected, 0);
+    EXPECT_EQ(flown.trace.back().fdir_flags & fault::kGyroReplaced, 0);
     EXPECT_LT(flown.result.final_pointing_err_rad, DegToRad(2.0));
+    EXPECT_LT(flown.result.fuel_kg, 0.1);
+    if (axis != 0) {
+      EXPECT_LT(flown.result.final_rate_rad_s, s.success.rate_rad_s);
+    }
   }
   // About body Z, the Sun line in hold, the fixes see nothing: a bias there goes undetected
   // (the controller turns the body about the Sun line to cancel it), and the Sun stays held.
