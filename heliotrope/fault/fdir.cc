@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "heliotrope/core/parameter_error.h"
@@ -120,6 +121,57 @@ int OffTrackCell(const FdirModel& model, const sensor::Currents& currents,
   return off;
 }
 
+// A reading a dimmed Sun explains: a penumbra dims every cell alike, and the flight software
+// does not know the shadow, so a reading inconsistent at full light is no cell's fault if the
+// model fits it scaled up by 1/k, for a common k < 1, within the consistency tolerance (of
+// the unscaled currents: k × the scaled fit's miss). Dimmed, a Sun near the boresight reads
+// like a grazing one, which the model may fit at full light, so the fit is searched over k
+// (a grid from the brightest cell's reading at full scale to 1, then a golden-section
+// refinement around its best). With three lit faces some k nearly always fits (three
+// readings, two angles and k): there only the track tells a cell.
+constexpr int kDimGrid = 12;
+constexpr double kNoFit = std::numeric_limits<double>::infinity();
+constexpr int kDimRefine = 10;
+
+bool DimmedSunExplains(const FdirModel& model, const sensor::Currents& currents) {
+  const double i_max = model.sensor->params().i_max;
+  double top = 0.0;
+  for (double i : currents) top = std::max(top, i);
+  if (!(top > 0.0) || !(top < i_max)) return false;
+  const double tolerance = model.isolator->tolerance();
+  const auto miss = [&](double k) {
+    sensor::Currents scaled{};
+    for (std::size_t n = 0; n < scaled.size(); ++n) scaled[n] = std::min(currents[n] / k, i_max);
+    const estimation::SunEstimate e = model.isolator->model().Estimate(scaled);
+    return e.ok() || e.status == estimation::EstimateStatus::kInconsistent ? k * e.residual
+                                                                            : kNoFit;
+  };
+  const double k_min = top / i_max;
+  const double step = (1.0 - k_min) / kDimGrid;
+  double best_k = k_min, best = miss(k_min);
+  for (int j = 1; j < kDimGrid && best > tolerance; ++j) {
+    const double k = k_min + step * j;
+    const double m = miss(k);
+    if (m < best) {
+      best = m;
+      best_k = k;
+    }
+  }
+  double lo = std::max(k_min, best_k - step), hi = std::min(1.0, best_k + step);
+  constexpr double kGolden = 0.6180339887498949;
+  for (int j = 0; j < kDimRefine && best > tolerance; ++j) {
+    const double a = hi - kGolden * (hi - lo), b = lo + kGolden * (hi - lo);
+    const double ma = miss(a), mb = miss(b);
+    best = std::min(best, std::min(ma, mb));
+    if (ma < mb) {
+      hi = b;
+    } else {
+      lo = a;
+    }
+  }
+  return best <= tolerance;
+}
+
 void MonitorCells(const FdirModel& model, double t_s, const sensor::Currents& currents,
                   const estimation::SunEstimate& estimate, FdirState* state) {
   if (state->excluded_face >= 0 || model.isolator == nullptr || model.sensor == nullptr) return;
@@ -136,10 +188,9 @@ void MonitorCells(const FdirModel& model, double t_s, const sensor::Currents& cu
     const int off = OffTrackCell(model, currents, predicted_S);
     if (off >= 0) bits = static_cast<std::uint8_t>(1U << off);
   }
-  estimation::CellIsolation iso;
   const bool inconsistent = estimate.status == estimation::EstimateStatus::kInconsistent;
-  if (inconsistent) iso = model.isolator->Isolate(currents);
-  if (bits == 0 && inconsistent) bits = SuspectBits(iso);
+  if (bits == 0 && inconsistent && !DimmedSunExplains(model, currents))
+    bits = SuspectBits(model.isolator->Isolate(currents));
   if (bits == 0) {
     // No suspect: the count starts again (a cell fault shows in every cycle it can).
     state->cell_count = 0;

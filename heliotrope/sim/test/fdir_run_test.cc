@@ -114,6 +114,29 @@ TEST(FdirRunTest, ANoisyTestTurnRaisesNoDetectionWithAnyEstimator) {
   }
 }
 
+// The lunar orbit of scenarios/lunar_orbit.toml, three of its campaign's cases (seed 1) that
+// leave an eclipse near the boresight: the penumbra dims every cell alike, readings no full
+// Sun explains, which a dimmed one does. No cell is blamed (each once was).
+TEST(FdirRunTest, APenumbraIsNotTakenForAFaultyCell) {
+  Scenario base;
+  base.orbit.central_body = "moon";
+  base.orbit.epoch_utc = "2023-08-17T12:00:00Z";
+  base.orbit.semi_major_axis_km = 1837.4;
+  base.orbit.eccentricity = 0.0;
+  base.orbit.inclination_rad = DegToRad(71.215);
+  base.orbit.raan_rad = DegToRad(141.610);
+  base.time_limit_s = 7200.0;
+  campaign::DispersionParams dispersion;
+  dispersion.epoch_window_s = 35.0 * 86400.0;
+  for (long k : {0L, 2L, 53L}) {
+    SCOPED_TRACE(k);
+    const RunResult r = RunSimulation(campaign::MakeCase(base, dispersion, 1, k));
+    EXPECT_GT(r.eclipse_s, 0.0);
+    EXPECT_TRUE(r.fdir_events.empty()) << fault::DetectionLabels(r.fdir_events);
+    EXPECT_TRUE(r.success);
+  }
+}
+
 // Nothing is detected before the fault starts, and what is detected is on the faulty component.
 void ExpectDetectedAfterStart(const RunResult& r, const Fault& f) {
   ASSERT_FALSE(r.fdir_events.empty()) << "not detected";
