@@ -240,13 +240,18 @@ Eigen::Vector3d RateFromFixes(const Eigen::Vector3d& cur_S, const Eigen::Vector3
   return c / sin_angle * (std::atan2(sin_angle, cur_S.dot(old_S)) / span_s);
 }
 
+// The gyro named faulty, once per run: a correction that did not suffice, and the
+// replacement after it, are the same decision.
+void RecordGyroDecision(double t_s, FdirState* state) {
+  if (LastEvent(state, Component::kGyro) == nullptr) AddEvent(state, Component::kGyro, t_s);
+  if (FdirEvent* e = LastEvent(state, Component::kGyro)) e->isolated = true;
+}
+
 // The gyro found faulty: rates from the Sun fixes replace it from now on.
 void ReplaceGyro(const FdirModel& model, double t_s, FdirState* state) {
   state->flags = static_cast<std::uint16_t>(
       (state->flags & ~(kGyroSuspect | kGyroCorrected)) | kGyroReplaced);
-  // One decision per gyro fault: a correction that did not suffice is the same one.
-  if (LastEvent(state, Component::kGyro) == nullptr) AddEvent(state, Component::kGyro, t_s);
-  if (FdirEvent* e = LastEvent(state, Component::kGyro)) e->isolated = true;
+  RecordGyroDecision(t_s, state);
   state->sun_rate_S = Eigen::Vector3d::Zero();  // until a pair of fixes measures it
   state->sun_rate_cycle = state->cycles - 2 * model.sun_rate_window - 1;
 }
@@ -308,10 +313,7 @@ void MonitorGyro(const FdirModel& model, double t_s, FdirState* state) {
   }
   // A bias b turns the gyro's prediction from the fix by b × span: the rate that turns the
   // fix into the prediction is b across the Sun line, which the correction removes.
-  if (state->gyro_corrections == 0) {
-    AddEvent(state, Component::kGyro, t_s);
-    if (FdirEvent* e = LastEvent(state, Component::kGyro)) e->isolated = true;
-  }
+  RecordGyroDecision(t_s, state);
   state->gyro_bias_S += RateFromFixes(predicted_S, cur.s_S, m * model.period_s);
   ++state->gyro_corrections;
   state->gyro_corrected_cycle = state->cycles;

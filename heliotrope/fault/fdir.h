@@ -25,10 +25,10 @@
 ///   turned by the gyro's rates, must land on the new fix. When it does not, the gyro is
 ///   replaced by rates from successive Sun fixes, which see only the two axes across the Sun
 ///   line (first, while a bias explains it, the gyro is kept and the bias across the Sun
-///   line, measured from the miss, subtracted); the rate the fixes give belongs to the middle of their window, and the commands
-///   since then (their torque over the believed inertia) carry it to the present, as they
-///   carry it through cycles without a pair of fixes. About the Sun line only the commands
-///   are known.
+///   line, measured from the miss, subtracted); the rate the fixes give belongs to the
+///   middle of their window, and the commands since then (their torque over the believed
+///   inertia) carry it to the present, as they carry it through cycles without a pair of
+///   fixes. About the Sun line only the commands are known.
 ///
 /// Pure and deterministic; Update allocates nothing. The run's memory is FdirState.
 
@@ -236,7 +236,8 @@ std::string DetectionLabels(std::span<const FdirEvent> events);
 std::optional<std::vector<FdirEvent>> ParseDetectionLabels(std::string_view text);
 
 /// The detection of each injected fault: the first event on its component at or after its
-/// start; `isolated` when that event named the fault's part (for the gyro, the gyro corrected or replaced).
+/// start; `isolated` when that event named the fault's part (for the gyro, the gyro
+/// corrected or replaced).
 struct FaultDetection {
   Fault fault;
   bool detected = false;
