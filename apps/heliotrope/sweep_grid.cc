@@ -63,10 +63,11 @@ const sim::Parameter& SweptParameter(std::string_view argument, const std::strin
         fmt::format("--key '{}': {} is the sweep's own (--cases, --seed): every point has the same",
                     io::Shorten(argument), key));
   }
-  if (!Numeric(p->kind) && p->kind != sim::Kind::kBool && p->kind != sim::Kind::kString) {
+  if (!Numeric(p->kind) && p->kind != sim::Kind::kBool && p->kind != sim::Kind::kString &&
+      p->kind != sim::Kind::kStrings) {
     throw SweepError(fmt::format(
         "--key '{}': {} holds more than one value; a sweep takes keys of one number, integer, "
-        "true/false or string",
+        "true/false or string, or a list of strings (each value then a one-item list)",
         io::Shorten(argument), key));
   }
   return *p;
@@ -142,9 +143,14 @@ SweepAxis ParseSweepKey(std::string_view argument) {
   }
   SweepAxis axis{
       std::string(argument.substr(0, equals)), std::string(argument.substr(equals + 1)), {}};
-  const bool range = axis.spec.find(':') != std::string::npos;
+  const bool colon = axis.spec.find(':') != std::string::npos;
+  const sim::Parameter& p =
+      SweptParameter(argument, axis.key, Split(axis.spec, colon ? ':' : ',').front());
+  // A list of strings takes one item per value, and its items may hold a ':' (fault classes:
+  // "cell:dead"); any other key with a ':' is a range.
+  axis.one_item_lists = p.kind == sim::Kind::kStrings;
+  const bool range = colon && !axis.one_item_lists;
   const std::vector<std::string> parts = Split(axis.spec, range ? ':' : ',');
-  const sim::Parameter& p = SweptParameter(argument, axis.key, parts.front());
   axis.values = range ? RangeValues(argument, p, parts) : ListValues(argument, p, parts);
   return axis;
 }
@@ -192,7 +198,10 @@ std::vector<std::vector<std::string>> SweepPoints(const std::vector<SweepAxis>& 
 std::vector<std::string> PointSets(const std::vector<SweepAxis>& axes,
                                    const std::vector<std::string>& values) {
   std::vector<std::string> sets;
-  for (std::size_t i = 0; i < axes.size(); ++i) sets.push_back(axes[i].key + "=" + values[i]);
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    sets.push_back(axes[i].key + "=" +
+                   (axes[i].one_item_lists ? "[" + io::JsonString(values[i]) + "]" : values[i]));
+  }
   return sets;
 }
 

@@ -28,10 +28,14 @@ struct SweepAxis {
   std::string key;                  ///< the configuration key, as given ("thrusters.thrust_n")
   std::string spec;                 ///< what followed '=', as given
   std::vector<std::string> values;  ///< the values, as TOML text for --set, in order
+  /// The key holds a list of strings (dispersion.fault_kinds): each value is one item, and
+  /// the point sets the one-item list of it (["cell:dead"]).
+  bool one_item_lists = false;
 };
 
 /// One --key argument, "KEY=START:STOP:STEP" or "KEY=v1,v2,...". A range needs a key that
-/// holds one number or integer; a list, any key of one number, integer, true/false or string.
+/// holds one number or integer; a list, any key of one number, integer, true/false or string,
+/// or a key of a list of strings, whose values are then one item each (and may hold ':').
 /// An unknown key is refused with the configuration reader's own message. Throws SweepError.
 SweepAxis ParseSweepKey(std::string_view argument);
 
@@ -42,7 +46,8 @@ std::vector<SweepAxis> ParseSweepGrid(const std::vector<std::string>& arguments)
 /// The grid's points in order (the last axis varying fastest): for each, one value per axis.
 std::vector<std::vector<std::string>> SweepPoints(const std::vector<SweepAxis>& axes);
 
-/// The point's settings, "KEY=VALUE" for each axis, as --set takes them.
+/// The point's settings, "KEY=VALUE" for each axis, as --set takes them (KEY=["VALUE"] for
+/// a key of a list of strings).
 std::vector<std::string> PointSets(const std::vector<SweepAxis>& axes,
                                    const std::vector<std::string>& values);
 

@@ -77,6 +77,38 @@ TEST(SweepTest, EachPointIsTheCampaignWithItsSet) {
   EXPECT_GT(failures, 0) << "the weak thruster should fail some cases, or the test proves little";
 }
 
+// The fault study's form (docs/envelope.md): one fault class per point, FDIR on and off. A
+// point holds only its class's faults and equals the campaign with its one-item list.
+TEST(SweepTest, AFaultClassPointIsTheCampaignWithThatClassAlone) {
+  const fs::path dir = TempDir() / "faults";
+  const std::string base =
+      "--cases 6 --seed 3 --threads 2 --set sim.time_limit_s=300 --set "
+      "dispersion.fault_probability=1 --set dispersion.fault_start_max_s=60";
+  const Result sweep = RunCli(
+      "sweep --key dispersion.fault_kinds=cell:dead,thruster:stuck_on --key "
+      "fdir.enabled=true,false " +
+      base + " --out " + dir.string());
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  const nlohmann::json points = nlohmann::json::parse(Slurp(dir / "sweep.json")).at("points");
+  ASSERT_EQ(points.size(), 4u);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::string kind = i < 2 ? "cell:dead" : "thruster:stuck_on";
+    EXPECT_EQ(points[i].at("values").at("dispersion.fault_kinds"), kind);
+    const fs::path point = dir / points[i].at("folder").get<std::string>();
+    const nlohmann::json by_fault = Untimed(point / "summary.json").at("by_fault");
+    EXPECT_EQ(by_fault.at(kind).at("trials"), 6) << kind;
+  }
+  const fs::path alone = TempDir() / "alone_stuck_on";
+  const Result campaign = RunCli("campaign " + base +
+                                 " --set 'dispersion.fault_kinds=[\"thruster:stuck_on\"]' --set "
+                                 "fdir.enabled=true --out " +
+                                 alone.string());
+  ASSERT_EQ(campaign.status, 0) << campaign.err;
+  const fs::path point = dir / points[2].at("folder").get<std::string>();
+  EXPECT_EQ(SortedRows(point / "cases.csv"), SortedRows(alone / "cases.csv"));
+  EXPECT_EQ(Untimed(point / "summary.json"), Untimed(alone / "summary.json"));
+}
+
 TEST(SweepTest, AnInterruptedSweepResumedGivesTheSameSweepCsv) {
   const fs::path whole = TempDir() / "whole", resumed = TempDir() / "resumed";
   const std::string args = "sweep " + kKey + " " + kBase;

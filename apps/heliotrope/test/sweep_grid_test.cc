@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "heliotrope/io/config.h"
+
 namespace heliotrope::cli {
 namespace {
 
@@ -54,6 +56,20 @@ TEST(SweepGridTest, ListsKeepTheirOrderAndNumbersAreWrittenShortest) {
   EXPECT_EQ(ParseSweepKey("thrusters.thrust_n=5,1.50,2e0").values, (Values{"5", "1.5", "2"}));
   EXPECT_EQ(ParseSweepKey("estimator.name=paper,model").values, (Values{"paper", "model"}));
   EXPECT_EQ(ParseSweepKey("dispersion.enabled=true,false").values, (Values{"true", "false"}));
+}
+
+TEST(SweepGridTest, AListOfStringsKeyTakesOneItemPerValueColonsAndAll) {
+  const std::vector<SweepAxis> axes =
+      ParseSweepGrid({"dispersion.fault_kinds=cell:dead,gyro:stuck", "fdir.enabled=true,false"});
+  ASSERT_EQ(axes[0].values, (Values{"cell:dead", "gyro:stuck"}));
+  const std::vector<Values> points = SweepPoints(axes);
+  ASSERT_EQ(points.size(), 4u);
+  const Values sets = PointSets(axes, points[3]);
+  EXPECT_EQ(sets, (Values{"dispersion.fault_kinds=[\"gyro:stuck\"]", "fdir.enabled=false"}));
+  EXPECT_EQ(PointFolder(3, axes, points[3]), "0003_fault_kinds=gyro_stuck_enabled=false");
+  // What the point sets reads back as the one-item list.
+  EXPECT_EQ(io::LoadConfig(std::nullopt, sets).dispersion.fault_kinds,
+            (Values{"gyro:stuck"}));
 }
 
 TEST(SweepGridTest, TwoKeysGiveTheirProductTheLastFastest) {
