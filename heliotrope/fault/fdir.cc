@@ -129,9 +129,20 @@ int OffTrackCell(const FdirModel& model, const sensor::Currents& currents,
 // (a grid from the brightest cell's reading at full scale to 1, then a golden-section
 // refinement around its best). With three lit faces some k nearly always fits (three
 // readings, two angles and k): there only the track tells a cell.
+//
+// The miss m(k) = k·R(c/k), R the model's best fit to the readings c/k (units of I_max),
+// changes slowly with k: R is 1-Lipschitz in the readings (each face's miss is), and c/k moves
+// by at most top/(I_max k²) per unit of k, so |m(k) − m(k_j)| <= |k − k_j|·(1 + R) with R
+// the larger of the two points' (at most max(m_j/k_j, tolerance/k_min) where m(k) could
+// still fit). A grid point's miss above the tolerance thus rules out a band of k around it;
+// once the bands cover [k_min, 1], no k fits and the rest of the search is skipped (a dead
+// or stuck cell: its miss is large at every k). Otherwise the grid is completed and refined
+// as described.
 constexpr int kDimGrid = 12;
 constexpr double kNoFit = std::numeric_limits<double>::infinity();
 constexpr int kDimRefine = 10;
+// The grid's points, coarse to fine: the ends, then halves, then the rest.
+constexpr std::array<int, kDimGrid> kDimOrder = {0, 11, 6, 3, 9, 1, 2, 4, 5, 7, 8, 10};
 
 bool DimmedSunExplains(const FdirModel& model, const sensor::Currents& currents) {
   const double i_max = model.sensor->params().i_max;
@@ -148,16 +159,49 @@ bool DimmedSunExplains(const FdirModel& model, const sensor::Currents& currents)
   };
   const double k_min = top / i_max;
   const double step = (1.0 - k_min) / kDimGrid;
-  double best_k = k_min, best = miss(k_min);
-  for (int j = 1; j < kDimGrid && best > tolerance; ++j) {
+  std::array<double, kDimGrid> m{};
+  std::array<bool, kDimGrid> done{};
+  // The half-width of the band of k that grid point j rules out (0: none).
+  const auto band = [&](int j) {
+    const double mj = m[static_cast<std::size_t>(j)];
+    if (!(mj > tolerance) || mj == kNoFit) return 0.0;
     const double k = k_min + step * j;
-    const double m = miss(k);
-    if (m < best) {
-      best = m;
-      best_k = k;
+    return (mj - tolerance) / (1.0 + std::max(mj / k, tolerance / k_min));
+  };
+  // Whether every k in [lo, hi] lies inside an evaluated point's band.
+  const auto covered = [&](double lo, double hi) {
+    double reach = lo;  // [lo, reach) is covered
+    for (bool grew = true; grew && !(reach > hi);) {
+      grew = false;
+      for (int j = 0; j < kDimGrid; ++j) {
+        if (!done[static_cast<std::size_t>(j)]) continue;
+        const double k = k_min + step * j, b = band(j);
+        if (k - b < reach && k + b > reach) reach = k + b, grew = true;
+      }
     }
+    return reach > hi;
+  };
+  const auto evaluate = [&](int j) {
+    m[static_cast<std::size_t>(j)] = miss(k_min + step * j);
+    done[static_cast<std::size_t>(j)] = true;
+    return m[static_cast<std::size_t>(j)] <= tolerance;
+  };
+  for (const int j : kDimOrder) {
+    if (covered(k_min + step * j, k_min + step * j)) continue;
+    if (evaluate(j)) return true;
   }
+  if (covered(k_min, 1.0)) return false;
+  for (int j = 0; j < kDimGrid; ++j) {  // the whole grid, for its best point
+    if (!done[static_cast<std::size_t>(j)] && evaluate(j)) return true;
+  }
+  int best_j = 0;
+  for (int j = 1; j < kDimGrid; ++j) {
+    if (m[static_cast<std::size_t>(j)] < m[static_cast<std::size_t>(best_j)]) best_j = j;
+  }
+  const double best_k = k_min + step * best_j;
+  double best = m[static_cast<std::size_t>(best_j)];
   double lo = std::max(k_min, best_k - step), hi = std::min(1.0, best_k + step);
+  if (covered(lo, hi)) return false;
   constexpr double kGolden = 0.6180339887498949;
   for (int j = 0; j < kDimRefine && best > tolerance; ++j) {
     const double a = hi - kGolden * (hi - lo), b = lo + kGolden * (hi - lo);
@@ -189,8 +233,11 @@ void MonitorCells(const FdirModel& model, double t_s, const sensor::Currents& cu
     if (off >= 0) bits = static_cast<std::uint8_t>(1U << off);
   }
   const bool inconsistent = estimate.status == estimation::EstimateStatus::kInconsistent;
-  if (bits == 0 && inconsistent && !DimmedSunExplains(model, currents))
-    bits = SuspectBits(model.isolator->Isolate(currents));
+  if (bits == 0 && inconsistent) {
+    // (The dimmed-Sun test, the dearer, only for a reading that names suspects.)
+    const std::uint8_t suspects = SuspectBits(model.isolator->Isolate(currents));
+    if (suspects != 0 && !DimmedSunExplains(model, currents)) bits = suspects;
+  }
   if (bits == 0) {
     // No suspect: the count starts again (a cell fault shows in every cycle it can).
     state->cell_count = 0;
