@@ -5,37 +5,12 @@
 #include <limits>
 
 #include "heliotrope/math/angles.h"
+#include "heliotrope/math/roots.h"
 
 namespace heliotrope::estimation {
 namespace {
 
 constexpr int kGrid = 16;        // samples of X = cos α over the shaded band
-constexpr int kIterations = 40;  // of the Illinois method; it stops at a bracket of 1e-15
-
-// A root of a continuous f on [lo, hi], where f(lo) and f(hi) have opposite signs: the
-// Illinois variant of regula falsi, superlinear where bisection is linear.
-template <typename F>
-double Bisect(F&& f, double lo, double hi) {
-  double f_lo = f(lo), f_hi = f(hi);
-  int side = 0;
-  for (int k = 0; k < kIterations && hi - lo > 1e-15; ++k) {
-    double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-    const double fx = f(x);
-    if (fx == 0.0) return x;
-    if ((fx > 0.0) == (f_lo > 0.0)) {
-      lo = x, f_lo = fx;
-      if (side == -1) f_hi *= 0.5;
-      side = -1;
-    } else {
-      hi = x, f_hi = fx;
-      if (side == 1) f_lo *= 0.5;
-      side = 1;
-    }
-  }
-  return std::abs(f_lo) < std::abs(f_hi) ? lo : hi;
-}
-
 double MaxPairAngle(const SunEstimate& e) {
   double spread = 0.0;
   for (int i = 0; i < e.n_candidates; ++i) {
@@ -422,7 +397,7 @@ int ModelEstimator::TwoFaceRoots(double ga, double gb, std::array<double, 6>* ro
   for (int k = 1; k <= kGrid; ++k) {
     const double x = x_m * static_cast<double>(k) / kGrid;
     const double fx = f(x);
-    if ((fx > 0.0) != (f_prev > 0.0)) add(Bisect(f, x_prev, x));
+    if ((fx > 0.0) != (f_prev > 0.0)) add(IllinoisRoot(f, x_prev, x));
     if (std::abs(fx) < best_f) best_f = std::abs(fx), best_x = x;
     x_prev = x, f_prev = fx;
   }
@@ -468,7 +443,7 @@ double ModelEstimator::OneFaceMiddle(double ga) const {
     return sensor_.IlluminationFromCosAlpha(x) * (x * cb + s * sb) - ga;
   };
   const double x_beta = std::cos(beta);
-  return h(x_beta) <= 0.0 ? x_beta : Bisect(h, 1e-12, x_beta);
+  return h(x_beta) <= 0.0 ? x_beta : IllinoisRoot(h, 1e-12, x_beta);
 }
 
 double ModelEstimator::OneFaceArcEnd(double ga, double x0) const {
@@ -497,7 +472,7 @@ double ModelEstimator::OneFaceArcEnd(double ga, double x0) const {
     }
     inside = x;
   }
-  return found ? Bisect(slack, inside, outside) : inside;
+  return found ? IllinoisRoot(slack, inside, outside) : inside;
 }
 
 }  // namespace heliotrope::estimation

@@ -6,13 +6,14 @@
 
 #include "heliotrope/estimation/model_estimator.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/math/roots.h"
 
 namespace heliotrope::estimation {
 namespace {
 
 constexpr int kArcSamples = 32;  // of ψ around the lit face's normal
 constexpr int kRhoSamples = 16;  // of ρ, the angle from the normal, for the first crossing
-constexpr int kBisections = 48;  // of ρ and of ψ; both stop at a bracket of 1e-13
+constexpr int kBisections = 48;  // of ψ; it stops at a bracket of 1e-13
 
 // The point of [lo, hi] where `inside` turns from true (at lo) to false (at hi): bisection.
 template <typename F>
@@ -156,18 +157,18 @@ bool ModelEstimator::ArcPoint(int a, double g, int x, double psi, Eigen::Vector3
   const auto at = [&](double rho) {
     return Eigen::Vector3d(std::cos(rho) * n + std::sin(rho) * t);
   };
-  const auto above = [&](double rho) {
-    return sensor_.IlluminationFromCosAlpha(at(rho).x()) * std::cos(rho) > g;
+  const auto excess = [&](double rho) {
+    return sensor_.IlluminationFromCosAlpha(at(rho).x()) * std::cos(rho) - g;
   };
   double lo = 0.0;
   bool found = false;
   for (int k = 1; k <= kRhoSamples && !found; ++k) {
     const double rho = kHalfPi * k / kRhoSamples;
-    if (above(rho)) {
+    if (excess(rho) > 0.0) {
       lo = rho;
     } else {
-      found = above(lo);
-      if (found) lo = BisectEdge(above, lo, rho);
+      found = excess(lo) > 0.0;
+      if (found) lo = IllinoisRoot(excess, lo, rho);
     }
   }
   *s = UnitOrBoresight(at(lo));
