@@ -139,6 +139,7 @@ int OffTrackCell(const FdirModel& model, const sensor::Currents& currents,
 // or stuck cell: its miss is large at every k). Otherwise the grid is completed and refined
 // as described.
 constexpr int kDimGrid = 12;
+
 constexpr double kNoFit = std::numeric_limits<double>::infinity();
 constexpr int kDimRefine = 10;
 // The grid's points, coarse to fine: the ends, then halves, then the rest.
@@ -618,6 +619,32 @@ bool RateKnown(const FdirModel& model, const FdirState& state) {
          state.cycles - state.sun_rate_cycle <= 2L * model.sun_rate_window;
 }
 
+// The direction the lit faces' readings give alone, n_n · v = g_n solved for v (least squares
+// with four): a common dimming scales v, not its direction. `otherwise` with fewer than three.
+Eigen::Vector3d ScaleFreeDirection(const FdirModel& model, const sensor::Currents& currents,
+                                   int excluded, const Eigen::Vector3d& otherwise) {
+  estimation::SunEstimate unused;
+  estimation::LitReadings r;
+  if (!estimation::ReadCurrentsExcluding(currents, model.sensor->params().i_max, excluded,
+                                         &unused, &r) ||
+      r.count < 3)
+    return otherwise;
+  Eigen::Vector3d v;
+  if (r.count == 4) {
+    v = estimation::FourFaceLeastSquares(*model.sensor, r.g);
+  } else {
+    Eigen::Matrix3d rows;
+    Eigen::Vector3d rhs;
+    for (int k = 0; k < 3; ++k) {
+      const auto n = static_cast<std::size_t>(r.faces[static_cast<std::size_t>(k)]);
+      rows.row(k) = model.sensor->normals()[n].transpose();
+      rhs[k] = r.g[n];
+    }
+    v = rows.partialPivLu().solve(rhs);
+  }
+  return v.norm() > 0.0 ? Eigen::Vector3d(v.normalized()) : otherwise;
+}
+
 void MonitorSensors(const FdirModel& model, double t_s, const sensor::Currents& currents,
                     const estimation::SunEstimate& estimate, const Eigen::Vector3d& w_gyro_S,
                     FdirState* state) {
@@ -635,8 +662,12 @@ void MonitorSensors(const FdirModel& model, double t_s, const sensor::Currents& 
   fix.q = state->q;
   fix.s_S = e.sun_S;
   // A fix: a unique estimate from three or more lit faces (the arc of one face, and the
-  // ambiguities near the field's edge, lean on the gyro themselves).
-  fix.valid = e.ok() && e.unique && !e.arc && e.lit >= 3;
+  // ambiguities near the field's edge, lean on the gyro themselves), near the direction the
+  // lit faces give alone. A penumbra dims every face alike, which the full-light model may
+  // fit as a grazing Sun far from that direction (docs/faults.md, "False alarms").
+  fix.valid = e.ok() && e.unique && !e.arc && e.lit >= 3 &&
+              AngleBetween(e.sun_S, ScaleFreeDirection(model, currents, state->excluded_face,
+                                                       e.sun_S)) <= model.params.fix_scale_free_rad;
   fix.lit = 0;
   const double lit_floor = model.params.gyro_fix_min_current * model.sensor->params().i_max;
   for (int n = 0; n < 4; ++n) {

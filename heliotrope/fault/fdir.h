@@ -60,6 +60,10 @@ struct FdirParams {
   /// [rad] the largest angle between a suspect's three-cell estimate and where the gyro carried
   /// the last good fix, for that suspect to be the one excluded
   double cell_track_rad = 0.08726646259971647;  // 5°
+  /// [rad] a fix (for the cell track and the gyro check) whose estimate lies farther than
+  /// this from the lit faces' scale-free direction is not a good fix: a dimmed Sun fitted at
+  /// full light (a penumbra read as a grazing Sun)
+  double fix_scale_free_rad = 0.03490658503988659;  // 2°
   /// [× I_max] a cell whose reading misses what the sensor model gives at the predicted Sun
   /// by more than this, while the other three miss by less than half of it, is suspected
   double cell_miss = 0.15;

@@ -399,6 +399,11 @@ std::vector<Parameter> FdirRows() {
                               Positive(kMaxTimeS),
                               "cells: the last good fix, carried by the gyro, predicts the "
                               "currents for this long"),
+      P<&F::fix_scale_free_rad>("fdir.fix_scale_free_deg", "fix_scale_free_rad", kDegU,
+                                Positive(180.0),
+                                "fixes: an estimate farther than this from the direction its lit "
+                                "faces give alone (the\nsame with any common dimming) is no good "
+                                "fix for the cell track or the gyro check"),
       P<&F::cell_miss>("fdir.cell_miss", "cell_miss", kImax, Between(0.0, 1.0),
                        "cells: one cell this far from its predicted current, the other three "
                        "within half of it, is a suspect"),

@@ -189,6 +189,7 @@ const std::vector<KeyRow>& Rows() {
       {"fdir.valves_closable", {"0"}, "false"},
       {"fdir.valve_test_s", {"0", "10000001"}, "3"},
       {"fdir.gyro_window_s", {"0", "10000001"}, "3"},
+      {"fdir.fix_scale_free_deg", {"0", "181"}, "3"},
       {"fdir.gyro_fix_min_current", {"-0.1", "1.1"}, "0.1"},
       {"fdir.gyro_threshold_deg_s", {"0", "361"}, "0.3"},
       {"fdir.gyro_confirm_s", {"0", "10000001"}, "1"},

@@ -284,6 +284,8 @@ std::vector<ValueRow> OrbitRows() {
       {"fdir.valve_test_s", "3", [](const Config& c) { EXPECT_EQ(c.scenario.fdir.valve_test_s, 3.0); }},
       {"fdir.gyro_window_s", "3",
        [](const Config& c) { EXPECT_EQ(c.scenario.fdir.gyro_window_s, 3.0); }},
+      {"fdir.fix_scale_free_deg", "3",
+       [=](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.fdir.fix_scale_free_rad, 3 * deg); }},
       {"fdir.gyro_fix_min_current", "0.1",
        [](const Config& c) { EXPECT_EQ(c.scenario.fdir.gyro_fix_min_current, 0.1); }},
       {"fdir.gyro_threshold_deg_s", "0.3",

@@ -114,27 +114,44 @@ TEST(FdirRunTest, ANoisyTestTurnRaisesNoDetectionWithAnyEstimator) {
   }
 }
 
-// The lunar orbit of scenarios/lunar_orbit.toml, three of its campaign's cases (seed 1) that
-// leave an eclipse near the boresight: the penumbra dims every cell alike, readings no full
-// Sun explains, which a dimmed one does. No cell is blamed (each once was).
-TEST(FdirRunTest, APenumbraIsNotTakenForAFaultyCell) {
+// The lunar orbit of scenarios/lunar_orbit.toml and its campaign's dispersion.
+struct LunarOrbit {
   Scenario base;
-  base.orbit.central_body = "moon";
-  base.orbit.epoch_utc = "2023-08-17T12:00:00Z";
-  base.orbit.semi_major_axis_km = 1837.4;
-  base.orbit.eccentricity = 0.0;
-  base.orbit.inclination_rad = DegToRad(71.215);
-  base.orbit.raan_rad = DegToRad(141.610);
-  base.time_limit_s = 7200.0;
   campaign::DispersionParams dispersion;
-  dispersion.epoch_window_s = 35.0 * 86400.0;
-  for (long k : {0L, 2L, 53L}) {
+  LunarOrbit() {
+    base.orbit.central_body = "moon";
+    base.orbit.epoch_utc = "2023-08-17T12:00:00Z";
+    base.orbit.semi_major_axis_km = 1837.4;
+    base.orbit.eccentricity = 0.0;
+    base.orbit.inclination_rad = DegToRad(71.215);
+    base.orbit.raan_rad = DegToRad(141.610);
+    base.time_limit_s = 7200.0;
+    dispersion.epoch_window_s = 35.0 * 86400.0;
+  }
+};
+
+void ExpectNoDetectionThroughEclipses(const std::vector<long>& cases) {
+  const LunarOrbit lunar;
+  for (long k : cases) {
     SCOPED_TRACE(k);
-    const RunResult r = RunSimulation(campaign::MakeCase(base, dispersion, 1, k));
+    const RunResult r = RunSimulation(campaign::MakeCase(lunar.base, lunar.dispersion, 1, k));
     EXPECT_GT(r.eclipse_s, 0.0);
     EXPECT_TRUE(r.fdir_events.empty()) << fault::DetectionLabels(r.fdir_events);
     EXPECT_TRUE(r.success);
   }
+}
+
+// Three of the lunar campaign's cases (seed 1) that leave an eclipse near the boresight: the
+// penumbra dims every cell alike, readings no full Sun explains, which a dimmed one does. No
+// cell is blamed (each once was).
+TEST(FdirRunTest, APenumbraIsNotTakenForAFaultyCell) { ExpectNoDetectionThroughEclipses({0, 2, 53}); }
+
+// Three more (seed 1): leaving an eclipse with three faces lit, the dim readings fit a grazing
+// Sun at full light, tens of degrees from the direction the faces give alone; taken as a good
+// fix, that wrong direction made the track blame a cell once the light was full (case 538
+// then failed). A fix must lie near its faces' scale-free direction (fdir.fix_scale_free_deg).
+TEST(FdirRunTest, ADimmedSunFittedAtFullLightIsNoGoodFix) {
+  ExpectNoDetectionThroughEclipses({538, 1145, 1730});
 }
 
 // Nothing is detected before the fault starts, and what is detected is on the faulty component.
