@@ -296,19 +296,7 @@ void ModelEstimator::ClosedForm(const LitReadings& readings, SunEstimate* out) c
   const std::array<int, 4>& lit = readings.faces;
   if (e.lit >= 3) {
     // n_n · v = g_n on the lit faces; K only scales v.
-    Eigen::Vector3d v;
-    if (e.lit == 4) {
-      v = FourFaceLeastSquares(sensor_, g);
-    } else {
-      Eigen::Matrix3d rows;
-      Eigen::Vector3d rhs;
-      for (int r = 0; r < 3; ++r) {
-        rows.row(r) = sensor_.normals()[static_cast<std::size_t>(lit[static_cast<std::size_t>(r)])]
-                          .transpose();
-        rhs[r] = g[static_cast<std::size_t>(lit[static_cast<std::size_t>(r)])];
-      }
-      v = rows.partialPivLu().solve(rhs);
-    }
+    const Eigen::Vector3d v = LitFacesSolution(sensor_, readings);
     e.sun_S = UnitOrBoresight(v);
     e.candidates[0] = e.sun_S;
     e.n_candidates = 1;

@@ -175,6 +175,18 @@ Eigen::Vector3d FourFaceLeastSquares(const sensor::PyramidSensor& sensor,
           (g[2] - g[3]) / (2.0 * sensor.sin_beta()), (g[0] - g[1]) / (2.0 * sensor.sin_beta())};
 }
 
+Eigen::Vector3d LitFacesSolution(const sensor::PyramidSensor& sensor, const LitReadings& readings) {
+  if (readings.count == 4) return FourFaceLeastSquares(sensor, readings.g);
+  Eigen::Matrix3d rows;
+  Eigen::Vector3d rhs;
+  for (int r = 0; r < 3; ++r) {
+    const auto n = static_cast<std::size_t>(readings.faces[static_cast<std::size_t>(r)]);
+    rows.row(r) = sensor.normals()[n].transpose();
+    rhs[r] = readings.g[n];
+  }
+  return rows.partialPivLu().solve(rhs);
+}
+
 Eigen::Vector3d UnitOrBoresight(const Eigen::Vector3d& v) {
   return TryNormalize(v).value_or(Eigen::Vector3d::UnitX());
 }

@@ -148,6 +148,11 @@ bool ReadCurrentsExcluding(const sensor::Currents& currents, double i_max, int e
 Eigen::Vector3d FourFaceLeastSquares(const sensor::PyramidSensor& sensor,
                                      const std::array<double, 4>& g);
 
+/// n_n · v = g_n on the lit faces of `readings`, three or four of them (least squares with
+/// four: FourFaceLeastSquares), solved for v: the Sun's direction times K, so a common dimming
+/// of the readings scales v and keeps its direction. Not normalised. Needs readings.count >= 3.
+Eigen::Vector3d LitFacesSolution(const sensor::PyramidSensor& sensor, const LitReadings& readings);
+
 /// One control cycle's input to an estimator: the four currents and, for the estimators
 /// that keep a history, the measured body rate expressed in S and the time since the last
 /// reading. The snapshot estimators read the currents alone.

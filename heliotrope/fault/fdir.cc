@@ -629,19 +629,7 @@ Eigen::Vector3d ScaleFreeDirection(const FdirModel& model, const sensor::Current
                                          &unused, &r) ||
       r.count < 3)
     return otherwise;
-  Eigen::Vector3d v;
-  if (r.count == 4) {
-    v = estimation::FourFaceLeastSquares(*model.sensor, r.g);
-  } else {
-    Eigen::Matrix3d rows;
-    Eigen::Vector3d rhs;
-    for (int k = 0; k < 3; ++k) {
-      const auto n = static_cast<std::size_t>(r.faces[static_cast<std::size_t>(k)]);
-      rows.row(k) = model.sensor->normals()[n].transpose();
-      rhs[k] = r.g[n];
-    }
-    v = rows.partialPivLu().solve(rhs);
-  }
+  const Eigen::Vector3d v = estimation::LitFacesSolution(*model.sensor, r);
   return v.norm() > 0.0 ? Eigen::Vector3d(v.normalized()) : otherwise;
 }
 
