@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kArcSamples = 32;  // of ψ around the lit face's normal
 constexpr int kRhoSamples = 16;  // of ρ, the angle from the normal, for the first crossing
-constexpr int kBisections = 48;  // of ψ; it stops at a bracket of 1e-13
+constexpr int kBisections = 48;  // of ψ, and of X for opposite faces; stops at a bracket of 1e-13
 
 // The point of [lo, hi] where `inside` turns from true (at lo) to false (at hi): bisection.
 template <typename F>

@@ -139,7 +139,6 @@ int OffTrackCell(const FdirModel& model, const sensor::Currents& currents,
 // or stuck cell: its miss is large at every k). Otherwise the grid is completed and refined
 // as described.
 constexpr int kDimGrid = 12;
-
 constexpr double kNoFit = std::numeric_limits<double>::infinity();
 constexpr int kDimRefine = 10;
 // The grid's points, coarse to fine: the ends, then halves, then the rest.
