@@ -40,6 +40,7 @@ add_library(heliotrope
   environment/ephemeris.cc
   environment/orbit.cc
   environment/eclipse.cc
+  environment/albedo.cc
   environment/environment.cc
   fault/fault.cc
   fault/fdir.cc

@@ -1,0 +1,209 @@
+#include "heliotrope/environment/albedo.h"
+
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/environment/environment.h"
+#include "heliotrope/math/angles.h"
+#include "heliotrope/math/quadrature.h"
+#include "heliotrope/testing/generators.h"
+
+namespace heliotrope::environment {
+namespace {
+
+using sensor::Currents;
+using sensor::PyramidSensor;
+
+const PyramidSensor& Sensor() {
+  static const PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  return sensor;
+}
+
+// The defining integral taken independently of the library's rings and arcs: over the
+// directions w from the spacecraft, in polar angles (θ, φ) around the nadir, each ray meeting
+// the sphere at its near point, the cell's answer from sensor::MeasureCurrents itself, and
+// adaptive Gauss–Kronrod in both angles (cut into many parts first so that no narrow sliver
+// of a face's view falls between the first rule's points).
+Currents DirectIntegral(const AlbedoView& view, double albedo) {
+  const Eigen::Vector3d nadir = view.body_S;
+  const Eigen::Vector3d e1 = nadir.unitOrthogonal(), e2 = nadir.cross(e1);
+  const double k = view.sin_angular_radius, theta_m = std::asin(k);
+  Currents out{};
+  for (int n = 0; n < 4; ++n) {
+    auto ring = [&](double theta) {
+      const double st = std::sin(theta), ct = std::cos(theta);
+      const double t = ct - std::sqrt(std::max(0.0, k * k - st * st));  // d = 1
+      auto along = [&](double phi) {
+        const Eigen::Vector3d w = ct * nadir + st * (std::cos(phi) * e1 + std::sin(phi) * e2);
+        const double cos_i = (t * w - nadir).dot(view.sun_S) / k;  // (P − C) / R · s
+        return cos_i > 0.0 ? cos_i * sensor::MeasureCurrents(Sensor(), w)[n] : 0.0;
+      };
+      return st * IntegrateAdaptive(along, 0.0, kTwoPi, 1e-12, 48);
+    };
+    out[n] = albedo / kPi * IntegrateAdaptive(ring, 0.0, theta_m, 1e-11, 12);
+  }
+  return out;
+}
+
+// ∫ cos i cos ε dΩ / π over a whole disc at zero phase (the Sun behind the spacecraft) for a
+// cosine detector facing the body's centre, in closed form (x = cos γ):
+//   2 k² ∫_k^1 x (1 − k x)(x − k) / (1 + k² − 2 k x)² dx
+//     = (4k⁴ + 2k³ + 2k + (1 − k²)² ln((1 − k)/(1 + k))) / (8k),
+// which tends to Lambert's (2/3) k² far away. A detector tilted by τ that still sees the whole
+// disc gets cos τ times it (the tilt's other component integrates to zero by symmetry).
+double FacingZeroPhase(double k) {
+  return (4 * std::pow(k, 4) + 2 * std::pow(k, 3) + 2 * k +
+          std::pow(1 - k * k, 2) * std::log((1 - k) / (1 + k))) / (8 * k);
+}
+
+TEST(ReflectedCurrentsTest, WholeDiscInViewMatchesTheClosedForm) {
+  // The body on the boresight from 5,000 km above the Moon: the disc is 14.9° in radius, so
+  // every direction in it is within α_M (K = 1) and within β + 14.9° = 82.7° < ε_PR of each
+  // face's normal: each face is a bare cosine detector tilted by β from the nadir.
+  const double rho = 0.12;
+  const AlbedoView view = MakeAlbedoView(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+                                         kMoonRadiusKm, kMoonRadiusKm + 5000.0);
+  const double want = rho * Sensor().cos_beta() * FacingZeroPhase(view.sin_angular_radius);
+  const Currents fast = ReflectedCurrents(Sensor(), view, rho);
+  const Currents reference = ReflectedCurrents(Sensor(), view, rho, kAlbedoReference);
+  for (int n = 0; n < 4; ++n) {
+    EXPECT_NEAR(fast[n], want, 1e-5 * want) << "face " << n + 1;
+    EXPECT_NEAR(reference[n], want, 1e-12 * want) << "face " << n + 1;
+  }
+  // Far away the closed form is Lambert's (2/3) k², the law the next test checks.
+  EXPECT_NEAR(FacingZeroPhase(1e-3), 2.0 / 3.0 * 1e-6, 1e-9);
+}
+
+TEST(ReflectedCurrentsTest, AFarBodyFollowsLambertsPhaseLaw) {
+  // A sphere far away (k = 1e-4) reflects (2/3) ρ k² Φ(g) of the irradiance towards the
+  // spacecraft, Φ(g) = (sin g + (π − g) cos g) / π at phase angle g; the cells answer to it as
+  // to a star in its direction.
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::Vector3d body(normal(random), normal(random), normal(random));
+    const Eigen::Vector3d sun(normal(random), normal(random), normal(random));
+    const AlbedoView view = MakeAlbedoView(body, sun, 1.0, 1e4);
+    const double g = AngleBetween(view.sun_S, -view.body_S);
+    const double phase = (std::sin(g) + (kPi - g) * std::cos(g)) / kPi;
+    const Currents point = sensor::MeasureCurrents(Sensor(), view.body_S);
+    const Currents got = ReflectedCurrents(Sensor(), view, 1.0, kAlbedoReference);
+    for (int n = 0; n < 4; ++n) {
+      const double want = 2.0 / 3.0 * 1e-8 * phase * point[n];
+      // The cell's answer varies across the 0.01°-wide disc (and jumps at its cut-off).
+      EXPECT_NEAR(got[n], want, 1e-3 * want + 1e-13) << trial << " face " << n + 1;
+    }
+  }
+}
+
+TEST(ReflectedCurrentsTest, NothingInViewGivesExactlyZero) {
+  const double h = 100.0;
+  // The body behind the sensor (its disc more than 90° from the boresight).
+  auto behind = MakeAlbedoView(-Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+                               kMoonRadiusKm, kMoonRadiusKm + h);
+  EXPECT_EQ(ReflectedCurrents(Sensor(), behind, 1.0), (Currents{0, 0, 0, 0}));
+  // The night side: the Sun behind the body as seen from the spacecraft.
+  auto night = MakeAlbedoView(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), kMoonRadiusKm,
+                              kMoonRadiusKm + h);
+  EXPECT_EQ(ReflectedCurrents(Sensor(), night, 1.0), (Currents{0, 0, 0, 0}));
+  EXPECT_EQ(LitVisibleFraction(night), 0.0);
+  // From 1,000 km the disc is 39.4° in radius. Centred on face 1's normal, it is 135.6° from
+  // face 2's, beyond ε_PR + 39.4°: face 2 gets exactly 0, face 1 its fill.
+  const Eigen::Vector3d n1 = Sensor().normals()[0], n2 = Sensor().normals()[1];
+  auto lit = MakeAlbedoView(n1, -n1, kMoonRadiusKm, kMoonRadiusKm + 1000.0);
+  const Currents c = ReflectedCurrents(Sensor(), lit, 1.0);
+  ASSERT_GT(AngleBetween(n2, lit.body_S), Sensor().params().eps_pr + std::asin(lit.sin_angular_radius));
+  EXPECT_EQ(c[1], 0.0);
+  EXPECT_GT(c[0], 0.01);
+}
+
+TEST(ReflectedCurrentsTest, ReferenceQuadratureMatchesTheDirectIntegral) {
+  // Geometries that cross every boundary: the terminator, the cut-off, the baffle's α_M and
+  // the 90° limit within the disc, from 10 km to 10,000 km above the Moon.
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> log_height(1.0, 4.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Eigen::Vector3d body(normal(random), normal(random), normal(random));
+    const Eigen::Vector3d sun(normal(random), normal(random), normal(random));
+    const double h = std::pow(10.0, log_height(random));
+    const AlbedoView view = MakeAlbedoView(body, sun, kMoonRadiusKm, kMoonRadiusKm + h);
+    const Currents want = DirectIntegral(view, 1.0);
+    const Currents got = ReflectedCurrents(Sensor(), view, 1.0, kAlbedoReference);
+    for (int n = 0; n < 4; ++n) {
+      EXPECT_NEAR(got[n], want[n], 1e-7) << "trial " << trial << " face " << n + 1 << " h " << h;
+    }
+  }
+}
+
+// The default quadrature against the reference, over the whole space of geometries: within 1 %
+// of the current or 1e-5 I_max, whichever is larger, at albedo 1 (the worst case: the error
+// scales with ρ).
+RC_GTEST_PROP(ReflectedCurrentsProperty, DefaultQuadratureIsWithinOnePercentOrTenMicro, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, kPi);
+  const double log_height = *testing::UniformReal(0.0, 5.0);  // 1 km to 100,000 km
+  const AlbedoView view =
+      MakeAlbedoView(body, sun, kMoonRadiusKm, kMoonRadiusKm + std::pow(10.0, log_height));
+  const Currents fast = ReflectedCurrents(Sensor(), view, 1.0);
+  const Currents reference = ReflectedCurrents(Sensor(), view, 1.0, kAlbedoReference);
+  for (int n = 0; n < 4; ++n) {
+    RC_ASSERT(std::isfinite(fast[n]) && fast[n] >= 0.0);
+    RC_ASSERT(std::abs(fast[n] - reference[n]) <= std::max(0.01 * reference[n], 1e-5));
+  }
+}
+
+// A quarter turn about the boresight carries face 3 onto face 1, 1 onto 4, 4 onto 2, 2 onto 3.
+RC_GTEST_PROP(ReflectedCurrentsProperty, AQuarterTurnAboutTheBoresightPermutesTheFaces, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, kPi);
+  const double h = std::pow(10.0, *testing::UniformReal(1.0, 4.0));
+  const Eigen::Matrix3d quarter = Eigen::AngleAxisd(kHalfPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // The rings' azimuths start elsewhere in the turned geometry, so the two agree to the
+  // quadrature's accuracy, not to the last bit.
+  const Currents a = ReflectedCurrents(
+      Sensor(), MakeAlbedoView(body, sun, kMoonRadiusKm, kMoonRadiusKm + h), 1.0, kAlbedoReference);
+  const Currents b = ReflectedCurrents(
+      Sensor(), MakeAlbedoView(quarter * body, quarter * sun, kMoonRadiusKm, kMoonRadiusKm + h), 1.0,
+      kAlbedoReference);
+  const double tolerance = 1e-7;
+  RC_ASSERT(std::abs(b[0] - a[2]) <= tolerance);
+  RC_ASSERT(std::abs(b[3] - a[0]) <= tolerance);
+  RC_ASSERT(std::abs(b[1] - a[3]) <= tolerance);
+  RC_ASSERT(std::abs(b[2] - a[1]) <= tolerance);
+}
+
+TEST(LitVisibleFractionTest, FullHalfAndNew) {
+  const double h = 100.0;
+  const Eigen::Vector3d nadir = -Eigen::Vector3d::UnitZ();
+  auto at = [&](const Eigen::Vector3d& sun) {
+    return LitVisibleFraction(MakeAlbedoView(nadir, sun, kMoonRadiusKm, kMoonRadiusKm + h));
+  };
+  EXPECT_NEAR(at(-nadir), 1.0, 1e-12);             // the Sun behind the spacecraft: full
+  EXPECT_NEAR(at(Eigen::Vector3d::UnitX()), 0.5, 1e-9);  // the terminator through the nadir
+  EXPECT_EQ(at(nadir), 0.0);                       // the Sun behind the body
+  // Monotone in the Sun's angle from the zenith.
+  double previous = 1.0;
+  for (double deg = 0.0; deg <= 180.0; deg += 2.5) {
+    const double f =
+        at(std::cos(DegToRad(deg)) * -nadir + std::sin(DegToRad(deg)) * Eigen::Vector3d::UnitX());
+    EXPECT_LE(f, previous + 1e-12) << deg;
+    previous = f;
+  }
+}
+
+TEST(MakeAlbedoViewTest, RefusesASpacecraftInsideTheBody) {
+  EXPECT_THROW(MakeAlbedoView(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), 1737.4, 1737.4),
+               ParameterError);
+  EXPECT_THROW(MakeAlbedoView(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), 0.0, 10.0),
+               ParameterError);
+  EXPECT_THROW(MakeAlbedoView(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 1.0, 10.0),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace heliotrope::environment
