@@ -18,6 +18,7 @@ add_executable(heliotrope_cli
   cmd_reproduce.cc
   cmd_ephemeris.cc
   cmd_environment.cc
+  cmd_albedo.cc
   campaign_report.cc
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope

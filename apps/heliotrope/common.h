@@ -169,5 +169,6 @@ void AddReportCommand(CLI::App& app);
 void AddReproduceCommand(CLI::App& app);
 void AddEphemerisCommand(CLI::App& app);
 void AddEnvironmentCommand(CLI::App& app);
+void AddAlbedoCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

@@ -63,6 +63,7 @@ void AddCommands(CLI::App& app) {
   AddReproduceCommand(app);
   AddEphemerisCommand(app);
   AddEnvironmentCommand(app);
+  AddAlbedoCommand(app);
 }
 
 // CLI11 would call an unknown command a missing one; say what was typed instead.

@@ -26,6 +26,7 @@ enum class Group : std::uint8_t {
   kCampaign,    ///< CampaignParams
   kOrbit,       ///< environment::OrbitParams (Scenario::orbit)
   kFdir,        ///< fault::FdirParams (Scenario::fdir)
+  kAlbedo,      ///< environment::AlbedoParams (Scenario::albedo)
 };
 
 /// Checks each member of `group` in `object` against its range (in SI) and throws

@@ -20,48 +20,78 @@ struct Harmonic {
   double At(double cos_phi, double sin_phi) const { return a0 + a1 * cos_phi + a2 * sin_phi; }
 };
 
-// Where a Harmonic exceeds a level on [−π, π): nowhere, everywhere, or on the arc
-// (centre − half, centre + half).
+// A point on the ring: its azimuth φ and cos φ, sin φ.
+struct Azimuth {
+  double phi, c, s;
+};
+
+// Where a Harmonic exceeds a level: nowhere, everywhere, or on the arc from `lo` to `hi`
+// (centre ∓ half, in [−2π, 2π]), with the ends' cosines and sines from the centre's and the
+// half-width's without further trigonometry.
 struct Arc {
   enum Kind { kNone, kAll, kPart } kind;
-  double lo = 0.0, hi = 0.0;
+  Azimuth lo{}, hi{};
 };
 
 Arc Above(const Harmonic& h, double level) {
-  const double amplitude = std::hypot(h.a1, h.a2);
+  const double amplitude = std::sqrt(h.a1 * h.a1 + h.a2 * h.a2);
   if (!(amplitude > 0.0)) return {h.a0 > level ? Arc::kAll : Arc::kNone};
   const double q = (level - h.a0) / amplitude;
   if (q <= -1.0) return {Arc::kAll};
   if (q >= 1.0) return {Arc::kNone};
   const double centre = std::atan2(h.a2, h.a1), half = std::acos(q);
-  return {Arc::kPart, centre - half, centre + half};
+  const double cc = h.a1 / amplitude, sc = h.a2 / amplitude, ch = q, sh = std::sqrt((1.0 - q) * (1.0 + q));
+  return {Arc::kPart,
+          {centre - half, cc * ch + sc * sh, sc * ch - cc * sh},
+          {centre + half, cc * ch - sc * sh, sc * ch + cc * sh}};
 }
 
-// ∫ a(φ) b(φ) dφ for two harmonics: the antiderivative.
-double ProductAntiderivative(const Harmonic& a, const Harmonic& b, double phi) {
-  const double c = std::cos(phi), s = std::sin(phi);
-  return a.a0 * b.a0 * phi + (a.a0 * b.a1 + a.a1 * b.a0) * s - (a.a0 * b.a2 + a.a2 * b.a0) * c +
-         0.5 * (a.a1 * b.a1 + a.a2 * b.a2) * phi + 0.5 * (a.a1 * b.a1 - a.a2 * b.a2) * s * c +
-         0.5 * (a.a1 * b.a2 + a.a2 * b.a1) * s * s;
+// ∫ a(φ) b(φ) dφ for two harmonics: the antiderivative at the point `p`.
+double ProductAntiderivative(const Harmonic& a, const Harmonic& b, const Azimuth& p) {
+  return a.a0 * b.a0 * p.phi + (a.a0 * b.a1 + a.a1 * b.a0) * p.s -
+         (a.a0 * b.a2 + a.a2 * b.a0) * p.c + 0.5 * (a.a1 * b.a1 + a.a2 * b.a2) * p.phi +
+         0.5 * (a.a1 * b.a1 - a.a2 * b.a2) * p.s * p.c + 0.5 * (a.a1 * b.a2 + a.a2 * b.a1) * p.s * p.s;
 }
 
 // The ends of the arcs on one ring, sorted, from −π to π: between two neighbours every
 // condition (lit, in the face's view, shaded or not) holds or fails throughout.
 class Cuts {
  public:
-  Cuts() { Add(-kPi), Add(kPi); }
+  Cuts() { Add({-kPi, -1.0, 0.0}), Add({kPi, -1.0, 0.0}); }
   void Add(const Arc& arc) {
-    if (arc.kind == Arc::kPart) Add(WrapPi(arc.lo)), Add(WrapPi(arc.hi));
+    if (arc.kind == Arc::kPart) Add(Wrapped(arc.lo)), Add(Wrapped(arc.hi));
   }
-  void Sort() { std::sort(cuts_.begin(), cuts_.begin() + size_); }
+  void Sort() {
+    std::sort(cuts_.begin(), cuts_.begin() + size_,
+              [](const Azimuth& a, const Azimuth& b) { return a.phi < b.phi; });
+  }
   int size() const { return size_; }
-  double operator[](int i) const { return cuts_[i]; }
+  const Azimuth& operator[](int i) const { return cuts_[i]; }
 
  private:
-  void Add(double phi) { cuts_[size_++] = phi; }
-  std::array<double, 10> cuts_{};
+  static Azimuth Wrapped(Azimuth a) {
+    if (a.phi < -kPi) a.phi += kTwoPi;
+    if (a.phi > kPi) a.phi -= kTwoPi;
+    return a;
+  }
+  void Add(const Azimuth& a) { cuts_[size_++] = a; }
+  std::array<Azimuth, 10> cuts_{};
   int size_ = 0;
 };
+
+// The middle of the arc from `a` to `b` (0 < b.phi − a.phi ≤ 2π), as a direction: the
+// bisector of the two ends, turned over when the arc is longer than π.
+Azimuth Middle(const Azimuth& a, const Azimuth& b) {
+  double c = a.c + b.c, s = a.s + b.s;
+  const double norm2 = c * c + s * s;
+  if (norm2 < 1e-12) {  // the ends opposite: the arc is π long, its middle a quarter on
+    c = -a.s, s = a.c;
+  } else {
+    const double scale = (b.phi - a.phi > kPi ? -1.0 : 1.0) / std::sqrt(norm2);
+    c *= scale, s *= scale;
+  }
+  return {0.5 * (a.phi + b.phi), c, s};
+}
 
 struct Rule {
   const double* nodes;
@@ -158,6 +188,15 @@ struct Ring {
 
 }  // namespace
 
+double AlbedoOf(const AlbedoParams& params, Body body) {
+  switch (body) {
+    case Body::kMoon: return params.moon;
+    case Body::kEarth: return params.earth;
+    case Body::kNone: break;
+  }
+  return 0.0;
+}
+
 AlbedoView MakeAlbedoView(const Eigen::Vector3d& body_S, const Eigen::Vector3d& sun_S,
                           double body_radius_km, double distance_km) {
   if (!std::isfinite(body_radius_km) || !(body_radius_km > 0.0)) {
@@ -191,6 +230,14 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
   if (AngleBetween(boresight, nadir) >= kHalfPi + rings.theta_m) return currents;
   const double eps_pr = sensor.params().eps_pr, alpha_m = sensor.params().alpha_m;
   const double cos_eps_pr = sensor.cos_eps_pr(), cos_alpha_m = std::cos(alpha_m);
+  // The baffle's K (eq. 4) for 0 < X < cos α_M, as sensor.IlluminationFromCosAlpha has it,
+  // inline: it is the innermost loop's.
+  const double tan_beta = std::tan(sensor.params().beta);
+  const double k_numerator = 1.0 + tan_beta * std::tan(alpha_m);
+  auto shading = [&](double x) {
+    if (!(x > 0.0)) return 0.0;
+    return k_numerator * x / (x + tan_beta * std::sqrt((1.0 - x) * (1.0 + x)));
+  };
 
   std::array<bool, 4> sees{};
   std::array<double, 32> breaks{};
@@ -244,25 +291,39 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
       cuts.Sort();
       double sum = 0.0;
       for (int c = 0; c + 1 < cuts.size(); ++c) {
-        const double lo = cuts[c], hi = cuts[c + 1];
-        if (!(hi > lo)) continue;
-        const double mid = 0.5 * (lo + hi), cm = std::cos(mid), sm = std::sin(mid);
-        if (!(cos_i.At(cm, sm) > 0.0) || !(cos_eps.At(cm, sm) > cos_eps_pr)) continue;
-        const double x_mid = cos_alpha.At(cm, sm);
+        const Azimuth& lo = cuts[c];
+        const Azimuth& hi = cuts[c + 1];
+        if (!(hi.phi > lo.phi)) continue;
+        const Azimuth mid = Middle(lo, hi);
+        if (!(cos_i.At(mid.c, mid.s) > 0.0) || !(cos_eps.At(mid.c, mid.s) > cos_eps_pr)) continue;
+        const double x_mid = cos_alpha.At(mid.c, mid.s);
         if (!(x_mid > 0.0)) continue;
         if (x_mid >= cos_alpha_m) {  // K = 1 on the whole arc
           sum += ProductAntiderivative(cos_i, cos_eps, hi) - ProductAntiderivative(cos_i, cos_eps, lo);
           continue;
         }
-        const double half = 0.5 * (hi - lo);
-        double arc = 0.0;
-        for (int j = 0; j < arc_rule.size; ++j) {
-          const double phi = mid + half * arc_rule.nodes[j];
-          const double cp = std::cos(phi), sp = std::sin(phi);
-          arc += arc_rule.weights[j] * std::max(0.0, cos_i.At(cp, sp)) *
-                 sensor.IlluminationFromCosAlpha(cos_alpha.At(cp, sp)) * cos_eps.At(cp, sp);
+        // Where the baffle shades the cell, a Gauss rule in u = tan(δ/2), δ = φ − the arc's
+        // middle, on the whole arc or, when it is longer than π, on each half: cos δ and
+        // sin δ are then rational in u, and |u| ≤ 1.
+        const Azimuth ends[3] = {lo, mid, hi};
+        const bool split = hi.phi - lo.phi > kPi;
+        for (int part = 0; part < (split ? 2 : 1); ++part) {
+          const Azimuth& a = ends[split ? part : 0];
+          const Azimuth& b = ends[split ? part + 1 : 2];
+          const Azimuth m = Middle(a, b);
+          // tan(Δ/4) for the half's length Δ ≤ π: |e_b − e_a| / (2 + |e_a + e_b|).
+          const double dc = b.c - a.c, ds = b.s - a.s, pc = a.c + b.c, ps = a.s + b.s;
+          const double t = std::sqrt(dc * dc + ds * ds) / (2.0 + std::sqrt(pc * pc + ps * ps));
+          double arc = 0.0;
+          for (int j = 0; j < arc_rule.size; ++j) {
+            const double u = t * arc_rule.nodes[j], w = 1.0 / (1.0 + u * u);
+            const double cd = (1.0 - u * u) * w, sd = 2.0 * u * w;
+            const double cp = m.c * cd - m.s * sd, sp = m.s * cd + m.c * sd;
+            arc += arc_rule.weights[j] * 2.0 * w * std::max(0.0, cos_i.At(cp, sp)) *
+                   shading(cos_alpha.At(cp, sp)) * cos_eps.At(cp, sp);
+          }
+          sum += arc * t;
         }
-        sum += arc * half;
       }
       currents[n] += sum * weight;
     }
@@ -289,7 +350,7 @@ double LitVisibleFraction(const AlbedoView& view) {
     const Ring ring(rings, theta);
     // The ring's lit arc: cos γ cos ψ + sin γ sin ψ cos φ > 0.
     const Arc arc = Above({ring.x * cos_zenith, ring.y * sin_zenith, 0.0}, 0.0);
-    const double length = arc.kind == Arc::kAll ? kTwoPi : arc.kind == Arc::kNone ? 0.0 : arc.hi - arc.lo;
+    const double length = arc.kind == Arc::kAll ? kTwoPi : arc.kind == Arc::kNone ? 0.0 : arc.hi.phi - arc.lo.phi;
     lit += length * ring.sin_theta * d_theta;
   });
   // The disc's solid angle 2π (1 − cos θ_m), with 1 − cos θ_m = k² / (1 + cos θ_m).

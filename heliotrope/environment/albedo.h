@@ -25,9 +25,20 @@
 
 #include <Eigen/Core>
 
+#include "heliotrope/environment/environment.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 
 namespace heliotrope::environment {
+
+/// The reflected light (config table [albedo]).
+struct AlbedoParams {
+  bool enabled = true;  ///< the central body's reflected light on the cells (only with an orbit)
+  double moon = 0.12;   ///< [-] the Moon's Lambertian reflectance ρ, 0..1
+  double earth = 0.30;  ///< [-] the Earth's, 0..1
+};
+
+/// ρ of `body` (kNone: 0).
+double AlbedoOf(const AlbedoParams& params, Body body);
 
 /// One geometry, in the sensor frame S.
 struct AlbedoView {

@@ -40,6 +40,7 @@ constexpr Group GroupOf() {
   if constexpr (std::is_same_v<S, CampaignParams>) return Group::kCampaign;
   if constexpr (std::is_same_v<S, environment::OrbitParams>) return Group::kOrbit;
   if constexpr (std::is_same_v<S, fault::FdirParams>) return Group::kFdir;
+  if constexpr (std::is_same_v<S, environment::AlbedoParams>) return Group::kAlbedo;
 }
 
 template <typename T>
@@ -385,6 +386,19 @@ std::vector<Parameter> OrbitRows() {
   };
 }
 
+std::vector<Parameter> AlbedoRows() {
+  using A = environment::AlbedoParams;
+  return {
+      P<&A::enabled>("albedo.enabled", "enabled", kNone, Any(),
+                     "the central body's sunlight reflected onto the cells, added to the Sun's "
+                     "before the sensor's\nerrors (docs/albedo.md); acts only with an orbit"),
+      P<&A::moon>("albedo.moon", "moon", kNone, Between(0.0, 1.0),
+                  "the Moon's reflectance rho (a uniform Lambertian sphere)"),
+      P<&A::earth>("albedo.earth", "earth", kNone, Between(0.0, 1.0),
+                   "the Earth's reflectance rho (a uniform Lambertian sphere)"),
+  };
+}
+
 std::vector<Parameter> FdirRows() {
   using F = fault::FdirParams;
   constexpr Unit kNm{"N m", "N m", 1.0};
@@ -472,7 +486,7 @@ std::vector<Parameter> AllRows() {
   std::vector<Parameter> rows;
   for (auto&& part :
        {TopRows(), SensorAndInitialRows(), BodyRows(), ControlRows(), SimRows(), DispersionRows(),
-        OrbitRows(), FdirRows()}) {
+        OrbitRows(), AlbedoRows(), FdirRows()}) {
     rows.insert(rows.end(), part.begin(), part.end());
   }
   return rows;
@@ -628,6 +642,8 @@ constexpr TableDoc kTables[] = {
               "Moon or the\nEarth, classical elements in the central body's frame with ICRF "
               "axes; the Sun and the Moon from\nthe ephemeris, the eclipse by either. "
               "\"none\" (the default): the fixed Sun, as without an orbit."},
+    {"albedo", "Sunlight reflected by the central body (docs/albedo.md): a sphere of uniform "
+               "Lambertian\nreflectance, lit to its terminator, integrated over the cells' view."},
     {"success", "docs/specification.md section 5: the run succeeds when the true Sun stays "
                 "within angle_deg of\ne_target and every rate component within rate_deg_s, "
                 "for window_s without a break."},
@@ -783,6 +799,8 @@ std::string_view GroupPrefix(Group group) {
       return "orbit.";
     case Group::kFdir:
       return "fdir.";
+    case Group::kAlbedo:
+      return "albedo.";
   }
   return "";
 }
@@ -813,6 +831,8 @@ void* GroupObject(Settings& s, Group group) {
       return &s.scenario.orbit;
     case Group::kFdir:
       return &s.scenario.fdir;
+    case Group::kAlbedo:
+      return &s.scenario.albedo;
   }
   return nullptr;
 }

@@ -104,6 +104,7 @@ void ValidateScenario(const Scenario& s) {
   CheckRanges(Group::kControl, &s.control, "control.");
   CheckRanges(Group::kGyro, &s.gyro, "gyro.");
   environment::ValidateOrbitParams(s.orbit);  // names its fields "orbit.<member>"
+  CheckRanges(Group::kAlbedo, &s.albedo, "albedo.");
   const std::int64_t period_ns = ToNanoseconds(s.control.period_s);
   const std::int64_t step_ns = ToNanoseconds(s.step_s);
   if (step_ns <= 0 || period_ns % step_ns != 0 ||

@@ -21,6 +21,7 @@
 #include "heliotrope/control/controller.h"
 #include "heliotrope/dynamics/gyro.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/environment/albedo.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/fault/fault.h"
 #include "heliotrope/fault/fdir.h"
@@ -100,6 +101,8 @@ struct Scenario {
   double consistency_tolerance = 1e-3;
   /// The orbit and epoch; central_body "none" (the default): no orbit, the Sun fixed at sun_N
   environment::OrbitParams orbit;
+  /// The central body's reflected light on the cells (with an orbit; docs/albedo.md)
+  environment::AlbedoParams albedo;
   Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();  ///< [-] Sun direction in N (fixed; with
                                                      ///< an orbit, the ephemeris' at t = 0)
   Eigen::Quaterniond q_NB = AttitudeFromSunAngles(  ///< initial attitude
