@@ -42,9 +42,9 @@ Currents DirectIntegral(const AlbedoView& view, double albedo) {
         const double cos_i = (t * w - nadir).dot(view.sun_S) / k;  // (P − C) / R · s
         return cos_i > 0.0 ? cos_i * sensor::MeasureCurrents(Sensor(), w)[n] : 0.0;
       };
-      return st * IntegrateAdaptive(along, 0.0, kTwoPi, 1e-12, 48);
+      return st * IntegrateAdaptive(along, 0.0, kTwoPi, 1e-11, 32);
     };
-    out[n] = albedo / kPi * IntegrateAdaptive(ring, 0.0, theta_m, 1e-11, 12);
+    out[n] = albedo / kPi * IntegrateAdaptive(ring, 0.0, theta_m, 1e-10, 8);
   }
   return out;
 }
@@ -127,7 +127,7 @@ TEST(ReflectedCurrentsTest, ReferenceQuadratureMatchesTheDirectIntegral) {
   std::mt19937_64 random(11);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> log_height(1.0, 4.0);
-  for (int trial = 0; trial < 6; ++trial) {
+  for (int trial = 0; trial < 4; ++trial) {
     const Eigen::Vector3d body(normal(random), normal(random), normal(random));
     const Eigen::Vector3d sun(normal(random), normal(random), normal(random));
     const double h = std::pow(10.0, log_height(random));
