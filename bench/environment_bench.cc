@@ -1,12 +1,16 @@
 // The cost of the environment per control cycle: Environment::At (the Kepler orbit, the
 // ephemeris table's interpolation and the eclipse by both bodies) along Luna-25's 100 km
 // polar lunar orbit, the simulation's 0.1 s cycle; and its parts. Compare with the
-// simulation's cost per cycle (bench_sim: a 3600 s run is 36,000 cycles).
+// simulation's cost per cycle (bench_sim: a 3600 s run is 36,000 cycles). And the Moon's
+// reflected light on the cells (heliotrope/environment/albedo.h), not yet in the simulation.
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
+#include "heliotrope/environment/albedo.h"
 #include "heliotrope/environment/eclipse.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/environment/orbit.h"
@@ -54,6 +58,36 @@ void BM_Occult(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Occult);
+
+// The four cells' reflected light from the Moon at the argument's altitude [km], over 4,096
+// geometries with the nadir and the Sun uniform on the sphere (fixed seed): the median cost
+// of one call, the geometries where nothing lit is in view (about 40 %) included.
+void BM_ReflectedCurrents(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  std::vector<environment::AlbedoView> views;
+  std::uint64_t x = 88172645463325252ull;  // xorshift64: a fixed, portable sequence
+  auto uniform = [&x] {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    return (x >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+  };
+  auto direction = [&] {
+    for (;;) {
+      const Eigen::Vector3d v(uniform(), uniform(), uniform());
+      if (v.squaredNorm() > 1e-3 && v.squaredNorm() <= 1.0) return v;
+    }
+  };
+  const double altitude_km = static_cast<double>(state.range(0));
+  for (int i = 0; i < 4096; ++i) {
+    views.push_back(environment::MakeAlbedoView(direction(), direction(), environment::kMoonRadiusKm,
+                                                 environment::kMoonRadiusKm + altitude_km));
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(environment::ReflectedCurrents(sensor, views[i], 0.12));
+    i = (i + 1) % views.size();
+  }
+}
+BENCHMARK(BM_ReflectedCurrents)->Arg(100)->Arg(1000)->Arg(10000);
 
 }  // namespace
 }  // namespace heliotrope

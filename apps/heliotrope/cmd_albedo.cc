@@ -14,6 +14,7 @@
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/json.h"
+#include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 
 namespace heliotrope::cli {
@@ -34,11 +35,9 @@ struct AlbedoOptions {
 Eigen::Vector3d Direction(const std::string& name, const std::string& text) {
   const auto v = io::ParseNumberList(text, 3);
   if (!v) throw UsageError(fmt::format("{} '{}' is not three numbers X,Y,Z", name, text));
-  try {
-    return sensor::NormalizeSunVector({(*v)[0], (*v)[1], (*v)[2]});
-  } catch (const std::invalid_argument& error) {
-    throw UsageError(fmt::format("{}: {}", name, error.what()));
-  }
+  if (auto unit = TryNormalize({(*v)[0], (*v)[1], (*v)[2]})) return *unit;
+  throw UsageError(fmt::format("{} '{}' is zero or not finite: give a direction, any length but zero",
+                               name, text));
 }
 
 void Run(const AlbedoOptions& options) {

@@ -302,9 +302,9 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
           sum += ProductAntiderivative(cos_i, cos_eps, hi) - ProductAntiderivative(cos_i, cos_eps, lo);
           continue;
         }
-        // Where the baffle shades the cell, a Gauss rule in u = tan(δ/2), δ = φ − the arc's
+        // Where the baffle shades the cell, a Gauss rule in v = tan(δ/2), δ = φ − the arc's
         // middle, on the whole arc or, when it is longer than π, on each half: cos δ and
-        // sin δ are then rational in u, and |u| ≤ 1.
+        // sin δ are then rational in v, and |v| ≤ 1.
         const Azimuth ends[3] = {lo, mid, hi};
         const bool split = hi.phi - lo.phi > kPi;
         for (int part = 0; part < (split ? 2 : 1); ++part) {
@@ -316,8 +316,8 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
           const double t = std::sqrt(dc * dc + ds * ds) / (2.0 + std::sqrt(pc * pc + ps * ps));
           double arc = 0.0;
           for (int j = 0; j < arc_rule.size; ++j) {
-            const double u = t * arc_rule.nodes[j], w = 1.0 / (1.0 + u * u);
-            const double cd = (1.0 - u * u) * w, sd = 2.0 * u * w;
+            const double v = t * arc_rule.nodes[j], w = 1.0 / (1.0 + v * v);
+            const double cd = (1.0 - v * v) * w, sd = 2.0 * v * w;
             const double cp = m.c * cd - m.s * sd, sp = m.s * cd + m.c * sd;
             arc += arc_rule.weights[j] * 2.0 * w * std::max(0.0, cos_i.At(cp, sp)) *
                    shading(cos_alpha.At(cp, sp)) * cos_eps.At(cp, sp);

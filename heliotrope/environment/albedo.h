@@ -30,9 +30,8 @@
 
 namespace heliotrope::environment {
 
-/// The reflected light (config table [albedo]).
+/// The bodies' reflectances (config table [albedo]).
 struct AlbedoParams {
-  bool enabled = true;  ///< the central body's reflected light on the cells (only with an orbit)
   double moon = 0.12;   ///< [-] the Moon's Lambertian reflectance ρ, 0..1
   double earth = 0.30;  ///< [-] the Earth's, 0..1
 };

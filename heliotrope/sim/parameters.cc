@@ -389,9 +389,6 @@ std::vector<Parameter> OrbitRows() {
 std::vector<Parameter> AlbedoRows() {
   using A = environment::AlbedoParams;
   return {
-      P<&A::enabled>("albedo.enabled", "enabled", kNone, Any(),
-                     "the central body's sunlight reflected onto the cells, added to the Sun's "
-                     "before the sensor's\nerrors (docs/albedo.md); acts only with an orbit"),
       P<&A::moon>("albedo.moon", "moon", kNone, Between(0.0, 1.0),
                   "the Moon's reflectance rho (a uniform Lambertian sphere)"),
       P<&A::earth>("albedo.earth", "earth", kNone, Between(0.0, 1.0),
@@ -642,8 +639,9 @@ constexpr TableDoc kTables[] = {
               "Moon or the\nEarth, classical elements in the central body's frame with ICRF "
               "axes; the Sun and the Moon from\nthe ephemeris, the eclipse by either. "
               "\"none\" (the default): the fixed Sun, as without an orbit."},
-    {"albedo", "Sunlight reflected by the central body (docs/albedo.md): a sphere of uniform "
-               "Lambertian\nreflectance, lit to its terminator, integrated over the cells' view."},
+    {"albedo", "Sunlight reflected by the Moon or the Earth onto the cells (docs/albedo.md): a "
+               "sphere of uniform\nLambertian reflectance, lit to its terminator. `heliotrope "
+               "albedo` uses it; the simulation does\nnot add reflected light yet."},
     {"success", "docs/specification.md section 5: the run succeeds when the true Sun stays "
                 "within angle_deg of\ne_target and every rate component within rate_deg_s, "
                 "for window_s without a break."},

@@ -101,7 +101,7 @@ struct Scenario {
   double consistency_tolerance = 1e-3;
   /// The orbit and epoch; central_body "none" (the default): no orbit, the Sun fixed at sun_N
   environment::OrbitParams orbit;
-  /// The central body's reflected light on the cells (with an orbit; docs/albedo.md)
+  /// The bodies' reflectances (docs/albedo.md; `heliotrope albedo`, not yet the simulation)
   environment::AlbedoParams albedo;
   Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();  ///< [-] Sun direction in N (fixed; with
                                                      ///< an orbit, the ephemeris' at t = 0)

@@ -177,7 +177,6 @@ const std::vector<KeyRow>& Rows() {
       {"orbit.arg_periapsis_deg", {}, "10"},
       {"orbit.true_anomaly_deg", {}, "-90"},
       {"orbit.onboard_sun_distance", {}, "false"},
-      {"albedo.enabled", {"1"}, "false"},
       {"albedo.moon", {"-0.01", "1.01"}, "0.2"},
       {"albedo.earth", {"-0.01", "1.01"}, "0.35"},
       {"fdir.enabled", {"1"}, "false"},

@@ -264,7 +264,6 @@ std::vector<ValueRow> OrbitRows() {
        [=](const Config& c) { EXPECT_DOUBLE_EQ(c.scenario.orbit.true_anomaly_rad, -90 * deg); }},
       {"orbit.onboard_sun_distance", "false",
        [](const Config& c) { EXPECT_FALSE(c.scenario.orbit.onboard_sun_distance); }},
-      {"albedo.enabled", "false", [](const Config& c) { EXPECT_FALSE(c.scenario.albedo.enabled); }},
       {"albedo.moon", "0.2", [](const Config& c) { EXPECT_EQ(c.scenario.albedo.moon, 0.2); }},
       {"albedo.earth", "0.35", [](const Config& c) { EXPECT_EQ(c.scenario.albedo.earth, 0.35); }},
       {"fdir.enabled", "false", [](const Config& c) { EXPECT_FALSE(c.scenario.fdir.enabled); }},
