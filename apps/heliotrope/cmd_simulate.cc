@@ -71,6 +71,7 @@ io::Json SummaryJson(const sim::Scenario& s, const sim::RunResult& r) {
           {"sun_first_visible_s", io::ValueOrNull(r.sun_first_visible_s)},
           {"max_reacquisition_after_eclipse_s",
            io::ValueOrNull(r.max_reacquisition_after_eclipse_s)},
+          {"max_albedo_current", r.max_albedo_current},
           {"faults", FaultsJson(s, r)},
           {"detections", DetectionsJson(r)}};
 }
@@ -98,6 +99,11 @@ void PrintRun(const io::Config& config, const sim::RunResult& result, double wal
         "{} control cycle{} with an inconsistent reading (no Sun direction fits it; not "
         "steered by)\n",
         result.inconsistent_readings, result.inconsistent_readings == 1 ? "" : "s");
+  }
+  if (result.max_albedo_current > 0.0) {
+    fmt::print("largest current of light reflected by the Moon or the Earth: {:.4g} I_max on a "
+               "cell (trace.csv, albedo_1..4)\n",
+               result.max_albedo_current);
   }
   for (const fault::FdirEvent& e : result.fdir_events) {
     fmt::print("fault management: {}{} suspected at {} s{}\n", fault::ComponentName(e.component),

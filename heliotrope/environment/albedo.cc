@@ -4,8 +4,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <mutex>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -135,8 +140,10 @@ struct Rings {
   double theta_m;  // the limb's angle from the nadir: asin k
   explicit Rings(double sin_angular_radius) : k(sin_angular_radius), theta_m(std::asin(k)) {}
 
-  // The ring at the central angle γ is seen at tan θ = k sin γ / (1 − k cos γ).
+  // The ring at the central angle γ is seen at tan θ = k sin γ / (1 − k cos γ); 0 < γ < γ_m
+  // (cos γ_m = k, the limb); beyond the limb no ring is seen: the limb's θ_m.
   double ThetaOfGamma(double gamma) const {
+    if (!(k * std::cos(gamma) > k * k)) return theta_m;
     return std::atan2(k * std::sin(gamma), 1.0 - k * std::cos(gamma));
   }
 };
@@ -186,6 +193,133 @@ struct Ring {
   }
 };
 
+// The integral of ∫ light_c(w) K(α(w)) cos ε_n(w) dΩ over the visible disc, for C light
+// components at once: each is a + b cos φ + c sin φ on a ring, taken where the ring is lit.
+// ReflectedCurrents has C = 1, cos i, lit to the terminator; FullyLitMoments C = 3, the
+// components of the surface normal in S, over the whole disc. `Light` gives a ring's
+// harmonics and its lit arc; `light_breaks` adds the angles θ where a ring's lit arc
+// appears, vanishes or fills it.
+template <int C>
+struct RingLight {
+  std::array<Harmonic, C> h;
+  Arc lit;
+};
+template <int C>
+using FaceSums = std::array<std::array<double, C>, 4>;
+
+template <int C, typename Light, typename LightBreaks>
+FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vector3d& nadir,
+                          double sin_angular_radius, const AlbedoQuadrature& quadrature,
+                          Light&& light, LightBreaks&& light_breaks) {
+  const Rule ring_rule = RingRule(quadrature.ring_points);
+  const Rule arc_rule = ArcRule(quadrature.arc_points);
+  FaceSums<C> sums{};
+  const Rings rings(sin_angular_radius);
+  const Eigen::Vector3d u = -nadir;  // zenith at the sub-spacecraft point
+  const Eigen::Vector3d boresight = Eigen::Vector3d::UnitX();
+  // The disc beyond 90° + θ_m from the boresight is behind the sensor.
+  if (AngleBetween(boresight, nadir) >= kHalfPi + rings.theta_m) return sums;
+  const double eps_pr = sensor.params().eps_pr, alpha_m = sensor.params().alpha_m;
+  const double cos_eps_pr = sensor.cos_eps_pr(), cos_alpha_m = std::cos(alpha_m);
+
+  std::array<bool, 4> sees{};
+  std::array<double, 32> breaks{};
+  int count = 0;
+  auto add = [&](double theta) {
+    if (theta > 0.0 && theta < rings.theta_m) breaks[count++] = theta;
+  };
+  breaks[count++] = 0.0;
+  breaks[count++] = rings.theta_m;
+  light_breaks(rings, add);
+  AddConeBreaks(boresight, nadir, kHalfPi, add);
+  AddConeBreaks(boresight, nadir, alpha_m, add);
+  bool any = false;
+  for (int n = 0; n < 4; ++n) {
+    sees[n] = AngleBetween(sensor.normals()[n], nadir) < eps_pr + rings.theta_m;
+    if (sees[n]) AddConeBreaks(sensor.normals()[n], nadir, eps_pr, add), any = true;
+  }
+  if (!any) return sums;
+  std::sort(breaks.begin(), breaks.begin() + count);
+
+  // Components along (u, e1, e2), the ring's frame: n_P = cos γ u + sin γ (cos φ e1 + sin φ e2).
+  const Eigen::Vector3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
+  auto in_ring_frame = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(v.dot(u), v.dot(e1), v.dot(e2));
+  };
+  const Eigen::Vector3d x_axis = in_ring_frame(boresight);
+  std::array<Eigen::Vector3d, 4> normal;
+  for (int n = 0; n < 4; ++n) normal[n] = in_ring_frame(sensor.normals()[n]);
+  const double k = rings.k;
+
+  ForEachRing(breaks.data(), count, ring_rule, [&](double theta, double d_theta) {
+    const Ring ring(rings, theta);
+    const RingLight<C> lit = light(ring, u, e1, e2);
+    if (lit.lit.kind == Arc::kNone) return;
+    const Harmonic cos_alpha = ring.Along(k, x_axis);
+    const Arc in_view = Above(cos_alpha, 0.0);
+    if (in_view.kind == Arc::kNone) return;
+    const Arc unshaded = Above(cos_alpha, cos_alpha_m);
+    const double weight = ring.sin_theta * d_theta;
+    for (int n = 0; n < 4; ++n) {
+      if (!sees[n]) continue;
+      const Harmonic cos_eps = ring.Along(k, normal[n]);
+      const Arc face = Above(cos_eps, cos_eps_pr);
+      if (face.kind == Arc::kNone) continue;
+      Cuts cuts;
+      cuts.Add(lit.lit), cuts.Add(in_view), cuts.Add(unshaded), cuts.Add(face);
+      cuts.Sort();
+      std::array<double, C> sum{};
+      for (int c = 0; c + 1 < cuts.size(); ++c) {
+        const Azimuth& lo = cuts[c];
+        const Azimuth& hi = cuts[c + 1];
+        if (!(hi.phi > lo.phi)) continue;
+        const Azimuth mid = Middle(lo, hi);
+        if (lit.lit.kind == Arc::kPart && !(lit.h[0].At(mid.c, mid.s) > 0.0)) continue;
+        if (!(cos_eps.At(mid.c, mid.s) > cos_eps_pr)) continue;
+        const double x_mid = cos_alpha.At(mid.c, mid.s);
+        if (!(x_mid > 0.0)) continue;
+        if (x_mid >= cos_alpha_m) {  // K = 1 on the whole arc
+          for (int j = 0; j < C; ++j) {
+            sum[j] += ProductAntiderivative(lit.h[j], cos_eps, hi) -
+                      ProductAntiderivative(lit.h[j], cos_eps, lo);
+          }
+          continue;
+        }
+        // Where the baffle shades the cell, a Gauss rule in v = tan(δ/2), δ = φ − the arc's
+        // middle, on the whole arc or, when it is longer than π, on each half: cos δ and
+        // sin δ are then rational in v, and |v| ≤ 1.
+        const Azimuth ends[3] = {lo, mid, hi};
+        const bool split = hi.phi - lo.phi > kPi;
+        for (int part = 0; part < (split ? 2 : 1); ++part) {
+          const Azimuth& a = ends[split ? part : 0];
+          const Azimuth& b = ends[split ? part + 1 : 2];
+          const Azimuth m = Middle(a, b);
+          // tan(Δ/4) for the half's length Δ ≤ π: |e_b − e_a| / (2 + |e_a + e_b|).
+          const double dc = b.c - a.c, ds = b.s - a.s, pc = a.c + b.c, ps = a.s + b.s;
+          const double t = std::sqrt(dc * dc + ds * ds) / (2.0 + std::sqrt(pc * pc + ps * ps));
+          std::array<double, C> arc{};
+          for (int q = 0; q < arc_rule.size; ++q) {
+            const double v = t * arc_rule.nodes[q], w = 1.0 / (1.0 + v * v);
+            const double cd = (1.0 - v * v) * w, sd = 2.0 * v * w;
+            const double cp = m.c * cd - m.s * sd, sp = m.s * cd + m.c * sd;
+            const double common = arc_rule.weights[q] * 2.0 * w *
+                                  sensor.IlluminationFromCosAlpha(cos_alpha.At(cp, sp)) *
+                                  cos_eps.At(cp, sp);
+            if constexpr (C == 1) {
+              arc[0] += common * std::max(0.0, lit.h[0].At(cp, sp));
+            } else {
+              for (int j = 0; j < C; ++j) arc[j] += common * lit.h[j].At(cp, sp);
+            }
+          }
+          for (int j = 0; j < C; ++j) sum[j] += arc[j] * t;
+        }
+      }
+      for (int j = 0; j < C; ++j) sums[n][j] += sum[j] * weight;
+    }
+  });
+  return sums;
+}
+
 }  // namespace
 
 double AlbedoOf(const AlbedoParams& params, Body body) {
@@ -214,123 +348,227 @@ AlbedoView MakeAlbedoView(const Eigen::Vector3d& body_S, const Eigen::Vector3d& 
           .sin_angular_radius = body_radius_km / distance_km};
 }
 
+sensor::Currents PointBodyCurrents(const sensor::PyramidSensor& sensor, const AlbedoView& view,
+                                   double albedo) {
+  const double cos_g = std::clamp(-view.sun_S.dot(view.body_S), -1.0, 1.0), g = std::acos(cos_g);
+  const double k = view.sin_angular_radius;
+  const double flux = 2.0 / 3.0 * albedo * k * k * (std::sin(g) + (kPi - g) * cos_g) / kPi;
+  sensor::Currents currents = sensor::MeasureCurrents(sensor, view.body_S);
+  for (double& current : currents) current *= flux;
+  return currents;
+}
+
 sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const AlbedoView& view,
                                    double albedo, const AlbedoQuadrature& quadrature) {
-  const Rule ring_rule = RingRule(quadrature.ring_points);
-  const Rule arc_rule = ArcRule(quadrature.arc_points);
+  // Checked first, whatever the geometry (IntegrateDisc checks it again).
+  RingRule(quadrature.ring_points), ArcRule(quadrature.arc_points);
+  if (albedo * view.sin_angular_radius * view.sin_angular_radius <= kPointBodyMax &&
+      quadrature.ring_points == AlbedoQuadrature{}.ring_points &&
+      quadrature.arc_points == AlbedoQuadrature{}.arc_points) {
+    return PointBodyCurrents(sensor, view, albedo);
+  }
   sensor::Currents currents{0.0, 0.0, 0.0, 0.0};
-  const Rings rings(view.sin_angular_radius);
-  const Eigen::Vector3d& nadir = view.body_S;
-  const Eigen::Vector3d u = -nadir;  // zenith at the sub-spacecraft point
-  const Eigen::Vector3d boresight = Eigen::Vector3d::UnitX();
-  // Nothing lit in view: the Sun more than 90° + γ_m from the zenith lights no visible point;
-  // the disc beyond 90° + θ_m from the boresight is behind the sensor.
-  const double sun_zenith = AngleBetween(view.sun_S, u), gamma_m = kHalfPi - rings.theta_m;
+  const Eigen::Vector3d u = -view.body_S;
+  // Nothing lit in view: the Sun more than 90° + γ_m from the zenith lights no visible point.
+  const double sun_zenith = AngleBetween(view.sun_S, u);
+  const double gamma_m = kHalfPi - std::asin(view.sin_angular_radius);
   if (sun_zenith >= kHalfPi + gamma_m) return currents;
-  if (AngleBetween(boresight, nadir) >= kHalfPi + rings.theta_m) return currents;
-  const double eps_pr = sensor.params().eps_pr, alpha_m = sensor.params().alpha_m;
-  const double cos_eps_pr = sensor.cos_eps_pr(), cos_alpha_m = std::cos(alpha_m);
-  // The baffle's K (eq. 4) for 0 < X < cos α_M, as sensor.IlluminationFromCosAlpha has it,
-  // inline: it is the innermost loop's.
-  const double tan_beta = std::tan(sensor.params().beta);
-  const double k_numerator = 1.0 + tan_beta * std::tan(alpha_m);
-  auto shading = [&](double x) {
-    if (!(x > 0.0)) return 0.0;
-    return k_numerator * x / (x + tan_beta * std::sqrt((1.0 - x) * (1.0 + x)));
-  };
-
-  std::array<bool, 4> sees{};
-  std::array<double, 32> breaks{};
-  int count = 0;
-  auto add = [&](double theta) {
-    if (theta > 0.0 && theta < rings.theta_m) breaks[count++] = theta;
-  };
-  breaks[count++] = 0.0;
-  breaks[count++] = rings.theta_m;
-  // The terminator: the rings at γ < 90° − ψ are wholly lit, those at γ < ψ − 90° wholly dark.
-  for (double gamma : {kHalfPi - sun_zenith, sun_zenith - kHalfPi}) {
-    if (gamma > 0.0) add(rings.ThetaOfGamma(gamma));
-  }
-  AddConeBreaks(boresight, nadir, kHalfPi, add);
-  AddConeBreaks(boresight, nadir, alpha_m, add);
-  bool any = false;
-  for (int n = 0; n < 4; ++n) {
-    sees[n] = AngleBetween(sensor.normals()[n], nadir) < eps_pr + rings.theta_m;
-    if (sees[n]) AddConeBreaks(sensor.normals()[n], nadir, eps_pr, add), any = true;
-  }
-  if (!any) return currents;
-  std::sort(breaks.begin(), breaks.begin() + count);
-
-  // Components along (u, e1, e2), the ring's frame: n_P = cos γ u + sin γ (cos φ e1 + sin φ e2).
-  const Eigen::Vector3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
-  auto in_ring_frame = [&](const Eigen::Vector3d& v) {
-    return Eigen::Vector3d(v.dot(u), v.dot(e1), v.dot(e2));
-  };
-  const Eigen::Vector3d sun = in_ring_frame(view.sun_S), x_axis = in_ring_frame(boresight);
-  std::array<Eigen::Vector3d, 4> normal;
-  for (int n = 0; n < 4; ++n) normal[n] = in_ring_frame(sensor.normals()[n]);
-  const double k = rings.k;
-
-  ForEachRing(breaks.data(), count, ring_rule, [&](double theta, double d_theta) {
-    const Ring ring(rings, theta);
-    const Harmonic cos_i{ring.x * sun.x(), ring.y * sun.y(), ring.y * sun.z()};
-    const Arc lit = Above(cos_i, 0.0);
-    if (lit.kind == Arc::kNone) return;
-    const Harmonic cos_alpha = ring.Along(k, x_axis);
-    const Arc in_view = Above(cos_alpha, 0.0);
-    if (in_view.kind == Arc::kNone) return;
-    const Arc unshaded = Above(cos_alpha, cos_alpha_m);
-    const double weight = ring.sin_theta * d_theta;
-    for (int n = 0; n < 4; ++n) {
-      if (!sees[n]) continue;
-      const Harmonic cos_eps = ring.Along(k, normal[n]);
-      const Arc face = Above(cos_eps, cos_eps_pr);
-      if (face.kind == Arc::kNone) continue;
-      Cuts cuts;
-      cuts.Add(lit), cuts.Add(in_view), cuts.Add(unshaded), cuts.Add(face);
-      cuts.Sort();
-      double sum = 0.0;
-      for (int c = 0; c + 1 < cuts.size(); ++c) {
-        const Azimuth& lo = cuts[c];
-        const Azimuth& hi = cuts[c + 1];
-        if (!(hi.phi > lo.phi)) continue;
-        const Azimuth mid = Middle(lo, hi);
-        if (!(cos_i.At(mid.c, mid.s) > 0.0) || !(cos_eps.At(mid.c, mid.s) > cos_eps_pr)) continue;
-        const double x_mid = cos_alpha.At(mid.c, mid.s);
-        if (!(x_mid > 0.0)) continue;
-        if (x_mid >= cos_alpha_m) {  // K = 1 on the whole arc
-          sum += ProductAntiderivative(cos_i, cos_eps, hi) - ProductAntiderivative(cos_i, cos_eps, lo);
-          continue;
+  const FaceSums<1> sums = IntegrateDisc<1>(
+      sensor, view.body_S, view.sin_angular_radius, quadrature,
+      [&](const Ring& ring, const Eigen::Vector3d& zenith, const Eigen::Vector3d& e1,
+          const Eigen::Vector3d& e2) {
+        const Harmonic cos_i{ring.x * view.sun_S.dot(zenith), ring.y * view.sun_S.dot(e1),
+                             ring.y * view.sun_S.dot(e2)};
+        return RingLight<1>{{cos_i}, Above(cos_i, 0.0)};
+      },
+      [&](const Rings& rings, auto&& add) {
+        // The terminator: the rings at γ < 90° − ψ are wholly lit, those at γ < ψ − 90°
+        // wholly dark.
+        for (double gamma : {kHalfPi - sun_zenith, sun_zenith - kHalfPi}) {
+          if (gamma > 0.0) add(rings.ThetaOfGamma(gamma));
         }
-        // Where the baffle shades the cell, a Gauss rule in v = tan(δ/2), δ = φ − the arc's
-        // middle, on the whole arc or, when it is longer than π, on each half: cos δ and
-        // sin δ are then rational in v, and |v| ≤ 1.
-        const Azimuth ends[3] = {lo, mid, hi};
-        const bool split = hi.phi - lo.phi > kPi;
-        for (int part = 0; part < (split ? 2 : 1); ++part) {
-          const Azimuth& a = ends[split ? part : 0];
-          const Azimuth& b = ends[split ? part + 1 : 2];
-          const Azimuth m = Middle(a, b);
-          // tan(Δ/4) for the half's length Δ ≤ π: |e_b − e_a| / (2 + |e_a + e_b|).
-          const double dc = b.c - a.c, ds = b.s - a.s, pc = a.c + b.c, ps = a.s + b.s;
-          const double t = std::sqrt(dc * dc + ds * ds) / (2.0 + std::sqrt(pc * pc + ps * ps));
-          double arc = 0.0;
-          for (int j = 0; j < arc_rule.size; ++j) {
-            const double v = t * arc_rule.nodes[j], w = 1.0 / (1.0 + v * v);
-            const double cd = (1.0 - v * v) * w, sd = 2.0 * v * w;
-            const double cp = m.c * cd - m.s * sd, sp = m.s * cd + m.c * sd;
-            arc += arc_rule.weights[j] * 2.0 * w * std::max(0.0, cos_i.At(cp, sp)) *
-                   shading(cos_alpha.At(cp, sp)) * cos_eps.At(cp, sp);
-          }
-          sum += arc * t;
-        }
-      }
-      currents[n] += sum * weight;
-    }
-  });
+      });
   const double scale = sensor.params().i_max * albedo / kPi;
-  for (double& current : currents) current = std::max(0.0, current * scale);
+  for (int n = 0; n < 4; ++n) currents[n] = std::max(0.0, sums[n][0] * scale);
   return currents;
+}
+
+std::array<Eigen::Vector3d, 4> FullyLitMoments(const sensor::PyramidSensor& sensor,
+                                               const Eigen::Vector3d& body_S,
+                                               double sin_angular_radius,
+                                               const AlbedoQuadrature& quadrature) {
+  const FaceSums<3> sums = IntegrateDisc<3>(
+      sensor, body_S, sin_angular_radius, quadrature,
+      [&](const Ring& ring, const Eigen::Vector3d& zenith, const Eigen::Vector3d& e1,
+          const Eigen::Vector3d& e2) {
+        // n_P = x u + y (cos φ e1 + sin φ e2): its components along S's axes.
+        RingLight<3> light{{}, {Arc::kAll}};
+        for (int j = 0; j < 3; ++j) light.h[j] = {ring.x * zenith[j], ring.y * e1[j], ring.y * e2[j]};
+        return light;
+      },
+      [](const Rings& /*rings*/, auto&& /*add*/) {});
+  std::array<Eigen::Vector3d, 4> moments;
+  for (int n = 0; n < 4; ++n) moments[n] = Eigen::Vector3d(sums[n][0], sums[n][1], sums[n][2]);
+  return moments;
+}
+
+bool FullyLit(const AlbedoView& view) {
+  const double k = view.sin_angular_radius;
+  return -view.sun_S.dot(view.body_S) >= std::sqrt((1.0 - k) * (1.0 + k));
+}
+
+namespace {
+constexpr int kPolarSteps = 180;  // 1° from the boresight to its opposite
+constexpr int kAzimuths = 360;    // 1° around it
+constexpr double kStepRad = kPi / kPolarSteps;
+constexpr int kValues = 12;       // three moments for each of four faces
+using NodeValues = std::array<double, kValues>;
+}  // namespace
+
+struct ReflectedLightTable::Nodes {
+  static constexpr std::uint8_t kEmpty = 0, kBusy = 1, kReady = 2;
+  Nodes() : state((kPolarSteps + 1) * kAzimuths), values((kPolarSteps + 1) * kAzimuths) {
+    for (auto& s : state) s.store(kEmpty, std::memory_order_relaxed);
+  }
+  std::vector<std::atomic<std::uint8_t>> state;
+  std::vector<NodeValues> values;
+  std::atomic<long> integrated{0};
+};
+
+ReflectedLightTable::ReflectedLightTable(const sensor::PyramidSensor& sensor,
+                                         double sin_angular_radius)
+    : sensor_(sensor), k_(sin_angular_radius), nodes_(std::make_unique<Nodes>()) {
+  if (!(k_ > 0.0 && k_ < 1.0)) {
+    throw ParameterError("R / d of the reflected-light table", fmt::format("{}", k_),
+                         "a number in (0, 1): the spacecraft outside the body");
+  }
+}
+ReflectedLightTable::~ReflectedLightTable() = default;
+
+long ReflectedLightTable::nodes_integrated() const {
+  return nodes_->integrated.load(std::memory_order_relaxed);
+}
+
+namespace {
+// Node (i, j) of the grid: i·1° from +X, j·1° in azimuth from +Y towards +Z; i outside
+// [0, 180] reflects through the pole (i → −i or 360 − i, half a turn in azimuth). Both poles
+// are one node each.
+std::pair<int, int> Wrapped(int i, int j) {
+  if (i < 0) i = -i, j += kAzimuths / 2;
+  if (i > kPolarSteps) i = 2 * kPolarSteps - i, j += kAzimuths / 2;
+  j %= kAzimuths;
+  if (j < 0) j += kAzimuths;
+  if (i == 0 || i == kPolarSteps) j = 0;
+  return {i, j};
+}
+
+// Catmull–Rom weights for the nodes at −1, 0, 1, 2 around t in [0, 1).
+std::array<double, 4> CatmullRom(double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  return {0.5 * (-t + 2.0 * t2 - t3), 0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
+          0.5 * (t + 4.0 * t2 - 3.0 * t3), 0.5 * (t3 - t2)};
+}
+}  // namespace
+
+std::array<Eigen::Vector3d, 4> ReflectedLightTable::Moments(const Eigen::Vector3d& body_S) const {
+  const double polar = std::atan2(std::hypot(body_S.y(), body_S.z()), body_S.x());
+  double azimuth = std::atan2(body_S.z(), body_S.y());
+  if (azimuth < 0.0) azimuth += kTwoPi;
+  const double fi = polar / kStepRad, fj = azimuth / kStepRad;
+  const int i0 = std::min(static_cast<int>(fi), kPolarSteps - 1);
+  const int j0 = std::min(static_cast<int>(fj), kAzimuths - 1);
+  const std::array<double, 4> wi = CatmullRom(fi - i0), wj = CatmullRom(fj - j0);
+  NodeValues sum{};
+  for (int di = 0; di < 4; ++di) {
+    for (int dj = 0; dj < 4; ++dj) {
+      const auto [i, j] = Wrapped(i0 - 1 + di, j0 - 1 + dj);
+      const NodeValues v = NodeAt(i, j);
+      const double w = wi[di] * wj[dj];
+      for (int q = 0; q < kValues; ++q) sum[q] += w * v[q];
+    }
+  }
+  std::array<Eigen::Vector3d, 4> moments;
+  for (int n = 0; n < 4; ++n) moments[n] = Eigen::Vector3d(sum[3 * n], sum[3 * n + 1], sum[3 * n + 2]);
+  return moments;
+}
+
+std::array<double, 12> ReflectedLightTable::NodeAt(int i, int j) const {
+  const std::size_t index = static_cast<std::size_t>(i) * kAzimuths + static_cast<std::size_t>(j);
+  std::atomic<std::uint8_t>& state = nodes_->state[index];
+  if (state.load(std::memory_order_acquire) == Nodes::kReady) return nodes_->values[index];
+  const double polar = i * kStepRad, azimuth = j * kStepRad;
+  const Eigen::Vector3d body_S(std::cos(polar), std::sin(polar) * std::cos(azimuth),
+                               std::sin(polar) * std::sin(azimuth));
+  const std::array<Eigen::Vector3d, 4> moments = FullyLitMoments(sensor_, body_S, k_);
+  NodeValues values;
+  for (int n = 0; n < 4; ++n) {
+    for (int c = 0; c < 3; ++c) values[3 * n + c] = moments[n][c];
+  }
+  std::uint8_t expected = Nodes::kEmpty;
+  if (state.compare_exchange_strong(expected, Nodes::kBusy, std::memory_order_acq_rel)) {
+    nodes_->values[index] = values;
+    state.store(Nodes::kReady, std::memory_order_release);
+    nodes_->integrated.fetch_add(1, std::memory_order_relaxed);
+  }
+  return values;
+}
+
+sensor::Currents ReflectedLightTable::FullyLitCurrents(const AlbedoView& view,
+                                                       double albedo) const {
+  const std::array<Eigen::Vector3d, 4> moments = Moments(view.body_S);
+  const double scale = sensor_.params().i_max * albedo / kPi;
+  sensor::Currents currents;
+  for (int n = 0; n < 4; ++n) currents[n] = std::max(0.0, scale * view.sun_S.dot(moments[n]));
+  return currents;
+}
+
+std::shared_ptr<const ReflectedLightTable> SharedReflectedLightTable(
+    const sensor::PyramidSensor& sensor, double sin_angular_radius) {
+  // The last few tables asked for, most recent first: a campaign's cases, built one after
+  // another, find theirs; a sweep over altitudes does not keep every one.
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const ReflectedLightTable>> tables;
+  constexpr std::size_t kKept = 4;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const sensor::PyramidSensorParams& p = sensor.params();
+  for (auto it = tables.begin(); it != tables.end(); ++it) {
+    const sensor::PyramidSensorParams& q = (*it)->sensor().params();
+    if ((*it)->sin_angular_radius() == sin_angular_radius && q.beta == p.beta &&
+        q.alpha_m == p.alpha_m && q.eps_pr == p.eps_pr && q.i_max == p.i_max) {
+      std::rotate(tables.begin(), it, it + 1);
+      return tables.front();
+    }
+  }
+  tables.insert(tables.begin(), std::make_shared<const ReflectedLightTable>(sensor, sin_angular_radius));
+  if (tables.size() > kKept) tables.pop_back();
+  return tables.front();
+}
+
+ReflectedLightCache::ReflectedLightCache(double update_rad,
+                                         std::shared_ptr<const ReflectedLightTable> table)
+    : cos_update_(std::cos(update_rad)), update_rad_(update_rad), table_(std::move(table)) {}
+
+const sensor::Currents& ReflectedLightCache::At(const sensor::PyramidSensor& sensor,
+                                                const AlbedoView& view, double albedo,
+                                                const AlbedoQuadrature& quadrature) {
+  ++calls_;
+  if (table_ && albedo <= kTableAlbedoMax && FullyLit(view) &&
+      std::abs(view.sin_angular_radius - table_->sin_angular_radius()) <=
+          1e-9 * table_->sin_angular_radius()) {
+    ++lookups_;
+    looked_up_ = table_->FullyLitCurrents(view, albedo);
+    return looked_up_;
+  }
+  const bool reuse = integrations_ > 0 && view.body_S.dot(last_.body_S) >= cos_update_ &&
+                     view.sun_S.dot(last_.sun_S) >= cos_update_ &&
+                     std::abs(view.sin_angular_radius - last_.sin_angular_radius) <=
+                         update_rad_ * last_.sin_angular_radius;
+  if (!reuse) {
+    currents_ = ReflectedCurrents(sensor, view, albedo, quadrature);
+    last_ = view;
+    ++integrations_;
+  }
+  return currents_;
 }
 
 double LitVisibleFraction(const AlbedoView& view) {

@@ -24,6 +24,8 @@
 /// where the arcs' lengths behave as square roots.
 
 #include <Eigen/Core>
+#include <array>
+#include <memory>
 
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
@@ -32,8 +34,20 @@ namespace heliotrope::environment {
 
 /// The bodies' reflectances (config table [albedo]).
 struct AlbedoParams {
+  /// The simulation adds the reflected light of the Moon and the Earth to the cells' currents
+  /// wherever an orbit is set (without one there is no body to reflect)
+  bool enabled = true;
   double moon = 0.12;   ///< [-] the Moon's Lambertian reflectance ρ, 0..1
   double earth = 0.30;  ///< [-] the Earth's, 0..1
+  /// [rad] The simulation integrates anew when the body's or the Sun's direction in the
+  /// sensor frame has turned by more than this, or R / d changed by more than this fraction,
+  /// since its last integration, and reuses that one otherwise (ReflectedLightCache); 0:
+  /// every control cycle. 0..1°.
+  double update_rad = 0.0017453292519943296;  // 0.1°
+  /// [I_max] The flight software reads a current below this as dark (0) before it estimates:
+  /// set above the largest reflected current of the orbit, it keeps the lit body from being
+  /// taken for the Sun (docs/albedo.md gives the orbit's figures). 0: off. 0..1.
+  double fsw_dark_threshold = 0.0;
 };
 
 /// ρ of `body` (kNone: 0).
@@ -67,8 +81,105 @@ inline constexpr AlbedoQuadrature kAlbedoReference{.ring_points = 32, .arc_point
 /// 1 AU: multiply by environment::IrradianceScale's (1 AU / r)² — not by the eclipse
 /// fraction, since the body is lit where the spacecraft may be in its shadow. Zero where no
 /// lit point is in a cell's view. Pure, allocation-free; `view` must be valid (MakeAlbedoView).
+/// With the default quadrature and ρ (R/d)² ≤ kPointBodyMax the body is taken as a point
+/// (PointBodyCurrents), within the same accuracy.
 sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const AlbedoView& view,
                                    double albedo, const AlbedoQuadrature& quadrature = {});
+
+/// [-] Up to this ρ (R/d)², ReflectedCurrents takes the body as a point: its error is then at
+/// most 0.034 ρ (R/d)² I_max (measured: a face's cut-off across the small disc), below the
+/// accuracy floor of 1e-5 I_max. The Earth seen from the Moon (0.3 × 2.75e-4) is one.
+inline constexpr double kPointBodyMax = 2e-4;
+
+/// [I_max] A far body as a point at its centre's direction, the flux of Lambert's sphere at the
+/// phase angle g (cos g = −sun·body), (2/3) ρ (R/d)² (sin g + (π − g) cos g) / π, times the
+/// cell's answer to the Sun there.
+sensor::Currents PointBodyCurrents(const sensor::PyramidSensor& sensor, const AlbedoView& view,
+                                   double albedo);
+
+/// [sr] The moments V_n = ∫ n_P(w) K(α(w)) cos ε_n(w) dΩ(w) over the whole visible disc, n_P
+/// the unit surface normal (in S) where the ray w meets the body. Where the Sun lights the
+/// whole visible disc (the Sun within 90° − γ_m of the zenith, cos γ_m = R/d, FullyLit),
+/// cos i = n_P · s, so that ReflectedCurrents is I_max (ρ/π) s · V_n: the moments depend on the
+/// body's direction and size alone, and one set serves every Sun. Pure, allocation-free.
+std::array<Eigen::Vector3d, 4> FullyLitMoments(const sensor::PyramidSensor& sensor,
+                                               const Eigen::Vector3d& body_S,
+                                               double sin_angular_radius,
+                                               const AlbedoQuadrature& quadrature = {});
+
+/// [-] Up to this ρ ReflectedLightTable meets the accuracy of ReflectedCurrents (its error grows
+/// with ρ; at ρ = 1 it reaches 1.12 × that bound, 30 km above the Moon); ReflectedLightCache
+/// integrates above it.
+inline constexpr double kTableAlbedoMax = 0.5;
+
+/// The Sun lights every point of the body that the spacecraft sees: s · (−body) ≥ √(1 − k²).
+bool FullyLit(const AlbedoView& view);
+
+/// FullyLitMoments on a grid of the body's directions in S for one R/d, with bicubic
+/// (Catmull–Rom) interpolation between the nodes: at 1° spacing within the accuracy of
+/// ReflectedCurrents (docs/albedo.md). A node is integrated the first time a lookup needs it
+/// and kept, so a run pays only for the directions it visits; lookups may run on any number
+/// of threads at once (a node being integrated by one thread is integrated again, not waited
+/// for, by another). Allocation-free after construction.
+class ReflectedLightTable {
+ public:
+  ReflectedLightTable(const sensor::PyramidSensor& sensor, double sin_angular_radius);
+  ~ReflectedLightTable();
+  ReflectedLightTable(const ReflectedLightTable&) = delete;
+  ReflectedLightTable& operator=(const ReflectedLightTable&) = delete;
+
+  double sin_angular_radius() const { return k_; }
+  /// ReflectedCurrents for a fully lit view (FullyLit) of this table's R/d, interpolated.
+  sensor::Currents FullyLitCurrents(const AlbedoView& view, double albedo) const;
+  /// The moments at `body_S` (unit), interpolated.
+  std::array<Eigen::Vector3d, 4> Moments(const Eigen::Vector3d& body_S) const;
+  long nodes_integrated() const;  ///< so far (a measure of the lazy filling)
+  const sensor::PyramidSensor& sensor() const { return sensor_; }
+
+ private:
+  struct Nodes;
+  std::array<double, 12> NodeAt(int i, int j) const;
+  sensor::PyramidSensor sensor_;
+  double k_;
+  std::unique_ptr<Nodes> nodes_;
+};
+
+/// The table of `sensor` and `sin_angular_radius`, shared by every caller that asks for the same
+/// pair in this process (a campaign's cases and threads fill one table).
+std::shared_ptr<const ReflectedLightTable> SharedReflectedLightTable(
+    const sensor::PyramidSensor& sensor, double sin_angular_radius);
+
+/// [I_max per degree, per unit ρ] What reusing an integration adds to the error: a geometry
+/// within `update_rad` of the integrated one has currents within 1 % plus this × ρ × update
+/// (in degrees) of it, from 50 km to 100,000 km above the Moon (measured worst 0.0163,
+/// docs/albedo.md). Near the terminator at grazing incidence the currents change fastest.
+inline constexpr double kReuseErrorPerDeg = 0.02;
+
+/// ReflectedCurrents along a trajectory. Where the body is fully lit and `table` (optional) is
+/// for its R/d, the table's interpolation; elsewhere the integration, done anew only when the
+/// geometry has moved: when the body's or the Sun's direction has turned by more than
+/// `update_rad` since the last integration, or R / d changed by more than `update_rad` times
+/// itself. Otherwise it returns the last integration's currents: docs/albedo.md gives the
+/// error this adds. One per run and body: the sensor, the albedo and the quadrature must stay
+/// those of the first call. Deterministic and allocation-free.
+class ReflectedLightCache {
+ public:
+  explicit ReflectedLightCache(double update_rad = 0.0,
+                               std::shared_ptr<const ReflectedLightTable> table = nullptr);
+  const sensor::Currents& At(const sensor::PyramidSensor& sensor, const AlbedoView& view,
+                             double albedo, const AlbedoQuadrature& quadrature = {});
+  long integrations() const { return integrations_; }  ///< calls that integrated
+  long lookups() const { return lookups_; }            ///< calls answered by the table
+  long calls() const { return calls_; }
+
+ private:
+  double cos_update_, update_rad_;
+  std::shared_ptr<const ReflectedLightTable> table_;
+  sensor::Currents looked_up_{0.0, 0.0, 0.0, 0.0};
+  AlbedoView last_;
+  sensor::Currents currents_{0.0, 0.0, 0.0, 0.0};
+  long integrations_ = 0, lookups_ = 0, calls_ = 0;
+};
 
 /// [-] The lit fraction of the visible disc, by solid angle as seen from the spacecraft.
 double LitVisibleFraction(const AlbedoView& view);

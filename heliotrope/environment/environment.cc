@@ -67,6 +67,8 @@ class OrbitEnvironment final : public Environment {
     sample.fraction = shadow.fraction;
     sample.occulting = shadow.occulting;
     sample.r_N_km = state.r_km;
+    sample.moon_km = moon_km;
+    sample.earth_km = earth_km;
     return sample;
   }
 

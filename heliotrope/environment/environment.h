@@ -60,6 +60,10 @@ struct SunSample {
   double fraction = 1.0;     ///< [-] visible fraction of the solar disc, 0 (umbra) .. 1
   Body occulting = Body::kNone;  ///< which body hides part of the disc (kNone when fraction = 1)
   Eigen::Vector3d r_N_km = Eigen::Vector3d::Zero();  ///< [km] spacecraft from the central body
+  /// [km] the Moon's and the Earth's centres from the spacecraft (zero: not known, as in a
+  /// scripted environment; the reflected light of docs/albedo.md then leaves that body out)
+  Eigen::Vector3d moon_km = Eigen::Vector3d::Zero();
+  Eigen::Vector3d earth_km = Eigen::Vector3d::Zero();
 };
 
 /// [-] What the cells' currents scale by: the visible fraction × (1 AU / r)².

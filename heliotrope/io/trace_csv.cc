@@ -21,12 +21,12 @@ void AppendTraceRow(const sim::TraceRow& r, std::string* out) {
                  r.q_NB.w(), r.q_NB.x(), r.q_NB.y(), r.q_NB.z(), control::ModeName(r.mode), r.lit,
                  r.fuel_kg, r.sun_fraction);
   if (r.fdir_flags == 0) {
-    out->append("ok\n");
+    out->append("ok");
   } else {
     out->append(fault::FdirStateText(r.fdir_flags, r.fdir_excluded_face, r.fdir_closed,
                                      r.fdir_testing));
-    out->push_back('\n');
   }
+  fmt::format_to(it, ",{},{},{},{}\n", r.albedo[0], r.albedo[1], r.albedo[2], r.albedo[3]);
 }
 
 }  // namespace heliotrope::io

@@ -11,10 +11,12 @@ namespace heliotrope::io {
 /// are empty when no estimate exists; fuel_kg is cumulative; sun_fraction is the visible
 /// fraction of the solar disc (1 without an environment); fdir is the fault management's
 /// state, "ok" or its findings joined by '+' (fault::FdirStateText: "cell2_excluded",
-/// "valve_test5", "thruster5_closed", "group_degraded", "gyro_replaced", ...).
+/// "valve_test5", "thruster5_closed", "group_degraded", "gyro_replaced", ...); albedo_1..4 are
+/// the currents of reflected sunlight in what cells 1..4 read [I_max] (docs/albedo.md).
 inline constexpr const char* kTraceHeader =
     "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
-    "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir";
+    "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir,"
+    "albedo_1,albedo_2,albedo_3,albedo_4";
 
 /// Appends one row (numbers in shortest round-trip form) and a newline.
 void AppendTraceRow(const sim::TraceRow& row, std::string* out);

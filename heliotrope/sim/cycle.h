@@ -11,6 +11,7 @@
 #include "heliotrope/control/controller.h"
 #include "heliotrope/dynamics/rigid_body.h"
 #include "heliotrope/dynamics/thrusters.h"
+#include "heliotrope/environment/albedo.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/estimation/sun_estimate.h"
 #include "heliotrope/fault/fdir.h"
@@ -36,6 +37,9 @@ struct RunState {
   int n_pulses = 0;
   fault::FdirState fdir;  ///< the fault management's memory
   bool gyro_sampled = false;  ///< a new gyro sample this cycle
+  /// The reflected light's last integrations, the Moon's and the Earth's (SpacecraftModel::albedo)
+  std::array<environment::ReflectedLightCache, 2> albedo;
+  double max_albedo_current = 0.0;  ///< [I_max] on any cell so far
   bool ended = false;   ///< the run is over
   std::string failure;  ///< why it stopped as a failure (RunResult::failure), else empty
 };
@@ -51,6 +55,7 @@ struct Cycle {
   Eigen::Vector3d sun_B = Eigen::Vector3d::Zero();     ///< [-] the true Sun in B
   Eigen::Vector3d sun_S = Eigen::Vector3d::Zero();     ///< [-] the true Sun in the nominal S
   estimation::Reading reading;                         ///< sense: the currents (estimate: the rate)
+  sensor::Currents albedo{0.0, 0.0, 0.0, 0.0};  ///< [I_max] sense: the reflected light in them
   estimation::SunEstimate estimate;                    ///< estimate
   /// [rad/s] estimate: the rate the flight software uses, in B: the gyro's, or once the FDIR
   /// has replaced it, the rate from the Sun fixes

@@ -139,7 +139,8 @@ bool TraceRecorder::Observe(const SpacecraftModel& /*model*/, const RunState& st
           .fdir_closed = state.fdir.closed,
           .fdir_testing = state.fdir.testing >= 0
                               ? state.fdir.candidates[static_cast<std::size_t>(state.fdir.testing)]
-                              : -1});
+                              : -1,
+          .albedo = cycle.albedo});
   return false;
 }
 

@@ -389,10 +389,23 @@ std::vector<Parameter> OrbitRows() {
 std::vector<Parameter> AlbedoRows() {
   using A = environment::AlbedoParams;
   return {
+      P<&A::enabled>("albedo.enabled", "enabled", kNone, Any(),
+                     "add the Moon's and the Earth's reflected sunlight to the cells' currents "
+                     "(with an orbit;\nwithout one there is no body)"),
       P<&A::moon>("albedo.moon", "moon", kNone, Between(0.0, 1.0),
                   "the Moon's reflectance rho (a uniform Lambertian sphere)"),
       P<&A::earth>("albedo.earth", "earth", kNone, Between(0.0, 1.0),
                    "the Earth's reflectance rho (a uniform Lambertian sphere)"),
+      P<&A::fsw_dark_threshold>("albedo.fsw_dark_threshold", "fsw_dark_threshold", kImax,
+                                Between(0.0, 1.0),
+                                "the flight software reads a current below this as dark before "
+                                "it estimates: above\nthe orbit's largest reflected current, the "
+                                "lit body is not taken for the Sun. 0: off"),
+      P<&A::update_rad>("albedo.update_deg", "update_rad", kDegU, Between(0.0, 1.0),
+                        "integrate the reflected light anew once the body's or the Sun's "
+                        "direction in the\nsensor frame has turned by more than this (or R/d "
+                        "changed by this fraction, in rad);\nbetween, reuse the last "
+                        "integration. 0: every control cycle"),
   };
 }
 
@@ -640,8 +653,8 @@ constexpr TableDoc kTables[] = {
               "axes; the Sun and the Moon from\nthe ephemeris, the eclipse by either. "
               "\"none\" (the default): the fixed Sun, as without an orbit."},
     {"albedo", "Sunlight reflected by the Moon or the Earth onto the cells (docs/albedo.md): a "
-               "sphere of uniform\nLambertian reflectance, lit to its terminator. `heliotrope "
-               "albedo` uses it; the simulation does\nnot add reflected light yet."},
+               "sphere of uniform\nLambertian reflectance, lit to its terminator, added to the "
+               "direct currents before the\nsensor errors wherever an orbit is set."},
     {"success", "docs/specification.md section 5: the run succeeds when the true Sun stays "
                 "within angle_deg of\ne_target and every rate component within rate_deg_s, "
                 "for window_s without a break."},

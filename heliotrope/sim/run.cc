@@ -9,7 +9,18 @@
 namespace heliotrope::sim {
 
 RunState::RunState(const SpacecraftModel& model)
-    : x{model.scenario.q_NB.normalized(), model.scenario.w_NB_B}, rng(model.scenario.seed) {}
+    : x{model.scenario.q_NB.normalized(), model.scenario.w_NB_B},
+      rng(model.scenario.seed),
+      albedo{environment::ReflectedLightCache(
+                 model.scenario.albedo.update_rad,
+                 environment::CentralBody(model.scenario.orbit) == environment::Body::kMoon
+                     ? model.albedo_table
+                     : nullptr),
+             environment::ReflectedLightCache(
+                 model.scenario.albedo.update_rad,
+                 environment::CentralBody(model.scenario.orbit) == environment::Body::kEarth
+                     ? model.albedo_table
+                     : nullptr)} {}
 
 std::vector<const CycleStage*> SimulationRun::DefaultStages() {
   return {&SenseStage(), &EstimateStage(), &CommandStage()};
@@ -71,6 +82,7 @@ RunResult SimulationRun::Result() {
   result.fuel_kg = state_.tally.fuel_kg;
   result.pulses = state_.tally.pulses;
   result.impulse_n_s = state_.tally.impulse_n_s;
+  result.max_albedo_current = state_.max_albedo_current;
   // The Sun where it is at the end (it moves with an environment).
   const Eigen::Vector3d sun_N =
       model.environment ? model.environment->At(result.sim_time_s).sun_N : model.sun_N;

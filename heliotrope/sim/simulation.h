@@ -101,7 +101,7 @@ struct Scenario {
   double consistency_tolerance = 1e-3;
   /// The orbit and epoch; central_body "none" (the default): no orbit, the Sun fixed at sun_N
   environment::OrbitParams orbit;
-  /// The bodies' reflectances (docs/albedo.md; `heliotrope albedo`, not yet the simulation)
+  /// The Moon's and the Earth's reflected light on the cells (docs/albedo.md), with an orbit
   environment::AlbedoParams albedo;
   Eigen::Vector3d sun_N = Eigen::Vector3d::UnitX();  ///< [-] Sun direction in N (fixed; with
                                                      ///< an orbit, the ephemeris' at t = 0)
@@ -141,6 +141,9 @@ struct TraceRow {
   int fdir_excluded_face = -1;
   std::uint32_t fdir_closed = 0;
   int fdir_testing = -1;
+  /// [I_max] the currents of sunlight reflected by the Moon and the Earth, included in what
+  /// the cells read (0 without an orbit or with albedo.enabled false)
+  std::array<double, 4> albedo{0.0, 0.0, 0.0, 0.0};
 };
 
 struct ModeChange {
@@ -186,6 +189,9 @@ struct RunResult {
   /// an eclipse ended after the first success and no success window completed after it
   /// before the run ended (it is not in reacquisitions_after_eclipse_s)
   bool reacquisition_incomplete = false;
+  /// [I_max] the largest current of reflected sunlight (docs/albedo.md) on any cell in any
+  /// cycle; 0 without an orbit or with albedo.enabled false
+  double max_albedo_current = 0.0;
   /// What the FDIR decided, in order (fault::FdirEvent): a component suspected, when, and
   /// whether it was isolated; empty when nothing was ever detected
   std::vector<fault::FdirEvent> fdir_events;

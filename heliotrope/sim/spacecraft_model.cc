@@ -6,6 +6,8 @@
 #include <utility>
 
 #include "heliotrope/dynamics/gyro.h"
+#include "heliotrope/environment/albedo.h"
+#include "heliotrope/environment/orbit.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/sensor/sensor_errors.h"
 
@@ -77,6 +79,9 @@ SpacecraftModel::SpacecraftModel(ScenarioValidated /*tag*/, const Scenario& s,
       thrusters(s.thrusters),
       sun_N(SunAtStart(s, environment_in.get())),
       environment(std::move(environment_in)),
+      albedo(environment != nullptr && s.albedo.enabled &&
+             (s.albedo.moon > 0.0 || s.albedo.earth > 0.0)),
+      fsw_dark_threshold(s.albedo.fsw_dark_threshold * s.sensor.i_max),
       period_ns(ToNanoseconds(s.control.period_s)),
       limit_ns(ToNanoseconds(s.time_limit_s)),
       window_ns(ToNanoseconds(s.success.window_s)),
@@ -84,6 +89,11 @@ SpacecraftModel::SpacecraftModel(ScenarioValidated /*tag*/, const Scenario& s,
       // angle(sun_B, e_target) ≤ θ ⇔ cos ≥ cos θ, for unit vectors and θ ∈ (0, π].
       cos_success_angle(std::cos(s.success.angle_rad)),
       max_rate_sq(1.0 / (s.step_s * s.step_s)) {
+  const environment::Body central = environment::CentralBody(s.orbit);
+  if (albedo && s.orbit.eccentricity == 0.0 && central != environment::Body::kNone) {
+    albedo_table = environment::SharedReflectedLightTable(
+        sensor, environment::BodyRadiusKm(central) / s.orbit.semi_major_axis_km);
+  }
   fdir.params = s.fdir;
   fdir.thrusters = &controller.thrusters();
   fdir.inertia_kg_m2 = s.model_inertia_kg_m2.value_or(s.inertia_kg_m2);

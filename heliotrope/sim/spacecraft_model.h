@@ -15,6 +15,7 @@
 #include "heliotrope/estimation/cell_isolation.h"
 #include "heliotrope/estimation/sun_estimate.h"
 #include "heliotrope/fault/fdir.h"
+#include "heliotrope/environment/albedo.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sim/simulation.h"
 
@@ -57,6 +58,13 @@ struct SpacecraftModel {
   /// The orbit's environment (the moving, distant, eclipsed Sun); nullptr for central body
   /// "none", when the Sun is fixed at sun_N, 1 AU away and never hidden.
   std::shared_ptr<const environment::Environment> environment;
+  /// The cells see the Moon's and the Earth's reflected light: an environment, albedo.enabled
+  /// and a reflectance above 0
+  bool albedo;
+  /// For a circular orbit: the central body's fully lit reflected light, tabulated at the
+  /// orbit's R/a (environment::SharedReflectedLightTable); nullptr otherwise
+  std::shared_ptr<const environment::ReflectedLightTable> albedo_table;
+  double fsw_dark_threshold;  ///< [current unit] albedo.fsw_dark_threshold × I_max
 
   // The run's fixed quantities.
   std::int64_t period_ns;       ///< [ns] control period

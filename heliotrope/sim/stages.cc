@@ -7,6 +7,7 @@
 #include <span>
 
 #include "heliotrope/dynamics/gyro.h"
+#include "heliotrope/environment/eclipse.h"
 #include "heliotrope/estimation/consistency.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/sensor_errors.h"
@@ -15,18 +16,73 @@
 namespace heliotrope::sim {
 namespace {
 
+// [-] Below this ρ (R/d)², a bound on a body's reflected current in I_max, the body is left
+// out: a tenth of the accuracy floor of docs/albedo.md (the Moon seen from the Earth, 2.5e-6).
+constexpr double kNegligibleAlbedo = 1e-6;
+
+// The sunlight the Moon and the Earth reflect onto the cells (docs/albedo.md), in the true
+// sensor frame, for the Sun at the spacecraft's distance: into cycle->albedo, and the run's
+// largest.
+void SenseReflectedLight(const SpacecraftModel& model, const Eigen::Vector3d& sun_true_S,
+                         RunState* state, Cycle* cycle) {
+  const Eigen::Matrix3d& R_SB = model.misaligned ? model.R_SB_true : model.R_SB;
+  const double irradiance = 1.0 / (cycle->sun.distance_au * cycle->sun.distance_au);
+  const environment::AlbedoParams& params = model.scenario.albedo;
+  struct Seen {
+    environment::Body body;
+    const Eigen::Vector3d* at_km;
+    double radius_km;
+  };
+  const std::array<Seen, 2> bodies{{
+      {environment::Body::kMoon, &cycle->sun.moon_km, environment::kMoonRadiusKm},
+      {environment::Body::kEarth, &cycle->sun.earth_km, environment::kEarthRadiusKm},
+  }};
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const double rho = environment::AlbedoOf(params, bodies[b].body);
+    const double distance_km = bodies[b].at_km->norm();
+    if (!(distance_km > bodies[b].radius_km)) continue;  // not known (zero), or inside
+    const double k = bodies[b].radius_km / distance_km;
+    if (!(rho * k * k >= kNegligibleAlbedo)) continue;
+    // The other body may hide this one's disc (the Earth behind the Moon, seen from lunar
+    // orbit): its visible part, as for the Sun's disc, taken as uniformly bright.
+    const Seen& other = bodies[1 - b];
+    const double other_km = other.at_km->norm();
+    double visible = 1.0;
+    if (other_km > other.radius_km && other_km < distance_km) {
+      visible = environment::VisibleFraction(std::asin(k), std::asin(other.radius_km / other_km),
+                                             AngleBetween(*bodies[b].at_km, *other.at_km));
+      if (!(visible > 0.0)) continue;
+    }
+    const environment::AlbedoView view{
+        .body_S = R_SB * (state->x.q_NB.conjugate() * (*bodies[b].at_km / distance_km)),
+        .sun_S = sun_true_S,
+        .sin_angular_radius = k};
+    const sensor::Currents& reflected = state->albedo[b].At(model.sensor, view, rho);
+    for (std::size_t n = 0; n < 4; ++n) cycle->albedo[n] += reflected[n] * irradiance * visible;
+  }
+  for (double current : cycle->albedo) {
+    state->max_albedo_current = std::max(state->max_albedo_current, current);
+  }
+}
+
 // The four currents for the true Sun in S: through the true, misaligned frame; with an
-// environment scaled by the visible fraction and the distance (IrradianceScale); then the
-// cells' injected scale and noise faults, the sensor's errors (which act on what the cells
-// give), and the channels' dead and stuck faults. Draws sensor noise, then a noisy cell's.
+// environment scaled by the visible fraction and the distance (IrradianceScale), and the
+// Moon's and the Earth's reflected light added (SenseReflectedLight); then the cells'
+// injected scale and noise faults, the sensor's errors (which act on what the cells give),
+// and the channels' dead and stuck faults. Draws sensor noise, then a noisy cell's.
 void SenseCells(const SpacecraftModel& model, RunState* state, Cycle* cycle) {
   const Scenario& s = model.scenario;
   sensor::Currents& currents = cycle->reading.currents;
-  currents = sensor::MeasureCurrents(
-      model.sensor, model.misaligned ? model.R_SB_true * cycle->sun_B : cycle->sun_S);
+  const Eigen::Vector3d sun_true_S =
+      model.misaligned ? Eigen::Vector3d(model.R_SB_true * cycle->sun_B) : cycle->sun_S;
+  currents = sensor::MeasureCurrents(model.sensor, sun_true_S);
   if (model.environment) {
     const double scale = environment::IrradianceScale(cycle->sun);
     for (double& current : currents) current *= scale;
+  }
+  if (model.albedo) {
+    SenseReflectedLight(model, sun_true_S, state, cycle);
+    for (std::size_t n = 0; n < 4; ++n) currents[n] += cycle->albedo[n];
   }
   Rng& rng = state->rng;
   std::array<double, 4> z{};
@@ -96,6 +152,11 @@ class Estimate final : public CycleStage {
       const double d2 = cycle->sun.distance_au * cycle->sun.distance_au;
       const double full_scale = model.sensor.params().i_max;
       for (double& current : cycle->reading.currents) current = std::min(current * d2, full_scale);
+    }
+    if (model.fsw_dark_threshold > 0.0) [[unlikely]] {
+      for (double& current : cycle->reading.currents) {
+        if (current < model.fsw_dark_threshold) current = 0.0;
+      }
     }
     fault::FdirState& fdir = state->fdir;
     const Eigen::Vector3d w_gyro_S = model.R_SB * state->w_meas_B;

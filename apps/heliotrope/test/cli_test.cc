@@ -221,7 +221,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
       R"("max_angle_err_after_10s_deg":[0-9.e+-]+,"final_pointing_err_deg":[0-9.e+-]+,)"
       R"("final_rate_deg_s":[0-9.e+-]+,"sim_time_s":[0-9.e+-]+,"inconsistent_readings":0,)"
       R"("failure":null,"eclipse_s":0(\.0)?,"sun_first_visible_s":0(\.0)?,)"
-      R"("max_reacquisition_after_eclipse_s":null,"faults":\[\],"detections":\[\]\}\n)");
+      R"("max_reacquisition_after_eclipse_s":null,"max_albedo_current":0(\.0)?,)"
+      R"("faults":\[\],"detections":\[\]\}\n)");
   EXPECT_TRUE(std::regex_match(json.out, shape)) << json.out;
   // With a fault: what it was and what the fault management made of it.
   const Result faulty = RunCli(
@@ -244,7 +245,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
   const std::string trace = Slurp(a / "trace.csv");
   EXPECT_EQ(trace.substr(0, trace.find('\n')),
             "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
-            "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir");
+            "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir,"
+            "albedo_1,albedo_2,albedo_3,albedo_4");
   EXPECT_EQ(trace, Slurp(b / "trace.csv")) << "the same configuration gives the same trace";
   EXPECT_GT(Lines(trace), 1000);
 

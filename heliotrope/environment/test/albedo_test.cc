@@ -157,6 +157,25 @@ RC_GTEST_PROP(ReflectedCurrentsProperty, DefaultQuadratureIsWithinOnePercentOrTe
   }
 }
 
+// Where the default takes the body as a point (ρ k² ≤ kPointBodyMax: the Earth from the Moon,
+// any body far enough), it is still within 1e-5 I_max of the reference integration.
+RC_GTEST_PROP(ReflectedCurrentsProperty, APointBodyIsWithinTenMicroOfTheIntegral, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, kPi);
+  const double albedo = *testing::UniformReal(0.01, 1.0);
+  // k from 1e-4 up to the largest the point form takes at this ρ.
+  const double k_max = std::sqrt(kPointBodyMax / albedo);
+  const double k = std::pow(10.0, *testing::UniformReal(-4.0, std::log10(k_max)));
+  const AlbedoView view{body, sun, k};
+  const Currents point = ReflectedCurrents(Sensor(), view, albedo);
+  const Currents reference = ReflectedCurrents(Sensor(), view, albedo, kAlbedoReference);
+  const Currents by_hand = PointBodyCurrents(Sensor(), view, albedo);
+  for (int n = 0; n < 4; ++n) {
+    RC_ASSERT(point[n] == by_hand[n]);
+    RC_ASSERT(std::abs(point[n] - reference[n]) <= 1e-5);
+  }
+}
+
 // A quarter turn about the boresight carries face 3 onto face 1, 1 onto 4, 4 onto 2, 2 onto 3.
 RC_GTEST_PROP(ReflectedCurrentsProperty, AQuarterTurnAboutTheBoresightPermutesTheFaces, ()) {
   const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
@@ -203,6 +222,141 @@ TEST(MakeAlbedoViewTest, RefusesASpacecraftInsideTheBody) {
                ParameterError);
   EXPECT_THROW(MakeAlbedoView(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 1.0, 10.0),
                std::invalid_argument);
+}
+
+// A fully lit Sun: a geometry whose Sun is within 90° − γ_m of the zenith, any direction of it.
+Eigen::Vector3d FullyLitSun(const Eigen::Vector3d& body, double k, double fraction,
+                            double azimuth) {
+  const Eigen::Vector3d zenith = -body.normalized();
+  const Eigen::Vector3d e1 = zenith.unitOrthogonal(), e2 = zenith.cross(e1);
+  const double psi = fraction * std::acos(std::sqrt(1.0 - k * k)) * 0.999;
+  return std::cos(psi) * zenith + std::sin(psi) * (std::cos(azimuth) * e1 + std::sin(azimuth) * e2);
+}
+
+// The moments give the fully lit currents for every Sun: I_max (ρ/π) s · V_n is
+// ReflectedCurrents to rounding (the same rings, the same arcs).
+RC_GTEST_PROP(FullyLitMomentsProperty, DottedWithTheSunTheyAreTheCurrents, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(0.5, 4.5)));
+  const auto moments = FullyLitMoments(Sensor(), body, k);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::Vector3d sun = FullyLitSun(body, k, *testing::UniformReal(0.0, 1.0),
+                                            *testing::UniformReal(0.0, kTwoPi));
+    const AlbedoView view{body, sun, k};
+    RC_ASSERT(FullyLit(view));
+    const Currents integrated = ReflectedCurrents(Sensor(), view, 1.0);
+    for (int n = 0; n < 4; ++n) {
+      const double from_moments = std::max(0.0, sun.dot(moments[n]) / kPi);
+      RC_ASSERT(std::abs(from_moments - integrated[n]) <= 1e-12 + 1e-10 * integrated[n]);
+    }
+  }
+}
+
+TEST(FullyLitTest, TheLimbsCircleAgainstTheTerminator) {
+  const double k = 0.5;  // γ_m = 60°: fully lit while the Sun is within 30° of the zenith
+  const Eigen::Vector3d body = -Eigen::Vector3d::UnitZ();
+  auto sun_at = [](double deg) {
+    return Eigen::Vector3d(std::sin(DegToRad(deg)), 0.0, std::cos(DegToRad(deg)));
+  };
+  EXPECT_TRUE(FullyLit({body, sun_at(29.9), k}));
+  EXPECT_FALSE(FullyLit({body, sun_at(30.1), k}));
+  EXPECT_FALSE(FullyLit({body, sun_at(150.0), k}));
+}
+
+// The table, interpolated between 1° nodes, against the reference integration: within 1 % or
+// 1e-5 I_max at ρ = kTableAlbedoMax (0.5), the largest it serves, from 10 km to 10,000 km
+// above the Moon, any direction of the body, any fully lit Sun.
+RC_GTEST_PROP(ReflectedLightTableProperty, WithinTheAccuracyOfTheIntegration, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(1.0, 4.0)));
+  const ReflectedLightTable table(Sensor(), k);
+  const Eigen::Vector3d sun = FullyLitSun(body, k, *testing::UniformReal(0.0, 1.0),
+                                          *testing::UniformReal(0.0, kTwoPi));
+  const AlbedoView view{body, sun, k};
+  const Currents looked_up = table.FullyLitCurrents(view, kTableAlbedoMax);
+  const Currents reference = ReflectedCurrents(Sensor(), view, kTableAlbedoMax, kAlbedoReference);
+  for (int n = 0; n < 4; ++n) {
+    RC_ASSERT(std::isfinite(looked_up[n]) && looked_up[n] >= 0.0);
+    RC_ASSERT(std::abs(looked_up[n] - reference[n]) <= std::max(0.01 * reference[n], 1e-5));
+  }
+  RC_ASSERT(table.nodes_integrated() > 0 && table.nodes_integrated() <= 16);
+}
+
+// What reuse costs: a geometry turned by up to 0.1° (the body's and the Sun's directions each
+// about its own random axis) and R/d changed by up to 0.1° × itself has currents within 1 %
+// plus kReuseErrorPerDeg ρ × 0.1 of the first, at ρ = 1, 50 km to 100,000 km above the Moon.
+RC_GTEST_PROP(ReflectedLightCacheProperty, ReuseWithinTheStatedError, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, kPi);
+  const double h = std::pow(10.0, *testing::UniformReal(std::log10(50.0), 5.0));
+  const double update = DegToRad(0.1);
+  const AlbedoView view = MakeAlbedoView(body, sun, kMoonRadiusKm, kMoonRadiusKm + h);
+  auto turn = [&](const Eigen::Vector3d& v) {
+    const Eigen::Vector3d axis = *testing::SunInBand(0.0, kPi);
+    return Eigen::Vector3d(Eigen::AngleAxisd(*testing::UniformReal(0.0, update), axis) * v);
+  };
+  AlbedoView moved{turn(view.body_S), turn(view.sun_S),
+                   view.sin_angular_radius * (1.0 + *testing::UniformReal(-update, update))};
+  RC_PRE(moved.sin_angular_radius < 1.0);
+  const Currents a = ReflectedCurrents(Sensor(), view, 1.0);
+  const Currents b = ReflectedCurrents(Sensor(), moved, 1.0);
+  for (int n = 0; n < 4; ++n) {
+    RC_ASSERT(std::abs(a[n] - b[n]) <= 0.01 * b[n] + kReuseErrorPerDeg * 0.1);
+  }
+}
+
+TEST(ReflectedLightTableTest, SharedByTheSameSensorAndSize) {
+  const auto a = SharedReflectedLightTable(Sensor(), 0.9);
+  const auto b = SharedReflectedLightTable(Sensor(), 0.9);
+  const auto c = SharedReflectedLightTable(Sensor(), 0.8);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_NE(a.get(), c.get());
+  EXPECT_EQ(c->sin_angular_radius(), 0.8);
+  EXPECT_THROW(ReflectedLightTable(Sensor(), 1.0), ParameterError);
+}
+
+// The cache integrates when the geometry has moved beyond its threshold and reuses the last
+// integration within it; with a table it looks fully lit views up and integrates the rest.
+TEST(ReflectedLightCacheTest, IntegratesOnlyWhenTheGeometryHasMoved) {
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + 100.0), update = DegToRad(0.1);
+  const Eigen::Vector3d body = Eigen::Vector3d(-1.0, 0.3, 0.2).normalized();
+  // The Sun near the horizon: the terminator in view, so the table does not serve.
+  const Eigen::Vector3d sun = Eigen::Vector3d(0.2, 1.0, 0.1).normalized();
+  const AlbedoView view{body, sun, k};
+  ASSERT_FALSE(FullyLit(view));
+  ReflectedLightCache cache(update);
+  const Currents first = cache.At(Sensor(), view, 0.12);
+  EXPECT_EQ(first, ReflectedCurrents(Sensor(), view, 0.12));
+  const Eigen::Matrix3d small = Eigen::AngleAxisd(0.5 * update, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d large = Eigen::AngleAxisd(2.0 * update, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const AlbedoView near{small * body, small * sun, k};
+  EXPECT_EQ(cache.At(Sensor(), near, 0.12), first);
+  EXPECT_EQ(cache.integrations(), 1);
+  const AlbedoView far{large * body, large * sun, k};
+  EXPECT_EQ(cache.At(Sensor(), far, 0.12), ReflectedCurrents(Sensor(), far, 0.12));
+  EXPECT_EQ(cache.integrations(), 2);
+  const AlbedoView farther{body, sun, k * (1.0 + 2.0 * update)};
+  cache.At(Sensor(), farther, 0.12);
+  EXPECT_EQ(cache.integrations(), 3);
+  // update 0: every new geometry integrates.
+  ReflectedLightCache every(0.0);
+  every.At(Sensor(), view, 0.12), every.At(Sensor(), near, 0.12);
+  EXPECT_EQ(every.integrations(), 2);
+
+  // With a table of this size, a fully lit view is looked up, every time.
+  ReflectedLightCache tabled(update, std::make_shared<ReflectedLightTable>(Sensor(), k));
+  const AlbedoView lit{body, FullyLitSun(body, k, 0.5, 1.0), k};
+  const Currents looked_up = tabled.At(Sensor(), lit, 0.12);
+  tabled.At(Sensor(), lit, 0.12);
+  EXPECT_EQ(tabled.lookups(), 2);
+  EXPECT_EQ(tabled.integrations(), 0);
+  const Currents integrated = ReflectedCurrents(Sensor(), lit, 0.12);
+  for (int n = 0; n < 4; ++n) EXPECT_NEAR(looked_up[n], integrated[n], std::max(0.01 * integrated[n], 1e-5));
+  // Above kTableAlbedoMax, or at another size, it integrates.
+  tabled.At(Sensor(), lit, 0.9);
+  ASSERT_TRUE(FullyLit({body, lit.sun_S, 0.99 * k}));
+  tabled.At(Sensor(), {body, lit.sun_S, 0.99 * k}, 0.12);
+  EXPECT_EQ(tabled.integrations(), 2);
 }
 
 }  // namespace
