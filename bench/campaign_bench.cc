@@ -51,6 +51,14 @@ void BM_LunarCampaign(benchmark::State& state) {
   RunCampaign(state, config.scenario, config.dispersion, config.campaign_seed);
 }
 
+// The same without the Moon's and the Earth's reflected light (the scenario's dark threshold
+// kept): what albedo costs, like for like in one run of this program (docs/albedo.md).
+void BM_LunarCampaignWithoutAlbedo(benchmark::State& state) {
+  static const io::Config config = io::LoadConfig(
+      std::string(HELIOTROPE_SCENARIOS_DIR) + "/lunar_orbit.toml", {"albedo.enabled=false"});
+  RunCampaign(state, config.scenario, config.dispersion, config.campaign_seed);
+}
+
 // 1 and 2 threads, one campaign per repetition, three repetitions.
 void CampaignRuns(benchmark::internal::Benchmark* b) {
   b->Arg(1)
@@ -63,6 +71,7 @@ void CampaignRuns(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_DefaultCampaign)->Apply(CampaignRuns);
 BENCHMARK(BM_LunarCampaign)->Apply(CampaignRuns);
+BENCHMARK(BM_LunarCampaignWithoutAlbedo)->Apply(CampaignRuns);
 
 }  // namespace
 }  // namespace heliotrope

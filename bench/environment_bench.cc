@@ -6,6 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -59,11 +60,10 @@ void BM_Occult(benchmark::State& state) {
 }
 BENCHMARK(BM_Occult);
 
-// The four cells' reflected light from the Moon at the argument's altitude [km], over 4,096
-// geometries with the nadir and the Sun uniform on the sphere (fixed seed): the median cost
-// of one call, the geometries where nothing lit is in view (about 40 %) included.
-void BM_ReflectedCurrents(benchmark::State& state) {
-  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+// 4,096 geometries with the nadir and the Sun uniform on the sphere (fixed seed), the Moon at
+// `altitude_km`; with `fully_lit`, each Sun turned into the cone that lights the whole visible
+// disc (its angle from the zenith scaled into [0, 90° − γ_m)).
+std::vector<environment::AlbedoView> AlbedoViews(double altitude_km, bool fully_lit) {
   std::vector<environment::AlbedoView> views;
   std::uint64_t x = 88172645463325252ull;  // xorshift64: a fixed, portable sequence
   auto uniform = [&x] {
@@ -76,11 +76,29 @@ void BM_ReflectedCurrents(benchmark::State& state) {
       if (v.squaredNorm() > 1e-3 && v.squaredNorm() <= 1.0) return v;
     }
   };
-  const double altitude_km = static_cast<double>(state.range(0));
   for (int i = 0; i < 4096; ++i) {
-    views.push_back(environment::MakeAlbedoView(direction(), direction(), environment::kMoonRadiusKm,
-                                                 environment::kMoonRadiusKm + altitude_km));
+    environment::AlbedoView view = environment::MakeAlbedoView(
+        direction(), direction(), environment::kMoonRadiusKm,
+        environment::kMoonRadiusKm + altitude_km);
+    if (fully_lit) {
+      const Eigen::Vector3d zenith = -view.body_S;
+      const double psi = std::acos(std::clamp(view.sun_S.dot(zenith), -1.0, 1.0));
+      const double limit = std::asin(view.sin_angular_radius) * 0.999;  // 90° − γ_m
+      const Eigen::Vector3d across = (view.sun_S - zenith * zenith.dot(view.sun_S)).normalized();
+      const double scaled = psi / 3.141592653589793 * limit;
+      view.sun_S = std::cos(scaled) * zenith + std::sin(scaled) * across;
+    }
+    views.push_back(view);
   }
+  return views;
+}
+
+// The four cells' reflected light from the Moon at the argument's altitude [km]: the median
+// cost of one integration, the geometries where nothing lit is in view (about 40 %) included.
+void BM_ReflectedCurrents(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const std::vector<environment::AlbedoView> views =
+      AlbedoViews(static_cast<double>(state.range(0)), false);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(environment::ReflectedCurrents(sensor, views[i], 0.12));
@@ -88,6 +106,45 @@ void BM_ReflectedCurrents(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ReflectedCurrents)->Arg(100)->Arg(1000)->Arg(10000);
+
+// The same for fully lit views at 100 km, integrated and looked up in the table (its nodes
+// integrated before the timing starts).
+void BM_FullyLitIntegrated(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const std::vector<environment::AlbedoView> views = AlbedoViews(100.0, true);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(environment::ReflectedCurrents(sensor, views[i], 0.12));
+    i = (i + 1) % views.size();
+  }
+}
+BENCHMARK(BM_FullyLitIntegrated);
+
+void BM_FullyLitTable(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const std::vector<environment::AlbedoView> views = AlbedoViews(100.0, true);
+  const environment::ReflectedLightTable table(sensor, views.front().sin_angular_radius);
+  for (const environment::AlbedoView& view : views) table.FullyLitCurrents(view, 0.12);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(table.FullyLitCurrents(views[i], 0.12));
+    i = (i + 1) % views.size();
+  }
+}
+BENCHMARK(BM_FullyLitTable);
+
+// The Earth seen from the Moon (k = 0.0166, ρ = 0.3): a point, Lambert's phase law.
+void BM_PointBody(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  std::vector<environment::AlbedoView> views = AlbedoViews(100.0, false);
+  for (environment::AlbedoView& view : views) view.sin_angular_radius = 6378.1 / 384400.0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(environment::ReflectedCurrents(sensor, views[i], 0.3));
+    i = (i + 1) % views.size();
+  }
+}
+BENCHMARK(BM_PointBody);
 
 }  // namespace
 }  // namespace heliotrope
