@@ -31,15 +31,6 @@ struct AlbedoOptions {
   bool json = false;
 };
 
-// A direction given as X,Y,Z in the sensor frame, for the option `name`.
-Eigen::Vector3d Direction(const std::string& name, const std::string& text) {
-  const auto v = io::ParseNumberList(text, 3);
-  if (!v) throw UsageError(fmt::format("{} '{}' is not three numbers X,Y,Z", name, text));
-  if (auto unit = TryNormalize({(*v)[0], (*v)[1], (*v)[2]})) return *unit;
-  throw UsageError(fmt::format("{} '{}' is zero or not finite: give a direction, any length but zero",
-                               name, text));
-}
-
 void Run(const AlbedoOptions& options) {
   const io::Config config = Load(options.config);
   const sensor::PyramidSensor sensor(config.scenario.sensor);
@@ -52,7 +43,8 @@ void Run(const AlbedoOptions& options) {
         options.altitude_km));
   }
   const env::AlbedoView view =
-      env::MakeAlbedoView(Direction("--nadir-s", options.nadir), Direction("--sun-s", options.sun),
+      env::MakeAlbedoView(DirectionOption("--nadir-s", options.nadir),
+                          DirectionOption("--sun-s", options.sun),
                           radius_km, radius_km + options.altitude_km);
   const double rho = env::AlbedoOf(config.scenario.albedo, body);
   const sensor::Currents albedo = env::ReflectedCurrents(sensor, view, rho);

@@ -29,16 +29,7 @@ void Run(const CurrentsOptions& options) {
   sensor::Currents currents{};
   double k = 0.0;
   if (options.sun) {
-    const auto v = io::ParseNumberList(*options.sun, 3);
-    if (!v) {
-      throw UsageError(fmt::format("--sun '{}' is not three numbers X,Y,Z", *options.sun));
-    }
-    Eigen::Vector3d sun_S;
-    try {
-      sun_S = sensor::NormalizeSunVector({(*v)[0], (*v)[1], (*v)[2]});
-    } catch (const std::invalid_argument& error) {
-      throw UsageError(fmt::format("--sun: {}", error.what()));
-    }
+    const Eigen::Vector3d sun_S = DirectionOption("--sun", *options.sun);
     alpha_deg = RadToDeg(OffBoresightAngle(sun_S));
     phi_deg = RadToDeg(Azimuth(sun_S));
     currents = sensor::MeasureCurrents(sensor, sun_S);

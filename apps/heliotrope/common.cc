@@ -19,6 +19,7 @@
 
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/trace_csv.h"
+#include "heliotrope/math/angles.h"
 
 extern char** environ;  // the program's environment, passed on to what it runs
 
@@ -309,6 +310,17 @@ void CheckCases(long cases) {
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
+}
+
+Eigen::Vector3d DirectionOption(const std::string& option, const std::string& text) {
+  const auto v = io::ParseNumberList(text, 3);
+  if (!v) throw UsageError(fmt::format("{} '{}' is not three numbers X,Y,Z", option, text));
+  const Eigen::Vector3d direction((*v)[0], (*v)[1], (*v)[2]);
+  if (auto unit = TryNormalize(direction)) return *unit;
+  throw UsageError(fmt::format("{} '{}' {}", option, text,
+                               direction.allFinite()
+                                   ? "is zero: give a direction, any length but zero"
+                                   : "has a non-finite component: all three must be finite"));
 }
 
 }  // namespace heliotrope::cli

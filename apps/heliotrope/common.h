@@ -3,6 +3,7 @@
 // and writing results to a file or to stdout.
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -155,6 +156,10 @@ void RunCampaign(const CampaignOptions& options);
 std::string RerunSuffix(const ConfigOptions& config);
 
 // Each subcommand registers itself on the application.
+/// The unit direction that the option `option` gives as X,Y,Z (any length but zero); a
+/// UsageError naming the option and its text otherwise.
+Eigen::Vector3d DirectionOption(const std::string& option, const std::string& text);
+
 void AddConfigCommand(CLI::App& app);
 void AddCurrentsCommand(CLI::App& app);
 void AddRecoverCommand(CLI::App& app);

@@ -110,24 +110,17 @@ Rule RuleOf() {
   return {rule.nodes.data(), rule.weights.data(), N};
 }
 
-Rule RingRule(int points) {
+// The Gauss rule of `points` points for AlbedoQuadrature's member `member`.
+Rule GaussRule(int points, const char* member) {
   switch (points) {
+    case 6: return RuleOf<6>();
     case 8: return RuleOf<8>();
+    case 12: return RuleOf<12>();
     case 16: return RuleOf<16>();
     case 32: return RuleOf<32>();
   }
   throw std::invalid_argument(
-      fmt::format("AlbedoQuadrature::ring_points = {}: use 8, 16 or 32", points));
-}
-
-Rule ArcRule(int points) {
-  switch (points) {
-    case 6: return RuleOf<6>();
-    case 12: return RuleOf<12>();
-    case 16: return RuleOf<16>();
-  }
-  throw std::invalid_argument(
-      fmt::format("AlbedoQuadrature::arc_points = {}: use 6, 12 or 16", points));
+      fmt::format("AlbedoQuadrature::{} = {}: use 6, 8, 12, 16 or 32", member, points));
 }
 
 // The body's rings around the sub-spacecraft point, with d = 1 and R = k: the ring seen at the
@@ -147,6 +140,15 @@ struct Rings {
     return std::atan2(k * std::sin(gamma), 1.0 - k * std::cos(gamma));
   }
 };
+
+// The angles θ where a ring becomes wholly lit or wholly dark: the rings at γ < 90° − ψ (ψ
+// the Sun's angle from the zenith) are wholly lit, those at γ < ψ − 90° wholly dark.
+template <typename Add>
+void AddTerminatorBreaks(const Rings& rings, double sun_zenith, Add&& add) {
+  for (double gamma : {kHalfPi - sun_zenith, sun_zenith - kHalfPi}) {
+    if (gamma > 0.0) add(rings.ThetaOfGamma(gamma));
+  }
+}
 
 // The angles θ where one of the conditions a · w > cos η (the direction w within η of the
 // unit axis a) starts or stops holding on a whole ring: the ring's cone of directions, of
@@ -211,8 +213,8 @@ template <int C, typename Light, typename LightBreaks>
 FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vector3d& nadir,
                           double sin_angular_radius, const AlbedoQuadrature& quadrature,
                           Light&& light, LightBreaks&& light_breaks) {
-  const Rule ring_rule = RingRule(quadrature.ring_points);
-  const Rule arc_rule = ArcRule(quadrature.arc_points);
+  const Rule ring_rule = GaussRule(quadrature.ring_points, "ring_points");
+  const Rule arc_rule = GaussRule(quadrature.arc_points, "arc_points");
   FaceSums<C> sums{};
   const Rings rings(sin_angular_radius);
   const Eigen::Vector3d u = -nadir;  // zenith at the sub-spacecraft point
@@ -343,8 +345,14 @@ AlbedoView MakeAlbedoView(const Eigen::Vector3d& body_S, const Eigen::Vector3d& 
                                      "spacecraft outside the body)",
                                      body_radius_km));
   }
-  return {.body_S = sensor::NormalizeSunVector(body_S),
-          .sun_S = sensor::NormalizeSunVector(sun_S),
+  auto unit = [](const Eigen::Vector3d& v, const char* what) {
+    if (auto u = TryNormalize(v)) return *u;
+    throw std::invalid_argument(fmt::format("{} ({}, {}, {}) {}", what, v.x(), v.y(), v.z(),
+                                            v.allFinite() ? "is zero; give a non-zero vector"
+                                                          : "has a non-finite component"));
+  };
+  return {.body_S = unit(body_S, "the body's direction"),
+          .sun_S = unit(sun_S, "the Sun's direction"),
           .sin_angular_radius = body_radius_km / distance_km};
 }
 
@@ -361,7 +369,7 @@ sensor::Currents PointBodyCurrents(const sensor::PyramidSensor& sensor, const Al
 sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const AlbedoView& view,
                                    double albedo, const AlbedoQuadrature& quadrature) {
   // Checked first, whatever the geometry (IntegrateDisc checks it again).
-  RingRule(quadrature.ring_points), ArcRule(quadrature.arc_points);
+  GaussRule(quadrature.ring_points, "ring_points"), GaussRule(quadrature.arc_points, "arc_points");
   if (albedo * view.sin_angular_radius * view.sin_angular_radius <= kPointBodyMax &&
       quadrature.ring_points == AlbedoQuadrature{}.ring_points &&
       quadrature.arc_points == AlbedoQuadrature{}.arc_points) {
@@ -381,13 +389,7 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
                              ring.y * view.sun_S.dot(e2)};
         return RingLight<1>{{cos_i}, Above(cos_i, 0.0)};
       },
-      [&](const Rings& rings, auto&& add) {
-        // The terminator: the rings at γ < 90° − ψ are wholly lit, those at γ < ψ − 90°
-        // wholly dark.
-        for (double gamma : {kHalfPi - sun_zenith, sun_zenith - kHalfPi}) {
-          if (gamma > 0.0) add(rings.ThetaOfGamma(gamma));
-        }
-      });
+      [&](const Rings& rings, auto&& add) { AddTerminatorBreaks(rings, sun_zenith, add); });
   const double scale = sensor.params().i_max * albedo / kPi;
   for (int n = 0; n < 4; ++n) currents[n] = std::max(0.0, sums[n][0] * scale);
   return currents;
@@ -577,10 +579,9 @@ double LitVisibleFraction(const AlbedoView& view) {
   if (sun_zenith >= kPi - rings.theta_m) return 0.0;  // 90° + γ_m: the whole disc is dark
   std::array<double, 4> breaks{0.0, rings.theta_m, 0.0, 0.0};
   int count = 2;
-  for (double gamma : {kHalfPi - sun_zenith, sun_zenith - kHalfPi}) {
-    const double theta = gamma > 0.0 ? rings.ThetaOfGamma(gamma) : 0.0;
+  AddTerminatorBreaks(rings, sun_zenith, [&](double theta) {
     if (theta > 0.0 && theta < rings.theta_m) breaks[count++] = theta;
-  }
+  });
   std::sort(breaks.begin(), breaks.begin() + count);
   const double cos_zenith = std::cos(sun_zenith), sin_zenith = std::sin(sun_zenith);
   double lit = 0.0;

@@ -62,8 +62,8 @@ struct AlbedoView {
 
 /// The view of a body of radius `body_radius_km` whose centre is `distance_km` from the
 /// spacecraft. Throws ParameterError naming the value unless 0 < radius < distance (the
-/// spacecraft outside the body) and both are finite, and std::invalid_argument unless both
-/// directions are finite and non-zero (they are normalised).
+/// spacecraft outside the body) and both are finite, and std::invalid_argument naming the
+/// direction unless both are finite and non-zero (they are normalised).
 AlbedoView MakeAlbedoView(const Eigen::Vector3d& body_S, const Eigen::Vector3d& sun_S,
                           double body_radius_km, double distance_km);
 
@@ -72,8 +72,8 @@ AlbedoView MakeAlbedoView(const Eigen::Vector3d& body_S, const Eigen::Vector3d& 
 /// whichever is larger, for ρ ≤ 1 (docs/albedo.md gives the measured error); the reference
 /// setting agrees with an independent adaptive integration to about 1e-7 I_max at ρ = 1.
 struct AlbedoQuadrature {
-  int ring_points = 8;  ///< 8, 16 or 32
-  int arc_points = 6;   ///< 6, 12 or 16
+  int ring_points = 8;  ///< 6, 8, 12, 16 or 32
+  int arc_points = 6;   ///< 6, 8, 12, 16 or 32
 };
 inline constexpr AlbedoQuadrature kAlbedoReference{.ring_points = 32, .arc_points = 16};
 
