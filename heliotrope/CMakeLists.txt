@@ -36,6 +36,7 @@ add_library(heliotrope
   study/paper_figures.cc
   study/paper_fit.cc
   study/paper_readings.cc
+  study/albedo_orbit.cc
   environment/time_scales.cc
   environment/ephemeris.cc
   environment/orbit.cc

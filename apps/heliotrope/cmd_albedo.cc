@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "apps/heliotrope/common.h"
 #include "heliotrope/core/parameter_error.h"
@@ -16,6 +17,7 @@
 #include "heliotrope/io/json.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/study/albedo_orbit.h"
 
 namespace heliotrope::cli {
 namespace {
@@ -68,7 +70,83 @@ void Run(const AlbedoOptions& options) {
   for (int n = 0; n < 4; ++n) fmt::print("i{}    {:<23} {}\n", n + 1, albedo[n], direct[n]);
 }
 
+struct AlbedoOrbitOptions {
+  ConfigOptions config;
+  double step_s = 30.0;
+  std::optional<std::string> out;
+};
+
+std::string Degrees(double rad) { return rad < 0.0 ? std::string() : fmt::format("{}", RadToDeg(rad)); }
+
+void RunAlbedoOrbit(const AlbedoOrbitOptions& options) {
+  const io::Config config = Load(options.config);
+  const study::AlbedoOrbitStudy s = study::StudyAlbedoOverOrbit(config.scenario, options.step_s);
+  std::string csv =
+      "t_s,sun_zenith_deg,sun_fraction,lit_visible_fraction,hold_1,hold_2,hold_3,hold_4,"
+      "hold_max,worst";
+  for (const std::string& e : s.estimators) csv += fmt::format(",err_{0}_deg,err_{0}_thr_deg", e);
+  csv += "\n";
+  double hold_max = 0.0, worst = 0.0;
+  std::vector<double> max_err(s.estimators.size(), 0.0), max_err_thr(s.estimators.size(), 0.0);
+  std::vector<long> fake(s.estimators.size(), 0), fake_thr(s.estimators.size(), 0);
+  long shadow = 0;
+  for (const study::AlbedoOrbitPoint& p : s.points) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}", p.t_s, RadToDeg(p.sun_zenith_rad),
+                       p.sun_fraction, p.lit_visible_fraction, p.hold[0], p.hold[1], p.hold[2],
+                       p.hold[3], p.hold_max, p.worst);
+    hold_max = std::max(hold_max, p.hold_max), worst = std::max(worst, p.worst);
+    shadow += p.sun_fraction == 0.0 ? 1 : 0;
+    for (std::size_t e = 0; e < s.estimators.size(); ++e) {
+      csv += "," + Degrees(p.error_rad[e]) + "," + Degrees(p.error_threshold_rad[e]);
+      if (p.sun_fraction == 0.0) {
+        fake[e] += p.error_rad[e] >= 0.0 ? 1 : 0;
+        fake_thr[e] += p.error_threshold_rad[e] >= 0.0 ? 1 : 0;
+      } else {
+        max_err[e] = std::max(max_err[e], p.error_rad[e]);
+        max_err_thr[e] = std::max(max_err_thr[e], p.error_threshold_rad[e]);
+      }
+    }
+    csv += "\n";
+  }
+  if (options.out) {
+    WriteFileAtomically(*options.out, csv);
+  } else {
+    fmt::print("{}", csv);
+    return;
+  }
+  fmt::print(
+      "one orbit, {:.1f} s, every {} s: R/a = {:.4f}, albedo {}; the central body's reflected "
+      "light, the Sun at 1 AU\n",
+      s.period_s, options.step_s, s.sin_angular_radius, s.albedo);
+  fmt::print("largest on a face: {:.4f} I_max in hold (any roll), {:.4f} I_max in any attitude\n",
+             hold_max, worst);
+  fmt::print("in hold, the Sun-direction error in sunlight (largest) and estimates in full "
+             "shadow ({} steps), without / with the dark threshold {} I_max:\n",
+             shadow, s.threshold);
+  for (std::size_t e = 0; e < s.estimators.size(); ++e) {
+    fmt::print("  {:<6} {:.3f} / {:.3f} deg; {} / {} in shadow\n", s.estimators[e],
+               RadToDeg(max_err[e]), RadToDeg(max_err_thr[e]), fake[e], fake_thr[e]);
+  }
+  fmt::print("wrote {}\n", ShownPath(*options.out));
+}
+
 }  // namespace
+
+void AddAlbedoOrbitCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "albedo-orbit",
+      "The central body's reflected light over one orbit: each face in hold and the largest in "
+      "any attitude, and each estimator's Sun-direction error in hold without and with the "
+      "dark threshold (docs/albedo.md)");
+  auto options = std::make_shared<AlbedoOrbitOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--step-s", options->step_s, "[s] between the orbit's points (default 30)");
+  command->add_option("--out", options->out, "CSV file to write (default: stdout)");
+  command->callback([options] {
+    if (options->out) CheckOutputFile(*options->out);
+    RunAlbedoOrbit(*options);
+  });
+}
 
 void AddAlbedoCommand(CLI::App& app) {
   auto* command = app.add_subcommand(

@@ -175,5 +175,6 @@ void AddReproduceCommand(CLI::App& app);
 void AddEphemerisCommand(CLI::App& app);
 void AddEnvironmentCommand(CLI::App& app);
 void AddAlbedoCommand(CLI::App& app);
+void AddAlbedoOrbitCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

@@ -64,6 +64,7 @@ void AddCommands(CLI::App& app) {
   AddEphemerisCommand(app);
   AddEnvironmentCommand(app);
   AddAlbedoCommand(app);
+  AddAlbedoOrbitCommand(app);
 }
 
 // CLI11 would call an unknown command a missing one; say what was typed instead.

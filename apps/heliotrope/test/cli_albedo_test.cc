@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "apps/heliotrope/test/cli_run.h"
@@ -59,6 +61,26 @@ TEST(CliAlbedoTest, BadOptionsAreUsageErrors) {
   ExpectUsageError("albedo --body moon --altitude-km 100" + geometry + " --set albedo.moon=1.5",
                    {"albedo.moon = 1.5"});
   ExpectUsageError("albedo --altitude-km 100" + geometry, {"--body"});
+}
+
+// albedo-orbit: the CSV's columns and one row per step of the period, and its refusals.
+TEST(CliAlbedoTest, AlbedoOrbitWritesTheOrbitsRows) {
+  const std::string out = ::testing::TempDir() + "/albedo_orbit.csv";
+  const Result r = RunCli("albedo-orbit --set orbit.central_body=moon --step-s 600 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("in any attitude"), std::string::npos) << r.out;
+  std::ifstream file(out);
+  std::string header, line;
+  std::getline(file, header);
+  EXPECT_EQ(header.rfind("t_s,sun_zenith_deg,sun_fraction,lit_visible_fraction,hold_1,hold_2,hold_3,"
+                         "hold_4,hold_max,worst,", 0),
+            0u);
+  EXPECT_NE(header.find("err_paper_deg,err_paper_thr_deg"), std::string::npos);
+  int rows = 0;
+  while (std::getline(file, line)) ++rows;
+  EXPECT_EQ(rows, 12);  // 0, 600, ..., 6600 s of the 7,067.5 s period
+  ExpectUsageError("albedo-orbit --step-s 30", {"orbit.central_body"});
+  ExpectUsageError("albedo-orbit --set orbit.central_body=moon --step-s 0", {"--step-s"});
 }
 
 }  // namespace
