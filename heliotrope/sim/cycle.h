@@ -39,7 +39,7 @@ struct RunState {
   bool gyro_sampled = false;  ///< a new gyro sample this cycle
   /// The reflected light's last integrations, the Moon's and the Earth's (SpacecraftModel::albedo)
   std::array<environment::ReflectedLightCache, 2> albedo;
-  double max_albedo_current = 0.0;  ///< [I_max] on any cell so far
+  double max_albedo_current = 0.0;  ///< [× I_max] on any cell so far
   bool ended = false;   ///< the run is over
   std::string failure;  ///< why it stopped as a failure (RunResult::failure), else empty
 };
@@ -55,7 +55,7 @@ struct Cycle {
   Eigen::Vector3d sun_B = Eigen::Vector3d::Zero();     ///< [-] the true Sun in B
   Eigen::Vector3d sun_S = Eigen::Vector3d::Zero();     ///< [-] the true Sun in the nominal S
   estimation::Reading reading;                         ///< sense: the currents (estimate: the rate)
-  sensor::Currents albedo{0.0, 0.0, 0.0, 0.0};  ///< [I_max] sense: the reflected light in them
+  sensor::Currents albedo{0.0, 0.0, 0.0, 0.0};  ///< [current unit] sense: the reflected light in them
   estimation::SunEstimate estimate;                    ///< estimate
   /// [rad/s] estimate: the rate the flight software uses, in B: the gyro's, or once the FDIR
   /// has replaced it, the rate from the Sun fixes

@@ -118,8 +118,9 @@ void SuccessMonitor::Report(RunResult* result) {
   }
 }
 
-bool TraceRecorder::Observe(const SpacecraftModel& /*model*/, const RunState& state,
+bool TraceRecorder::Observe(const SpacecraftModel& model, const RunState& state,
                             const Cycle& cycle) {
+  const double i_max = model.sensor.params().i_max;
   const estimation::SunEstimate& estimate = cycle.estimate;
   trace_({.t_s = cycle.t_s,
           .alpha_true_rad = OffBoresightAngle(cycle.sun_S),
@@ -140,7 +141,8 @@ bool TraceRecorder::Observe(const SpacecraftModel& /*model*/, const RunState& st
           .fdir_testing = state.fdir.testing >= 0
                               ? state.fdir.candidates[static_cast<std::size_t>(state.fdir.testing)]
                               : -1,
-          .albedo = cycle.albedo});
+          .albedo = {cycle.albedo[0] / i_max, cycle.albedo[1] / i_max, cycle.albedo[2] / i_max,
+                     cycle.albedo[3] / i_max}});
   return false;
 }
 

@@ -141,7 +141,7 @@ struct TraceRow {
   int fdir_excluded_face = -1;
   std::uint32_t fdir_closed = 0;
   int fdir_testing = -1;
-  /// [I_max] the currents of sunlight reflected by the Moon and the Earth, included in what
+  /// [× I_max] the currents of sunlight reflected by the Moon and the Earth, included in what
   /// the cells read (0 without an orbit or with albedo.enabled false)
   std::array<double, 4> albedo{0.0, 0.0, 0.0, 0.0};
 };
@@ -189,7 +189,7 @@ struct RunResult {
   /// an eclipse ended after the first success and no success window completed after it
   /// before the run ended (it is not in reacquisitions_after_eclipse_s)
   bool reacquisition_incomplete = false;
-  /// [I_max] the largest current of reflected sunlight (docs/albedo.md) on any cell in any
+  /// [× I_max] the largest current of reflected sunlight (docs/albedo.md) on any cell in any
   /// cycle; 0 without an orbit or with albedo.enabled false
   double max_albedo_current = 0.0;
   /// What the FDIR decided, in order (fault::FdirEvent): a component suspected, when, and

@@ -61,7 +61,8 @@ void SenseReflectedLight(const SpacecraftModel& model, const Eigen::Vector3d& su
     for (std::size_t n = 0; n < 4; ++n) cycle->albedo[n] += reflected[n] * irradiance * visible;
   }
   for (double current : cycle->albedo) {
-    state->max_albedo_current = std::max(state->max_albedo_current, current);
+    state->max_albedo_current =
+        std::max(state->max_albedo_current, current / model.sensor.params().i_max);
   }
 }
 

@@ -70,6 +70,10 @@ AlbedoOrbitStudy StudyAlbedoOverOrbit(const sim::Scenario& scenario, double step
                          "\"moon\" or \"earth\": the study needs an orbit");
   }
   environment::ValidateOrbitParams(scenario.orbit);
+  if (scenario.orbit.eccentricity != 0.0) {
+    throw ParameterError("orbit.eccentricity", fmt::format("{}", scenario.orbit.eccentricity),
+                         "0: the study is for a circular orbit (one R/a)");
+  }
   AlbedoOrbitStudy study;
   const double a_km = scenario.orbit.semi_major_axis_km;
   study.period_s = kTwoPi * std::sqrt(a_km * a_km * a_km / environment::BodyMuKm3S2(central));

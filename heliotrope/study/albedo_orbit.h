@@ -35,13 +35,13 @@ struct AlbedoOrbitStudy {
   std::vector<AlbedoOrbitPoint> points;
 };
 
-/// Over one period of `scenario`'s orbit (circular or not: the period from its semi-major
-/// axis), every `step_s`: the central body's light only (the Earth seen from the Moon gives
+/// Over one period of `scenario`'s circular orbit, every `step_s`: the central body's light only (the Earth seen from the Moon gives
 /// at most 6e-5 I_max), the Sun at 1 AU, with the sun's eclipse fraction on the direct
 /// currents. The worst attitude is searched on grids of the body's direction (6°, then 1.5°
 /// around the best) and of the Sun's azimuth about it, tabulated in ψ every 3°; it is never
 /// below hold_max. `threshold` defaults to the scenario's albedo.fsw_dark_threshold (0: 0.08).
-/// Throws ParameterError without an orbit or for step_s outside (0, period].
+/// Throws ParameterError without an orbit, for an eccentric one (the worst attitude is
+/// tabulated at one R/a) or for step_s outside (0, period].
 AlbedoOrbitStudy StudyAlbedoOverOrbit(const sim::Scenario& scenario, double step_s);
 
 }  // namespace heliotrope::study

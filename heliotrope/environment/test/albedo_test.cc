@@ -335,7 +335,7 @@ TEST(ReflectedLightCacheTest, IntegratesOnlyWhenTheGeometryHasMoved) {
   const AlbedoView far{large * body, large * sun, k};
   EXPECT_EQ(cache.At(Sensor(), far, 0.12), ReflectedCurrents(Sensor(), far, 0.12));
   EXPECT_EQ(cache.integrations(), 2);
-  const AlbedoView farther{body, sun, k * (1.0 + 2.0 * update)};
+  const AlbedoView farther{far.body_S, far.sun_S, k * (1.0 + 2.0 * update)};
   cache.At(Sensor(), farther, 0.12);
   EXPECT_EQ(cache.integrations(), 3);
   // update 0: every new geometry integrates.

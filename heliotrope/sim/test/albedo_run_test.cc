@@ -95,8 +95,8 @@ TEST(AlbedoRunTest, TheCellsReadTheDirectPlusTheMoonsReflectedLight) {
     ASSERT_NEAR(c.sun.moon_km.norm(), c.sun.r_N_km.norm(), 1e-9);
     const environment::AlbedoView view = environment::MakeAlbedoView(
         moon_S, sun_S, environment::kMoonRadiusKm, c.sun.moon_km.norm());
-    // Fully lit, the circular orbit's table answers (the same table: it is shared); else the
-    // integration.
+    // Fully lit, the circular orbit's table answers (a table of the same R/d: its nodes are
+    // the model's to rounding); else the integration.
     const sensor::Currents expected =
         environment::FullyLit(view)
             ? environment::SharedReflectedLightTable(sensor, view.sin_angular_radius)
@@ -106,7 +106,7 @@ TEST(AlbedoRunTest, TheCellsReadTheDirectPlusTheMoonsReflectedLight) {
     const sensor::Currents direct = sensor::MeasureCurrents(sensor, sun_S);
     const double d2 = c.sun.distance_au * c.sun.distance_au;
     for (int n = 0; n < 4; ++n) {
-      ASSERT_NEAR(c.albedo[n], expected[n] / d2, 1e-15) << "t = " << c.t_s << " cell " << n + 1;
+      ASSERT_NEAR(c.albedo[n], expected[n] / d2, 1e-14) << "t = " << c.t_s << " cell " << n + 1;
       ASSERT_NEAR(c.read[n], direct[n] * c.sun.fraction / d2 + c.albedo[n], 1e-15)
           << "t = " << c.t_s;
     }
@@ -191,17 +191,15 @@ TEST(AlbedoRunTest, ReusingAnIntegrationStaysWithinTheModelsAccuracy) {
   Scenario s = LunarTurn();
   s.albedo.earth = 0.0;
   const Flown reused = Fly(s);
-  long reused_cycles = 0;
+  long reused_cycles = 0, partly_lit_cycles = 0;
   const sensor::PyramidSensor sensor(s.sensor);
   const Eigen::Matrix3d R_SB = s.sensor_mount.R_BS.transpose();
   for (const Sensed& c : reused.sensed) {
     const Eigen::Vector3d sun_S = R_SB * (c.q_NB.conjugate() * c.sun.sun_N);
     const Eigen::Vector3d moon_S = R_SB * (c.q_NB.conjugate() * c.sun.moon_km);
-    const sensor::Currents exact = environment::ReflectedCurrents(
-        sensor,
-        environment::MakeAlbedoView(moon_S, sun_S, environment::kMoonRadiusKm,
-                                    c.sun.moon_km.norm()),
-        0.12);
+    const environment::AlbedoView view = environment::MakeAlbedoView(
+        moon_S, sun_S, environment::kMoonRadiusKm, c.sun.moon_km.norm());
+    const sensor::Currents exact = environment::ReflectedCurrents(sensor, view, 0.12);
     const double d2 = c.sun.distance_au * c.sun.distance_au;
     for (int n = 0; n < 4; ++n) {
       const double truth = exact[n] / d2;
@@ -210,10 +208,17 @@ TEST(AlbedoRunTest, ReusingAnIntegrationStaysWithinTheModelsAccuracy) {
                       environment::kReuseErrorPerDeg * 0.12 * RadToDeg(s.albedo.update_rad))
           << "t = " << c.t_s << " cell " << n + 1;
     }
-    if (c.albedo[0] != exact[0] / d2 || c.albedo[1] != exact[1] / d2) ++reused_cycles;
+    // Where the table does not serve, a cycle either integrated (exactly ReflectedCurrents) or
+    // reused an earlier integration.
+    if (!environment::FullyLit(view) && exact != sensor::Currents{0.0, 0.0, 0.0, 0.0}) {
+      ++partly_lit_cycles;
+      if (c.albedo[0] != exact[0] / d2 || c.albedo[1] != exact[1] / d2) ++reused_cycles;
+    }
   }
-  // Most lit cycles reuse an integration (else the test would show nothing).
-  EXPECT_GT(reused_cycles, 1000);
+  // Most partly lit cycles reuse an integration (else the test would show nothing), and some
+  // integrate.
+  EXPECT_GT(reused_cycles, partly_lit_cycles / 2);
+  EXPECT_LT(reused_cycles, partly_lit_cycles);
 }
 
 }  // namespace

@@ -55,6 +55,9 @@ TEST(AlbedoOrbitTest, RefusesNoOrbitAndABadStep) {
   EXPECT_THROW(StudyAlbedoOverOrbit(sim::Scenario{}, 30.0), ParameterError);
   EXPECT_THROW(StudyAlbedoOverOrbit(Lunar(), 0.0), ParameterError);
   EXPECT_THROW(StudyAlbedoOverOrbit(Lunar(), 1e6), ParameterError);
+  sim::Scenario eccentric = Lunar();
+  eccentric.orbit.eccentricity = 0.01;
+  EXPECT_THROW(StudyAlbedoOverOrbit(eccentric, 30.0), ParameterError);
 }
 
 }  // namespace
