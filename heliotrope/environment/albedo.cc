@@ -473,10 +473,8 @@ std::array<double, 4> CatmullRom(double t) {
 }  // namespace
 
 std::array<Eigen::Vector3d, 4> ReflectedLightTable::Moments(const Eigen::Vector3d& body_S) const {
-  const double polar = std::atan2(std::hypot(body_S.y(), body_S.z()), body_S.x());
-  double azimuth = std::atan2(body_S.z(), body_S.y());
-  if (azimuth < 0.0) azimuth += kTwoPi;
-  const double fi = polar / kStepRad, fj = azimuth / kStepRad;
+  const double fi = OffBoresightAngle(body_S) / kStepRad,
+               fj = heliotrope::Azimuth(body_S) / kStepRad;
   const int i0 = std::min(static_cast<int>(fi), kPolarSteps - 1);
   const int j0 = std::min(static_cast<int>(fj), kAzimuths - 1);
   const std::array<double, 4> wi = CatmullRom(fi - i0), wj = CatmullRom(fj - j0);
@@ -498,10 +496,8 @@ std::array<double, 12> ReflectedLightTable::NodeAt(int i, int j) const {
   const std::size_t index = static_cast<std::size_t>(i) * kAzimuths + static_cast<std::size_t>(j);
   std::atomic<std::uint8_t>& state = nodes_->state[index];
   if (state.load(std::memory_order_acquire) == Nodes::kReady) return nodes_->values[index];
-  const double polar = i * kStepRad, azimuth = j * kStepRad;
-  const Eigen::Vector3d body_S(std::cos(polar), std::sin(polar) * std::cos(azimuth),
-                               std::sin(polar) * std::sin(azimuth));
-  const std::array<Eigen::Vector3d, 4> moments = FullyLitMoments(sensor_, body_S, k_);
+  const std::array<Eigen::Vector3d, 4> moments =
+      FullyLitMoments(sensor_, SunFromAngles(i * kStepRad, j * kStepRad), k_);
   NodeValues values;
   for (int n = 0; n < 4; ++n) {
     for (int c = 0; c < 3; ++c) values[3 * n + c] = moments[n][c];
@@ -550,7 +546,7 @@ ReflectedLightCache::ReflectedLightCache(double update_rad,
                                          std::shared_ptr<const ReflectedLightTable> table)
     : cos_update_(std::cos(update_rad)), update_rad_(update_rad), table_(std::move(table)) {}
 
-const sensor::Currents& ReflectedLightCache::At(const sensor::PyramidSensor& sensor,
+sensor::Currents ReflectedLightCache::At(const sensor::PyramidSensor& sensor,
                                                 const AlbedoView& view, double albedo,
                                                 const AlbedoQuadrature& quadrature) {
   ++calls_;
@@ -558,8 +554,7 @@ const sensor::Currents& ReflectedLightCache::At(const sensor::PyramidSensor& sen
       std::abs(view.sin_angular_radius - table_->sin_angular_radius()) <=
           1e-9 * table_->sin_angular_radius()) {
     ++lookups_;
-    looked_up_ = table_->FullyLitCurrents(view, albedo);
-    return looked_up_;
+    return table_->FullyLitCurrents(view, albedo);
   }
   const bool reuse = integrations_ > 0 && view.body_S.dot(last_.body_S) >= cos_update_ &&
                      view.sun_S.dot(last_.sun_S) >= cos_update_ &&

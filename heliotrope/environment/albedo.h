@@ -166,7 +166,7 @@ class ReflectedLightCache {
  public:
   explicit ReflectedLightCache(double update_rad = 0.0,
                                std::shared_ptr<const ReflectedLightTable> table = nullptr);
-  const sensor::Currents& At(const sensor::PyramidSensor& sensor, const AlbedoView& view,
+  sensor::Currents At(const sensor::PyramidSensor& sensor, const AlbedoView& view,
                              double albedo, const AlbedoQuadrature& quadrature = {});
   long integrations() const { return integrations_; }  ///< calls that integrated
   long lookups() const { return lookups_; }            ///< calls answered by the table
@@ -175,7 +175,6 @@ class ReflectedLightCache {
  private:
   double cos_update_, update_rad_;
   std::shared_ptr<const ReflectedLightTable> table_;
-  sensor::Currents looked_up_{0.0, 0.0, 0.0, 0.0};
   AlbedoView last_;
   sensor::Currents currents_{0.0, 0.0, 0.0, 0.0};
   long integrations_ = 0, lookups_ = 0, calls_ = 0;

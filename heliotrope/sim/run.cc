@@ -1,6 +1,7 @@
 #include "heliotrope/sim/run.h"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <utility>
 
@@ -8,19 +9,24 @@
 
 namespace heliotrope::sim {
 
+namespace {
+
+// The Moon's and the Earth's caches; the central body's with the model's table.
+std::array<environment::ReflectedLightCache, 2> AlbedoCaches(const SpacecraftModel& model) {
+  const environment::Body central = environment::CentralBody(model.scenario.orbit);
+  auto cache = [&](environment::Body body) {
+    return environment::ReflectedLightCache(model.scenario.albedo.update_rad,
+                                            body == central ? model.albedo_table : nullptr);
+  };
+  return {cache(environment::Body::kMoon), cache(environment::Body::kEarth)};
+}
+
+}  // namespace
+
 RunState::RunState(const SpacecraftModel& model)
     : x{model.scenario.q_NB.normalized(), model.scenario.w_NB_B},
       rng(model.scenario.seed),
-      albedo{environment::ReflectedLightCache(
-                 model.scenario.albedo.update_rad,
-                 environment::CentralBody(model.scenario.orbit) == environment::Body::kMoon
-                     ? model.albedo_table
-                     : nullptr),
-             environment::ReflectedLightCache(
-                 model.scenario.albedo.update_rad,
-                 environment::CentralBody(model.scenario.orbit) == environment::Body::kEarth
-                     ? model.albedo_table
-                     : nullptr)} {}
+      albedo(AlbedoCaches(model)) {}
 
 std::vector<const CycleStage*> SimulationRun::DefaultStages() {
   return {&SenseStage(), &EstimateStage(), &CommandStage()};

@@ -57,7 +57,7 @@ void SenseReflectedLight(const SpacecraftModel& model, const Eigen::Vector3d& su
         .body_S = R_SB * (state->x.q_NB.conjugate() * (*bodies[b].at_km / distance_km)),
         .sun_S = sun_true_S,
         .sin_angular_radius = k};
-    const sensor::Currents& reflected = state->albedo[b].At(model.sensor, view, rho);
+    const sensor::Currents reflected = state->albedo[b].At(model.sensor, view, rho);
     for (std::size_t n = 0; n < 4; ++n) cycle->albedo[n] += reflected[n] * irradiance * visible;
   }
   for (double current : cycle->albedo) {

@@ -29,10 +29,6 @@ Eigen::Vector3d SunAbout(const Eigen::Vector3d& body, double psi, double chi) {
   return std::cos(psi) * zenith + std::sin(psi) * (std::cos(chi) * e1 + std::sin(chi) * e2);
 }
 
-Eigen::Vector3d Direction(double polar, double azimuth) {
-  return {std::cos(polar), std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth)};
-}
-
 // The largest current on any face over the attitudes, for the Sun ψ from the zenith: a grid
 // of the body's direction (polar angle from the boresight, azimuth over a quarter turn: a
 // quarter turn about the boresight permutes the faces) and of the Sun's azimuth about it,
@@ -41,7 +37,7 @@ double WorstOverAttitudes(const sensor::PyramidSensor& sensor, double k, double 
                           double psi) {
   double best = 0.0, best_a = 0.0, best_b = 0.0, best_c = 0.0;
   auto try_at = [&](double a, double b, double c) {
-    const Eigen::Vector3d body = Direction(a, b);
+    const Eigen::Vector3d body = SunFromAngles(a, b);  // the body at α = a, φ = b in S
     const double current =
         Largest(environment::ReflectedCurrents(sensor, {body, SunAbout(body, psi, c), k}, albedo));
     if (current > best) best = current, best_a = a, best_b = b, best_c = c;
