@@ -492,21 +492,70 @@ std::array<Eigen::Vector3d, 4> ReflectedLightTable::Moments(const Eigen::Vector3
   return moments;
 }
 
+namespace {
+
+// The pyramid's symmetry: turning S about the boresight by a quarter turn, or mirroring it in
+// the plane between two neighbouring faces, takes the faces onto one another. So the node at
+// azimuth j is the image under one such g of a node at 0..45°: the disc there is g's image, and
+// its moments are those of the face g takes onto this one, turned by g.
+struct NodeSymmetry {
+  int canonical_j = 0;
+  Eigen::Matrix3d g = Eigen::Matrix3d::Identity();  // node direction = g · canonical direction
+};
+
+NodeSymmetry SymmetryOf(int j) {
+  constexpr int kQuarter = kAzimuths / 4, kEighth = kAzimuths / 8;
+  NodeSymmetry symmetry;
+  // j = 90° q + within: `within` turned by q quarters, or, past 45°, the mirror image of
+  // 90° − within (Y and Z exchanged) turned so.
+  int within = j % kQuarter;
+  if (within > kEighth) {
+    within = kQuarter - within;
+    symmetry.g << 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0;
+  }
+  symmetry.canonical_j = within;
+  Eigen::Matrix3d quarter;  // +90° in azimuth, from +Y towards +Z
+  quarter << 1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0;
+  // j = within, or the mirror image of within, turned by whole quarters: j - (j mod 90°).
+  for (int q = 0; q < j / kQuarter; ++q) symmetry.g = quarter * symmetry.g;
+  return symmetry;
+}
+
+}  // namespace
+
 std::array<double, 12> ReflectedLightTable::NodeAt(int i, int j) const {
   const std::size_t index = static_cast<std::size_t>(i) * kAzimuths + static_cast<std::size_t>(j);
   std::atomic<std::uint8_t>& state = nodes_->state[index];
   if (state.load(std::memory_order_acquire) == Nodes::kReady) return nodes_->values[index];
-  const std::array<Eigen::Vector3d, 4> moments =
-      FullyLitMoments(sensor_, SunFromAngles(i * kStepRad, j * kStepRad), k_);
   NodeValues values;
-  for (int n = 0; n < 4; ++n) {
-    for (int c = 0; c < 3; ++c) values[3 * n + c] = moments[n][c];
+  const NodeSymmetry symmetry = SymmetryOf(j);
+  if (symmetry.canonical_j == j) {
+    const std::array<Eigen::Vector3d, 4> moments =
+        FullyLitMoments(sensor_, SunFromAngles(i * kStepRad, j * kStepRad), k_);
+    for (int n = 0; n < 4; ++n) {
+      for (int c = 0; c < 3; ++c) values[3 * n + c] = moments[n][c];
+    }
+    nodes_->integrated.fetch_add(1, std::memory_order_relaxed);
+  } else {
+    const NodeValues canonical = NodeAt(i, symmetry.canonical_j);
+    const std::array<Eigen::Vector3d, 4>& normals = sensor_.normals();
+    for (int n = 0; n < 4; ++n) {
+      // The face whose normal g takes onto this face's.
+      const Eigen::Vector3d source_normal = symmetry.g.transpose() * normals[n];
+      int source = 0;
+      for (int m = 1; m < 4; ++m) {
+        if (normals[m].dot(source_normal) > normals[source].dot(source_normal)) source = m;
+      }
+      const Eigen::Vector3d moment = symmetry.g * Eigen::Vector3d(canonical[3 * source],
+                                                                  canonical[3 * source + 1],
+                                                                  canonical[3 * source + 2]);
+      for (int c = 0; c < 3; ++c) values[3 * n + c] = moment[c];
+    }
   }
   std::uint8_t expected = Nodes::kEmpty;
   if (state.compare_exchange_strong(expected, Nodes::kBusy, std::memory_order_acq_rel)) {
     nodes_->values[index] = values;
     state.store(Nodes::kReady, std::memory_order_release);
-    nodes_->integrated.fetch_add(1, std::memory_order_relaxed);
   }
   return values;
 }
@@ -542,29 +591,63 @@ std::shared_ptr<const ReflectedLightTable> SharedReflectedLightTable(
   return tables.front();
 }
 
+namespace {
+
+// The frame of a view: the body's direction, the Sun's direction across it, their cross
+// product (columns). False where the Sun is along the body's direction.
+bool ViewFrame(const AlbedoView& view, Eigen::Matrix3d* frame) {
+  const Eigen::Vector3d across = view.sun_S - view.sun_S.dot(view.body_S) * view.body_S;
+  const double norm = across.norm();
+  if (!(norm > 1e-6)) return false;
+  frame->col(0) = view.body_S;
+  frame->col(1) = across / norm;
+  frame->col(2) = view.body_S.cross(frame->col(1));
+  return true;
+}
+
+}  // namespace
+
 ReflectedLightCache::ReflectedLightCache(double update_rad,
                                          std::shared_ptr<const ReflectedLightTable> table)
-    : cos_update_(std::cos(update_rad)), update_rad_(update_rad), table_(std::move(table)) {}
+    : cos_update_(std::cos(update_rad)),
+      update_rad_(update_rad),
+      // The rotation F F_lastᵀ turns by θ where its trace is 1 + 2 cos θ.
+      min_common_trace_(1.0 + 2.0 * std::cos(kCommonTurnAllowance * update_rad)),
+      table_(std::move(table)) {}
+
+bool ReflectedLightCache::Reusable(const AlbedoView& view) const {
+  if (integrations_ + lookups_ == 0) return false;
+  if (view.sin_angular_radius != last_.sin_angular_radius &&
+      !(std::abs(std::asin(view.sin_angular_radius) - last_radius_) <= update_rad_)) {
+    return false;
+  }
+  if (view.body_S.dot(last_.body_S) >= cos_update_ && view.sun_S.dot(last_.sun_S) >= cos_update_) {
+    return true;
+  }
+  Eigen::Matrix3d frame;
+  return last_frame_ok_ && std::abs(AngleBetween(view.body_S, view.sun_S) - last_apart_) <= update_rad_ &&
+         ViewFrame(view, &frame) &&
+         frame.cwiseProduct(last_frame_).sum() >= min_common_trace_;
+}
 
 sensor::Currents ReflectedLightCache::At(const sensor::PyramidSensor& sensor,
-                                                const AlbedoView& view, double albedo,
-                                                const AlbedoQuadrature& quadrature) {
+                                         const AlbedoView& view, double albedo,
+                                         const AlbedoQuadrature& quadrature) {
   ++calls_;
+  if (Reusable(view)) return currents_;
   if (table_ && albedo <= kTableAlbedoMax && FullyLit(view) &&
       std::abs(view.sin_angular_radius - table_->sin_angular_radius()) <=
           1e-9 * table_->sin_angular_radius()) {
+    currents_ = table_->FullyLitCurrents(view, albedo);
     ++lookups_;
-    return table_->FullyLitCurrents(view, albedo);
-  }
-  const bool reuse = integrations_ > 0 && view.body_S.dot(last_.body_S) >= cos_update_ &&
-                     view.sun_S.dot(last_.sun_S) >= cos_update_ &&
-                     std::abs(view.sin_angular_radius - last_.sin_angular_radius) <=
-                         update_rad_ * last_.sin_angular_radius;
-  if (!reuse) {
+  } else {
     currents_ = ReflectedCurrents(sensor, view, albedo, quadrature);
-    last_ = view;
     ++integrations_;
   }
+  last_ = view;
+  last_radius_ = std::asin(view.sin_angular_radius);
+  last_apart_ = AngleBetween(view.body_S, view.sun_S);
+  last_frame_ok_ = ViewFrame(view, &last_frame_);
   return currents_;
 }
 

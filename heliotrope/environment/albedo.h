@@ -39,10 +39,9 @@ struct AlbedoParams {
   bool enabled = true;
   double moon = 0.12;   ///< [-] the Moon's Lambertian reflectance ρ, 0..1
   double earth = 0.30;  ///< [-] the Earth's, 0..1
-  /// [rad] The simulation integrates anew when the body's or the Sun's direction in the
-  /// sensor frame has turned by more than this, or R / d changed by more than this fraction,
-  /// since its last integration, and reuses that one otherwise (ReflectedLightCache); 0:
-  /// every control cycle. 0..1°.
+  /// [rad] The simulation reuses its last currents while the geometry has moved by less
+  /// than this since (ReflectedLightCache gives the rule and kReuseErrorPerDeg the error); 0:
+  /// it integrates every control cycle. 0..1°.
   double update_rad = 0.0017453292519943296;  // 0.1°
   /// [I_max] The flight software reads a current below this as dark (0) before it estimates:
   /// set above the largest reflected current of the orbit, it keeps the lit body from being
@@ -149,19 +148,29 @@ class ReflectedLightTable {
 std::shared_ptr<const ReflectedLightTable> SharedReflectedLightTable(
     const sensor::PyramidSensor& sensor, double sin_angular_radius);
 
-/// [I_max per degree, per unit ρ] What reusing an integration adds to the error: a geometry
-/// within `update_rad` of the integrated one has currents within 1 % plus this × ρ × update
-/// (in degrees) of it, from 50 km to 100,000 km above the Moon (measured worst 0.0163,
-/// docs/albedo.md). Near the terminator at grazing incidence the currents change fastest.
-inline constexpr double kReuseErrorPerDeg = 0.02;
+/// [I_max per degree, per unit ρ] What reusing an integration adds to the error: within the
+/// moves ReflectedLightCache accepts for an `update_rad`, the currents stay within 1 % plus this
+/// × ρ × update (in degrees) of the integrated ones, from 50 km to 100,000 km above the Moon
+/// (worst found by a search, 0.0292 for a common turn and 0.0184 for independent ones:
+/// docs/albedo.md). Near the limb at grazing incidence the currents change fastest.
+inline constexpr double kReuseErrorPerDeg = 0.04;
 
-/// ReflectedCurrents along a trajectory. Where the body is fully lit and `table` (optional) is
-/// for its R/d, the table's interpolation; elsewhere the integration, done anew only when the
-/// geometry has moved: when the body's or the Sun's direction has turned by more than
-/// `update_rad` since the last integration, or R / d changed by more than `update_rad` times
-/// itself. Otherwise it returns the last integration's currents: docs/albedo.md gives the
-/// error this adds. One per run and body: the sensor, the albedo and the quadrature must stay
-/// those of the first call. Deterministic and allocation-free.
+/// How much farther than `update_rad` ReflectedLightCache lets the body's and the Sun's
+/// directions turn together (as they do when the spacecraft rotates): a common turn moves the
+/// currents about a quarter as fast as turns of one direction alone.
+inline constexpr double kCommonTurnAllowance = 4.0;
+
+/// ReflectedCurrents along a trajectory, computed anew only when the geometry has moved: the
+/// last currents are reused while the body's angular radius asin(R/d) is within `update_rad`
+/// of its own then, and either
+///   - the body's and the Sun's directions have each turned by at most `update_rad`, or
+///   - the angle between them is within `update_rad` of its own and one rotation of at most
+///     kCommonTurnAllowance × `update_rad` takes the body's direction, and the plane of the two,
+///     to where they are now (the spacecraft has turned, the geometry has not).
+/// Reusing adds at most kReuseErrorPerDeg (docs/albedo.md). Computed anew, the currents come
+/// from `table` (optional) where the body is fully lit and the table is for its R/d, and from
+/// the integration elsewhere. One per run and body: the sensor, the albedo and the quadrature
+/// must stay those of the first call. Deterministic and allocation-free.
 class ReflectedLightCache {
  public:
   explicit ReflectedLightCache(double update_rad = 0.0,
@@ -169,13 +178,22 @@ class ReflectedLightCache {
   sensor::Currents At(const sensor::PyramidSensor& sensor, const AlbedoView& view,
                              double albedo, const AlbedoQuadrature& quadrature = {});
   long integrations() const { return integrations_; }  ///< calls that integrated
-  long lookups() const { return lookups_; }            ///< calls answered by the table
+  long lookups() const { return lookups_; }  ///< calls that looked the table up
+  long reuses() const { return calls_ - integrations_ - lookups_; }
   long calls() const { return calls_; }
 
  private:
-  double cos_update_, update_rad_;
+  bool Reusable(const AlbedoView& view) const;
+
+  double cos_update_, update_rad_, min_common_trace_;
   std::shared_ptr<const ReflectedLightTable> table_;
   AlbedoView last_;
+  // The last integration's angular radius, angle between the body and the Sun, and frame
+  // (body, the Sun's direction across it, their cross product; `last_frame_ok_`: the Sun not
+  // along the body's direction, where the plane of the two is undefined).
+  double last_radius_ = 0.0, last_apart_ = 0.0;
+  Eigen::Matrix3d last_frame_ = Eigen::Matrix3d::Identity();
+  bool last_frame_ok_ = false;
   sensor::Currents currents_{0.0, 0.0, 0.0, 0.0};
   long integrations_ = 0, lookups_ = 0, calls_ = 0;
 };

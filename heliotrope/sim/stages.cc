@@ -49,9 +49,14 @@ void SenseReflectedLight(const SpacecraftModel& model, const Eigen::Vector3d& su
     const double other_km = other.at_km->norm();
     double visible = 1.0;
     if (other_km > other.radius_km && other_km < distance_km) {
-      visible = environment::VisibleFraction(std::asin(k), std::asin(other.radius_km / other_km),
-                                             AngleBetween(*bodies[b].at_km, *other.at_km));
-      if (!(visible > 0.0)) continue;
+      // Apart by more than the sum of the angular radii r, r': cos(r + r') from R/d and R'/d'.
+      const double k_other = other.radius_km / other_km;
+      const double cos_sum = std::sqrt((1.0 - k * k) * (1.0 - k_other * k_other)) - k * k_other;
+      if (!(bodies[b].at_km->dot(*other.at_km) < cos_sum * distance_km * other_km)) {
+        visible = environment::VisibleFraction(std::asin(k), std::asin(k_other),
+                                               AngleBetween(*bodies[b].at_km, *other.at_km));
+        if (!(visible > 0.0)) continue;
+      }
     }
     const environment::AlbedoView view{
         .body_S = R_SB * (state->x.q_NB.conjugate() * (*bodies[b].at_km / distance_km)),

@@ -282,27 +282,68 @@ RC_GTEST_PROP(ReflectedLightTableProperty, WithinTheAccuracyOfTheIntegration, ()
   RC_ASSERT(table.nodes_integrated() > 0 && table.nodes_integrated() <= 16);
 }
 
-// What reuse costs: a geometry turned by up to 0.1° (the body's and the Sun's directions each
-// about its own random axis) and R/d changed by up to 0.1° × itself has currents within 1 %
-// plus kReuseErrorPerDeg ρ × 0.1 of the first, at ρ = 1, 50 km to 100,000 km above the Moon.
+// What reuse costs: after any geometry 50 km to 100,000 km above the Moon, and any move the
+// cache may accept at 0.1° — the body's and the Sun's directions turned by up to 0.1° each
+// about their own axes, or turned together by up to kCommonTurnAllowance × 0.1° with the angle
+// between them changed by up to 0.1°; the angular radius changed by up to 0.1° — the cache's
+// currents are within 1 % plus kReuseErrorPerDeg ρ × 0.1 of the integration, at ρ = 1.
 RC_GTEST_PROP(ReflectedLightCacheProperty, ReuseWithinTheStatedError, ()) {
   const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
   const Eigen::Vector3d sun = *testing::SunInBand(0.0, kPi);
   const double h = std::pow(10.0, *testing::UniformReal(std::log10(50.0), 5.0));
   const double update = DegToRad(0.1);
   const AlbedoView view = MakeAlbedoView(body, sun, kMoonRadiusKm, kMoonRadiusKm + h);
-  auto turn = [&](const Eigen::Vector3d& v) {
-    const Eigen::Vector3d axis = *testing::SunInBand(0.0, kPi);
-    return Eigen::Vector3d(Eigen::AngleAxisd(*testing::UniformReal(0.0, update), axis) * v);
+  auto turn = [&](double max_rad, const Eigen::Vector3d& axis) {
+    return Eigen::AngleAxisd(*testing::UniformReal(-max_rad, max_rad), axis);
   };
-  AlbedoView moved{turn(view.body_S), turn(view.sun_S),
-                   view.sin_angular_radius * (1.0 + *testing::UniformReal(-update, update))};
-  RC_PRE(moved.sin_angular_radius < 1.0);
-  const Currents a = ReflectedCurrents(Sensor(), view, 1.0);
-  const Currents b = ReflectedCurrents(Sensor(), moved, 1.0);
-  for (int n = 0; n < 4; ++n) {
-    RC_ASSERT(std::abs(a[n] - b[n]) <= 0.01 * b[n] + kReuseErrorPerDeg * 0.1);
+  AlbedoView moved = view;
+  if (*rc::gen::arbitrary<bool>()) {
+    moved.body_S = turn(update, *testing::SunInBand(0.0, kPi)) * body;
+    moved.sun_S = turn(update, *testing::SunInBand(0.0, kPi)) * sun;
+  } else {
+    const Eigen::Vector3d across = body.cross(sun);
+    RC_PRE(across.norm() > 1e-3);
+    const Eigen::AngleAxisd common = turn(kCommonTurnAllowance * update, *testing::SunInBand(0.0, kPi));
+    moved.body_S = common * body;
+    moved.sun_S = common * (turn(update, across.normalized()) * sun);
   }
+  moved.sin_angular_radius =
+      std::sin(std::asin(view.sin_angular_radius) + *testing::UniformReal(-update, update));
+  RC_PRE(moved.sin_angular_radius < 1.0);
+  ReflectedLightCache cache(update);
+  cache.At(Sensor(), view, 1.0);
+  const Currents reused = cache.At(Sensor(), moved, 1.0);
+  const Currents exact = ReflectedCurrents(Sensor(), moved, 1.0);
+  RC_CLASSIFY(cache.integrations() == 1, "reused");
+  for (int n = 0; n < 4; ++n) {
+    RC_ASSERT(std::abs(reused[n] - exact[n]) <= 0.01 * exact[n] + kReuseErrorPerDeg * 0.1);
+  }
+}
+
+// The table integrates the nodes of one eighth of the azimuths and takes the rest from the
+// pyramid's symmetry: at every node its moments are as close to the reference integration's
+// as the integration there is.
+TEST(ReflectedLightTableTest, NodesFromTheSymmetryAreAsGoodAsTheIntegration) {
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + 100.0);
+  const ReflectedLightTable table(Sensor(), k);
+  double worst_integrated = 0.0, worst_looked_up = 0.0;
+  for (int i : {1, 37, 90, 151}) {
+    for (int j = 0; j < 360; j += 7) {
+      const Eigen::Vector3d body = SunFromAngles(DegToRad(i), DegToRad(j));
+      const auto looked_up = table.Moments(body);
+      const auto integrated = FullyLitMoments(Sensor(), body, k);
+      const auto reference = FullyLitMoments(Sensor(), body, k, kAlbedoReference);
+      for (int n = 0; n < 4; ++n) {
+        const double scale = 1.0 + reference[n].norm();
+        worst_integrated = std::max(worst_integrated, (integrated[n] - reference[n]).norm() / scale);
+        worst_looked_up = std::max(worst_looked_up, (looked_up[n] - reference[n]).norm() / scale);
+      }
+    }
+  }
+  EXPECT_GT(worst_integrated, 0.0);
+  EXPECT_LE(worst_looked_up, 1.5 * worst_integrated);
+  // 4 polar angles, 4 × 4 nodes around each lookup, from 46 of the 360 azimuths at most.
+  EXPECT_LE(table.nodes_integrated(), 4 * 4 * 46);
 }
 
 TEST(ReflectedLightTableTest, SharedByTheSameSensorAndSize) {
@@ -327,36 +368,55 @@ TEST(ReflectedLightCacheTest, IntegratesOnlyWhenTheGeometryHasMoved) {
   ReflectedLightCache cache(update);
   const Currents first = cache.At(Sensor(), view, 0.12);
   EXPECT_EQ(first, ReflectedCurrents(Sensor(), view, 0.12));
-  const Eigen::Matrix3d small = Eigen::AngleAxisd(0.5 * update, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d large = Eigen::AngleAxisd(2.0 * update, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // A common turn (the spacecraft rotating) is reused up to kCommonTurnAllowance × update.
+  auto about_z = [](double rad) { return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
+  const Eigen::Matrix3d small = about_z(0.5 * update), common = about_z((kCommonTurnAllowance - 0.5) * update);
+  const Eigen::Matrix3d large = about_z((kCommonTurnAllowance + 0.5) * update);
   const AlbedoView near{small * body, small * sun, k};
   EXPECT_EQ(cache.At(Sensor(), near, 0.12), first);
+  const AlbedoView turned{common * body, common * sun, k};
+  EXPECT_EQ(cache.At(Sensor(), turned, 0.12), first);
   EXPECT_EQ(cache.integrations(), 1);
+  // The Sun alone turned as far: the geometry has changed, and the cache integrates.
+  const AlbedoView sun_turned{body, common * sun, k};
+  EXPECT_EQ(cache.At(Sensor(), sun_turned, 0.12), ReflectedCurrents(Sensor(), sun_turned, 0.12));
+  EXPECT_EQ(cache.integrations(), 2);
+  cache.At(Sensor(), view, 0.12);
+  EXPECT_EQ(cache.integrations(), 3);
   const AlbedoView far{large * body, large * sun, k};
   EXPECT_EQ(cache.At(Sensor(), far, 0.12), ReflectedCurrents(Sensor(), far, 0.12));
-  EXPECT_EQ(cache.integrations(), 2);
+  EXPECT_EQ(cache.integrations(), 4);
+  // The angular radius changed by more than update (R/d by 0.35 %, asin(R/d) by 0.59°).
   const AlbedoView farther{far.body_S, far.sun_S, k * (1.0 + 2.0 * update)};
   cache.At(Sensor(), farther, 0.12);
-  EXPECT_EQ(cache.integrations(), 3);
+  EXPECT_EQ(cache.integrations(), 5);
   // update 0: every new geometry integrates.
   ReflectedLightCache every(0.0);
   every.At(Sensor(), view, 0.12), every.At(Sensor(), near, 0.12);
   EXPECT_EQ(every.integrations(), 2);
 
-  // With a table of this size, a fully lit view is looked up, every time.
-  ReflectedLightCache tabled(update, std::make_shared<ReflectedLightTable>(Sensor(), k));
+  // With a table of this size, a fully lit view is looked up, and reused as an integration is.
+  const auto table = std::make_shared<ReflectedLightTable>(Sensor(), k);
+  ReflectedLightCache tabled(update, table);
   const AlbedoView lit{body, FullyLitSun(body, k, 0.5, 1.0), k};
   const Currents looked_up = tabled.At(Sensor(), lit, 0.12);
-  tabled.At(Sensor(), lit, 0.12);
+  EXPECT_EQ(tabled.At(Sensor(), {small * lit.body_S, small * lit.sun_S, k}, 0.12), looked_up);
+  EXPECT_EQ(tabled.lookups(), 1);
+  EXPECT_EQ(tabled.reuses(), 1);
+  const AlbedoView lit_far{large * lit.body_S, large * lit.sun_S, k};
+  ASSERT_TRUE(FullyLit(lit_far));
+  tabled.At(Sensor(), lit_far, 0.12);
   EXPECT_EQ(tabled.lookups(), 2);
   EXPECT_EQ(tabled.integrations(), 0);
   const Currents integrated = ReflectedCurrents(Sensor(), lit, 0.12);
   for (int n = 0; n < 4; ++n) EXPECT_NEAR(looked_up[n], integrated[n], std::max(0.01 * integrated[n], 1e-5));
   // Above kTableAlbedoMax, or at another size, it integrates.
-  tabled.At(Sensor(), lit, 0.9);
+  ReflectedLightCache bright(update, table), other_size(update, table);
+  bright.At(Sensor(), lit, 0.9);
   ASSERT_TRUE(FullyLit({body, lit.sun_S, 0.99 * k}));
-  tabled.At(Sensor(), {body, lit.sun_S, 0.99 * k}, 0.12);
-  EXPECT_EQ(tabled.integrations(), 2);
+  other_size.At(Sensor(), {body, lit.sun_S, 0.99 * k}, 0.12);
+  EXPECT_EQ(bright.integrations() + other_size.integrations(), 2);
+  EXPECT_EQ(bright.lookups() + other_size.lookups(), 0);
 }
 
 }  // namespace
