@@ -70,6 +70,15 @@ class Cuts {
     std::sort(cuts_.begin(), cuts_.begin() + size_,
               [](const Azimuth& a, const Azimuth& b) { return a.phi < b.phi; });
   }
+  // Add to sorted cuts, keeping them sorted.
+  void Insert(const Arc& arc) {
+    if (arc.kind != Arc::kPart) return;
+    for (const Azimuth& end : {Wrapped(arc.lo), Wrapped(arc.hi)}) {
+      int i = size_++;
+      for (; i > 0 && cuts_[i - 1].phi > end.phi; --i) cuts_[i] = cuts_[i - 1];
+      cuts_[i] = end;
+    }
+  }
   int size() const { return size_; }
   const Azimuth& operator[](int i) const { return cuts_[i]; }
 
@@ -262,14 +271,16 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
     if (in_view.kind == Arc::kNone) return;
     const Arc unshaded = Above(cos_alpha, cos_alpha_m);
     const double weight = ring.sin_theta * d_theta;
+    Cuts shared;  // the ends of the lit, in-view and unshaded arcs, which cut every face's
+    shared.Add(lit.lit), shared.Add(in_view), shared.Add(unshaded);
+    shared.Sort();
     for (int n = 0; n < 4; ++n) {
       if (!sees[n]) continue;
       const Harmonic cos_eps = ring.Along(k, normal[n]);
       const Arc face = Above(cos_eps, cos_eps_pr);
       if (face.kind == Arc::kNone) continue;
-      Cuts cuts;
-      cuts.Add(lit.lit), cuts.Add(in_view), cuts.Add(unshaded), cuts.Add(face);
-      cuts.Sort();
+      Cuts cuts = shared;
+      cuts.Insert(face);
       std::array<double, C> sum{};
       for (int c = 0; c + 1 < cuts.size(); ++c) {
         const Azimuth& lo = cuts[c];
