@@ -14,6 +14,7 @@
 #include "heliotrope/environment/albedo.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/io/format.h"
+#include "heliotrope/io/study_csv.h"
 #include "heliotrope/io/json.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
@@ -73,31 +74,23 @@ void Run(const AlbedoOptions& options) {
 struct AlbedoOrbitOptions {
   ConfigOptions config;
   double step_s = 30.0;
+  int threads = DefaultThreads();
   std::optional<std::string> out;
 };
 
-std::string Degrees(double rad) { return rad < 0.0 ? std::string() : fmt::format("{}", RadToDeg(rad)); }
-
 void RunAlbedoOrbit(const AlbedoOrbitOptions& options) {
   const io::Config config = Load(options.config);
-  const study::AlbedoOrbitStudy s = study::StudyAlbedoOverOrbit(config.scenario, options.step_s);
-  std::string csv =
-      "t_s,sun_zenith_deg,sun_fraction,lit_visible_fraction,hold_1,hold_2,hold_3,hold_4,"
-      "hold_max,worst";
-  for (const std::string& e : s.estimators) csv += fmt::format(",err_{0}_deg,err_{0}_thr_deg", e);
-  csv += "\n";
+  const study::AlbedoOrbitStudy s =
+      study::StudyAlbedoOverOrbit(config.scenario, options.step_s, options.threads);
+  const std::string csv = io::AlbedoOrbitCsv(s);
   double hold_max = 0.0, worst = 0.0;
   std::vector<double> max_err(s.estimators.size(), 0.0), max_err_thr(s.estimators.size(), 0.0);
   std::vector<long> fake(s.estimators.size(), 0), fake_thr(s.estimators.size(), 0);
   long shadow = 0;
   for (const study::AlbedoOrbitPoint& p : s.points) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}", p.t_s, RadToDeg(p.sun_zenith_rad),
-                       p.sun_fraction, p.lit_visible_fraction, p.hold[0], p.hold[1], p.hold[2],
-                       p.hold[3], p.hold_max, p.worst);
     hold_max = std::max(hold_max, p.hold_max), worst = std::max(worst, p.worst);
     shadow += p.sun_fraction == 0.0 ? 1 : 0;
     for (std::size_t e = 0; e < s.estimators.size(); ++e) {
-      csv += "," + Degrees(p.error_rad[e]) + "," + Degrees(p.error_threshold_rad[e]);
       if (p.sun_fraction == 0.0) {
         fake[e] += p.error_rad[e] >= 0.0 ? 1 : 0;
         fake_thr[e] += p.error_threshold_rad[e] >= 0.0 ? 1 : 0;
@@ -106,7 +99,6 @@ void RunAlbedoOrbit(const AlbedoOrbitOptions& options) {
         max_err_thr[e] = std::max(max_err_thr[e], p.error_threshold_rad[e]);
       }
     }
-    csv += "\n";
   }
   if (options.out) {
     WriteFileAtomically(*options.out, csv);
@@ -141,6 +133,7 @@ void AddAlbedoOrbitCommand(CLI::App& app) {
   auto options = std::make_shared<AlbedoOrbitOptions>();
   AddConfigOptions(*command, options->config);
   command->add_option("--step-s", options->step_s, "[s] between the orbit's points (default 30)");
+  AddThreadsOption(*command, options->threads);
   command->add_option("--out", options->out, "CSV file to write (default: stdout)");
   command->callback([options] {
     if (options->out) CheckOutputFile(*options->out);

@@ -27,6 +27,7 @@
 #include "heliotrope/io/study_csv.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sim/simulation.h"
+#include "heliotrope/study/albedo_orbit.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
 
@@ -183,6 +184,18 @@ class Report {
         config_.campaign_seed, cases);
     WritePhases(finished.records);
     WriteEclipseTurn(finished.records);
+    WriteAlbedoOrbit();
+  }
+
+  // With albedo on a circular orbit, the central body's reflected light over one orbit
+  // (docs/albedo.md, `heliotrope albedo-orbit`).
+  void WriteAlbedoOrbit() {
+    if (!config_.scenario.albedo.enabled || config_.scenario.orbit.eccentricity != 0.0) return;
+    fmt::print("report: the reflected light over one orbit\n");
+    WriteFileAtomically(o_.out + "/albedo_orbit.csv",
+                        io::AlbedoOrbitCsv(study::StudyAlbedoOverOrbit(
+                            config_.scenario, kAlbedoOrbitStepS, o_.threads)));
+    Figure("albedo_orbit", "heliotrope albedo-orbit --out albedo_orbit.csv");
   }
 
   // campaign_phase.csv: each case's angle from orbit midnight at its start, by case (empty
@@ -304,6 +317,7 @@ class Report {
   const bool orbit_ = config_.scenario.orbit.central_body != "none";  // the lunar pages
   const std::vector<std::string> error_maps_ = SingleReadingEstimatorNames();
   static constexpr const char* kPaper = "paper";                 // the paper's estimator
+  static constexpr double kAlbedoOrbitStepS = 30.0;              // albedo-orbit's default step
   const std::vector<std::string> turns_ = {kPaper, "tracking"};  // the paper's; the default
   io::Json figures_ = io::Json::object();
   std::vector<study::ErrorMapRow> paper_map_;  // the paper estimator's error map

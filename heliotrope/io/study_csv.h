@@ -1,9 +1,11 @@
 #pragma once
-/// CSV text of the two sensor studies, with the exact headers the CLI promises.
+/// CSV text of the sensor studies and the orbit's reflected light, with the exact headers the
+/// CLI promises.
 
 #include <string>
 #include <vector>
 
+#include "heliotrope/study/albedo_orbit.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
 
@@ -17,5 +19,9 @@ inline constexpr const char* kErrorMapHeader =
 std::string CharacteristicCsv(const std::vector<study::CharacteristicRow>& rows);
 /// Header line, then one line per row; errors in degrees.
 std::string ErrorMapCsv(const std::vector<study::ErrorMapRow>& rows);
+/// `heliotrope albedo-orbit`'s CSV (docs/albedo.md): t_s, sun_zenith_deg, sun_fraction,
+/// lit_visible_fraction, hold_1..hold_4, hold_max, worst (I_max), then err_E_deg and
+/// err_E_thr_deg for each of the study's estimators (empty where E gives no Sun).
+std::string AlbedoOrbitCsv(const study::AlbedoOrbitStudy& study);
 
 }  // namespace heliotrope::io

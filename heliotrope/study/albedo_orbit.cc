@@ -8,12 +8,14 @@
 #include <memory>
 
 #include "heliotrope/campaign/dispersion.h"
+#include "heliotrope/core/parallel.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/environment/albedo.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/environment/orbit.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/study/grid.h"
 
 namespace heliotrope::study {
 namespace {
@@ -59,7 +61,9 @@ double WorstOverAttitudes(const sensor::PyramidSensor& sensor, double k, double 
 
 }  // namespace
 
-AlbedoOrbitStudy StudyAlbedoOverOrbit(const sim::Scenario& scenario, double step_s) {
+AlbedoOrbitStudy StudyAlbedoOverOrbit(const sim::Scenario& scenario, double step_s,
+                                      int threads) {
+  CheckThreads(threads);
   const environment::Body central = environment::CentralBody(scenario.orbit);
   if (central == environment::Body::kNone) {
     throw ParameterError("orbit.central_body", "\"none\"",
@@ -97,11 +101,12 @@ AlbedoOrbitStudy StudyAlbedoOverOrbit(const sim::Scenario& scenario, double step
   // visible disc is dark (90° + γ_m), linear between.
   const double gamma_m = std::acos(std::min(1.0, study.sin_angular_radius));
   const double psi_step = DegToRad(3.0);
-  std::vector<double> worst_of_psi;
-  for (double psi = 0.0; psi < kHalfPi + gamma_m + psi_step; psi += psi_step) {
-    worst_of_psi.push_back(
-        WorstOverAttitudes(sensor, study.sin_angular_radius, study.albedo, psi));
-  }
+  std::vector<double> worst_of_psi(
+      static_cast<std::size_t>(std::floor((kHalfPi + gamma_m) / psi_step)) + 2);
+  ParallelFor(static_cast<long>(worst_of_psi.size()), threads, [&](long i) {
+    worst_of_psi[static_cast<std::size_t>(i)] = WorstOverAttitudes(
+        sensor, study.sin_angular_radius, study.albedo, static_cast<double>(i) * psi_step);
+  });
   auto worst_at = [&](double psi) {
     const double f = psi / psi_step;
     const std::size_t i = static_cast<std::size_t>(f);

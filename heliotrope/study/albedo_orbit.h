@@ -41,7 +41,9 @@ struct AlbedoOrbitStudy {
 /// around the best) and of the Sun's azimuth about it, tabulated in ψ every 3°; it is never
 /// below hold_max. `threshold` defaults to the scenario's albedo.fsw_dark_threshold (0: 0.08).
 /// Throws ParameterError without an orbit, for an eccentric one (the worst attitude is
-/// tabulated at one R/a) or for step_s outside (0, period].
-AlbedoOrbitStudy StudyAlbedoOverOrbit(const sim::Scenario& scenario, double step_s);
+/// tabulated at one R/a) or for step_s outside (0, period]. The worst attitude's search runs
+/// on `threads` workers (ParallelFor); the result does not depend on them.
+AlbedoOrbitStudy StudyAlbedoOverOrbit(const sim::Scenario& scenario, double step_s,
+                                      int threads = 1);
 
 }  // namespace heliotrope::study

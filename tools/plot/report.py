@@ -6,8 +6,8 @@ Usage: report.py DIR
                              before its work, so that a missing matplotlib stops it early)
 
 Reads only the CSV and JSON files the C++ wrote (characteristic.csv, errmap_*.csv,
-turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, envelope_N.csv and .json (with
-`report --sweep`), manifest.json, whose "paper_figures" holds the paper's figures beside
+turn_*/trace.csv, campaign/cases.csv, campaign/summary.json, albedo_orbit.csv (with an orbit
+and albedo), envelope_N.csv and .json (with `report --sweep`), manifest.json, whose "paper_figures" holds the paper's figures beside
 this run's); computes no
 number of its own beyond what drawing needs (histogram bins) and the rounding of the numbers
 it shows (each keeps its exact value beside it). Writes each figure as PNG and
@@ -210,6 +210,46 @@ def turn_eclipse(out, manifest):
         ax.grid(alpha=0.3)
     sun_ax.legend(loc="center left", fontsize=8)
     save(fig, out, "turn_eclipse")
+
+
+def albedo_orbit(out, manifest):
+    """With albedo on a circular orbit: the reflected light on each face over one orbit in hold
+    and in the worst attitude, and each estimator's Sun-direction error in hold."""
+    rows = read_csv(os.path.join(out, "albedo_orbit.csv"))
+    t = [x / 60.0 for x in column(rows, "t_s")]
+    dark = [float(r["sun_fraction"]) == 0.0 for r in rows]
+    fig, (light_ax, err_ax) = plt.subplots(2, 1, figsize=(7, 6.4), sharex=True)
+    light_ax.plot(t, column(rows, "worst"), color="k", lw=1.4, label="worst attitude, any face")
+    light_ax.plot(t, column(rows, "hold_max"), color="C3", lw=2.4, alpha=0.5, label="hold, any face and roll")
+    for n in range(1, 5):
+        light_ax.plot(t, column(rows, f"hold_{n}"), lw=0.8, ls="--", label=f"hold, face {n} (roll 0)")
+    threshold = albedo_threshold(manifest)
+    light_ax.axhline(threshold, color="C2", lw=0.8, ls=":", label=f"dark threshold {threshold:g} I_max")
+    light_ax.set(ylabel="reflected current [I_max]", ylim=(0, None),
+                 title="The central body's reflected light over one orbit (the Sun at 1 AU)")
+    light_ax.title.set_fontsize(10)
+    light_ax.legend(fontsize=7, ncol=1, loc="center")  # the eclipse's middle holds no light
+    estimators = [k[len("err_"):-len("_deg")] for k in rows[0] if k.startswith("err_") and not k.endswith("_thr_deg")]
+    for i, e in enumerate(estimators):
+        err_ax.plot(t, column(rows, f"err_{e}_deg"), color=f"C{i}", lw=1.2, label=f"{e}")
+        err_ax.plot(t, column(rows, f"err_{e}_thr_deg"), color=f"C{i}", lw=0.8, ls="--",
+                    label=f"{e}, dark threshold")
+    err_ax.set(xlabel="time from the orbit's start [min]", ylabel="Sun-direction error in hold [deg]",
+               ylim=(0, None))
+    err_ax.legend(fontsize=7, ncol=1, loc="center")
+    for ax in (light_ax, err_ax):
+        ax.fill_between(t, 0, 1, where=dark, transform=ax.get_xaxis_transform(), color="0.85",
+                        step="mid", label=None)
+        ax.grid(alpha=0.3)
+    save(fig, out, "albedo_orbit")
+
+
+def albedo_threshold(manifest):
+    """The dark threshold the study applies: albedo.fsw_dark_threshold, or 0.08 I_max if it is 0."""
+    for key, value, _ in manifest["parameters"]:
+        if key == "albedo.fsw_dark_threshold" and float(value) > 0.0:
+            return float(value)
+    return 0.08
 
 
 # ---- The HTML: numbers for people, tables that fit the page ----------------------------------
@@ -486,6 +526,7 @@ CAPTIONS = {
     "campaign_success": "Campaign — success rate",
     "campaign_time_vs_phase": "Campaign — acquisition time against the orbit phase",
     "turn_eclipse": "A turn through an eclipse — modes, fuel and the visible Sun fraction",
+    "albedo_orbit": "Albedo — the reflected light over one orbit and the error it makes in hold",
 }
 
 
@@ -504,7 +545,16 @@ def phase_note(manifest):
             "orbit and the ephemeris at its start (<code>campaign_phase.csv</code>).</p>")
 
 
-NOTES = {"campaign_time_vs_phase": phase_note, "turn_eclipse": eclipse_turn_note}
+def albedo_orbit_note(manifest):
+    return ("<p class='note'>Above, the Moon's (or the Earth's) light on each face: in hold (the Sun on the "
+            "boresight) at roll 0, the largest at any roll, and the largest any attitude gives; grey, the "
+            "Sun fully hidden. Below, the angle from each single-reading estimator's Sun to the true one in "
+            "hold, from the eclipse-dimmed direct currents plus the reflected ones, without and with the "
+            "flight software's dark threshold (gaps: no Sun found). docs/albedo.md explains both.</p>")
+
+
+NOTES = {"campaign_time_vs_phase": phase_note, "turn_eclipse": eclipse_turn_note,
+         "albedo_orbit": albedo_orbit_note}
 
 
 def figures(out, manifest):
@@ -557,6 +607,8 @@ def main():
         campaign_time_vs_phase(out)
     if "turn_eclipse" in manifest["figures"]:
         turn_eclipse(out, manifest)
+    if "albedo_orbit" in manifest["figures"]:
+        albedo_orbit(out, manifest)
     for e in manifest.get("envelopes", []):
         envelope(out, e["name"])
     report(out, summary)

@@ -752,6 +752,16 @@ TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
   const auto& figures = manifest.at("figures");
   EXPECT_EQ(figures.at("campaign_time_vs_phase").get<std::string>(),
             "heliotrope campaign --cases 20 --out campaign --config " + kLunar);
+  // The reflected light over one orbit, as `heliotrope albedo-orbit` writes it: one row every
+  // 30 s of the 7,067 s period, the worst attitude never below hold.
+  EXPECT_EQ(figures.at("albedo_orbit").get<std::string>(),
+            "heliotrope albedo-orbit --out albedo_orbit.csv --config " + kLunar);
+  const auto albedo_rows = CaseRows(dir / "albedo_orbit.csv");
+  EXPECT_EQ(albedo_rows.size(), 236u);
+  for (const auto& row : albedo_rows) {
+    EXPECT_GE(std::stod(row.at("worst")), std::stod(row.at("hold_max"))) << row.at("t_s");
+    EXPECT_GE(std::stod(row.at("hold_max")), std::stod(row.at("hold_3"))) << row.at("t_s");
+  }
   // The chosen case: a success that starts in an eclipse, with the median acquisition time
   // of those (the earlier of the middle two), and the rerun is that case exactly.
   const auto& turn = manifest.at("eclipse_turn");

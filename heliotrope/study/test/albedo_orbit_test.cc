@@ -21,7 +21,7 @@ sim::Scenario Lunar() {
 }
 
 TEST(AlbedoOrbitTest, ZeroInTheShadowAndBoundedByTheDiscsSize) {
-  const AlbedoOrbitStudy study = StudyAlbedoOverOrbit(Lunar(), 300.0);
+  const AlbedoOrbitStudy study = StudyAlbedoOverOrbit(Lunar(), 300.0, 2);
   ASSERT_GT(study.points.size(), 20u);
   EXPECT_NEAR(study.period_s, 7067.5, 1.0);
   const double k = study.sin_angular_radius, bound = study.albedo * k * k;
@@ -55,6 +55,7 @@ TEST(AlbedoOrbitTest, RefusesNoOrbitAndABadStep) {
   EXPECT_THROW(StudyAlbedoOverOrbit(sim::Scenario{}, 30.0), ParameterError);
   EXPECT_THROW(StudyAlbedoOverOrbit(Lunar(), 0.0), ParameterError);
   EXPECT_THROW(StudyAlbedoOverOrbit(Lunar(), 1e6), ParameterError);
+  EXPECT_THROW(StudyAlbedoOverOrbit(Lunar(), 30.0, 0), ParameterError);
   sim::Scenario eccentric = Lunar();
   eccentric.orbit.eccentricity = 0.01;
   EXPECT_THROW(StudyAlbedoOverOrbit(eccentric, 30.0), ParameterError);
