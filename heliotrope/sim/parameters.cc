@@ -402,10 +402,10 @@ std::vector<Parameter> AlbedoRows() {
                                 "it estimates: above\nthe orbit's largest reflected current, the "
                                 "lit body is not taken for the Sun. 0: off"),
       P<&A::update_rad>("albedo.update_deg", "update_rad", kDegU, Between(0.0, 1.0),
-                        "integrate the reflected light anew once the body's or the Sun's "
-                        "direction in the\nsensor frame has turned by more than this (or R/d "
-                        "changed by this fraction, in rad);\nbetween, reuse the last "
-                        "integration. 0: every control cycle"),
+                        "compute the reflected light anew once the geometry has moved by "
+                        "more than this\n(docs/albedo.md: a common turn of the body and the "
+                        "Sun, the spacecraft's, may go four\ntimes as far); between, reuse the "
+                        "last currents. 0: every control cycle"),
   };
 }
 

@@ -296,6 +296,7 @@ struct IntegerOption {
 
 const std::vector<IntegerOption>& IntegerOptions() {
   static const std::vector<IntegerOption> options = {
+      {"albedo-orbit", "--threads", "1", "1024", "0", "1025"},
       {"campaign", "--cases", "1", "100000000", "0", "100000001"},
       {"campaign", "--seed", "0", "9223372036854775807", "-1", "9223372036854775808"},
       {"campaign", "--threads", "1", "1024", "0", "1025"},
