@@ -271,7 +271,7 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
     if (in_view.kind == Arc::kNone) return;
     const Arc unshaded = Above(cos_alpha, cos_alpha_m);
     const double weight = ring.sin_theta * d_theta;
-    Cuts shared;  // the ends of the lit, in-view and unshaded arcs, which cut every face's
+    Cuts shared;  // the ends of the lit, in-view and unshaded arcs: they cut every face's arc
     shared.Add(lit.lit), shared.Add(in_view), shared.Add(unshaded);
     shared.Sort();
     for (int n = 0; n < 4; ++n) {
@@ -540,13 +540,13 @@ std::array<double, 12> ReflectedLightTable::NodeAt(int i, int j) const {
   if (state.load(std::memory_order_acquire) == Nodes::kReady) return nodes_->values[index];
   NodeValues values;
   const NodeSymmetry symmetry = SymmetryOf(j);
-  if (symmetry.canonical_j == j) {
+  const bool integrate = symmetry.canonical_j == j;
+  if (integrate) {
     const std::array<Eigen::Vector3d, 4> moments =
         FullyLitMoments(sensor_, SunFromAngles(i * kStepRad, j * kStepRad), k_);
     for (int n = 0; n < 4; ++n) {
       for (int c = 0; c < 3; ++c) values[3 * n + c] = moments[n][c];
     }
-    nodes_->integrated.fetch_add(1, std::memory_order_relaxed);
   } else {
     const NodeValues canonical = NodeAt(i, symmetry.canonical_j);
     const std::array<Eigen::Vector3d, 4>& normals = sensor_.normals();
@@ -567,6 +567,7 @@ std::array<double, 12> ReflectedLightTable::NodeAt(int i, int j) const {
   if (state.compare_exchange_strong(expected, Nodes::kBusy, std::memory_order_acq_rel)) {
     nodes_->values[index] = values;
     state.store(Nodes::kReady, std::memory_order_release);
+    if (integrate) nodes_->integrated.fetch_add(1, std::memory_order_relaxed);
   }
   return values;
 }

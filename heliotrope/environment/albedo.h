@@ -116,8 +116,10 @@ bool FullyLit(const AlbedoView& view);
 
 /// FullyLitMoments on a grid of the body's directions in S for one R/d, with bicubic
 /// (Catmull–Rom) interpolation between the nodes: at 1° spacing within the accuracy of
-/// ReflectedCurrents (docs/albedo.md). A node is integrated the first time a lookup needs it
-/// and kept, so a run pays only for the directions it visits; lookups may run on any number
+/// ReflectedCurrents (docs/albedo.md). A node is filled the first time a lookup needs it and
+/// kept, so a run pays only for the directions it visits: integrated at azimuths 0° to 45°,
+/// elsewhere taken from the pyramid's symmetry (a quarter turn about the boresight or a mirror
+/// between neighbouring faces takes the faces onto one another); lookups may run on any number
 /// of threads at once (a node being integrated by one thread is integrated again, not waited
 /// for, by another). Allocation-free after construction.
 class ReflectedLightTable {
@@ -132,7 +134,7 @@ class ReflectedLightTable {
   sensor::Currents FullyLitCurrents(const AlbedoView& view, double albedo) const;
   /// The moments at `body_S` (unit), interpolated.
   std::array<Eigen::Vector3d, 4> Moments(const Eigen::Vector3d& body_S) const;
-  long nodes_integrated() const;  ///< so far (a measure of the lazy filling)
+  long nodes_integrated() const;  ///< filled by integration so far (a measure of the lazy filling)
   const sensor::PyramidSensor& sensor() const { return sensor_; }
 
  private:

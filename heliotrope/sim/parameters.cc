@@ -404,8 +404,8 @@ std::vector<Parameter> AlbedoRows() {
       P<&A::update_rad>("albedo.update_deg", "update_rad", kDegU, Between(0.0, 1.0),
                         "compute the reflected light anew once the geometry has moved by "
                         "more than this\n(docs/albedo.md: a common turn of the body and the "
-                        "Sun, the spacecraft's, may go four\ntimes as far); between, reuse the "
-                        "last currents. 0: every control cycle"),
+                        "Sun, the spacecraft's, may go\nfurther); between, reuse the last "
+                        "currents. 0: every control cycle"),
   };
 }
 

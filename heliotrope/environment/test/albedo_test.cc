@@ -314,10 +314,37 @@ RC_GTEST_PROP(ReflectedLightCacheProperty, ReuseWithinTheStatedError, ()) {
   cache.At(Sensor(), view, 1.0);
   const Currents reused = cache.At(Sensor(), moved, 1.0);
   const Currents exact = ReflectedCurrents(Sensor(), moved, 1.0);
-  RC_CLASSIFY(cache.integrations() == 1, "reused");
+  // Every such move is reused, but where the Sun crosses the body's direction (the plane of
+  // the two turns over).
+  const double apart = AngleBetween(body, sun);
+  if (apart > 2.0 * update && apart < kPi - 2.0 * update) RC_ASSERT(cache.reuses() == 1);
   for (int n = 0; n < 4; ++n) {
     RC_ASSERT(std::abs(reused[n] - exact[n]) <= 0.01 * exact[n] + kReuseErrorPerDeg * 0.1);
   }
+}
+
+// And the cache reuses nothing beyond its rule: after any geometry and any move of up to three
+// times what it accepts, a reused view has its body within kCommonTurnAllowance × update of the
+// integrated one, its Sun within one more update, and its angular radius within update.
+RC_GTEST_PROP(ReflectedLightCacheProperty, ReusesOnlyWithinTheRule, ()) {
+  const double update = DegToRad(0.1), reach = update * *testing::UniformReal(0.5, 3.0);
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(1.7, 5.0)));
+  const AlbedoView view{*testing::SunInBand(0.0, kPi), *testing::SunInBand(0.0, kPi), k};
+  auto turn = [&](double max_rad) {
+    return Eigen::AngleAxisd(*testing::UniformReal(-max_rad, max_rad), *testing::SunInBand(0.0, kPi));
+  };
+  const Eigen::AngleAxisd common = turn(kCommonTurnAllowance * reach);
+  const AlbedoView moved{common * (turn(reach) * view.body_S), common * (turn(reach) * view.sun_S),
+                         std::sin(std::asin(k) + *testing::UniformReal(-reach, reach))};
+  ReflectedLightCache cache(update);
+  cache.At(Sensor(), view, 0.12);
+  cache.At(Sensor(), moved, 0.12);
+  if (cache.reuses() == 1) {
+    RC_ASSERT(AngleBetween(view.body_S, moved.body_S) <= kCommonTurnAllowance * update + 1e-12);
+    RC_ASSERT(AngleBetween(view.sun_S, moved.sun_S) <= (kCommonTurnAllowance + 1.0) * update + 1e-12);
+    RC_ASSERT(std::abs(std::asin(moved.sin_angular_radius) - std::asin(k)) <= update + 1e-12);
+  }
+  RC_CLASSIFY(cache.reuses() == 1, "reused");
 }
 
 // The table integrates the nodes of one eighth of the azimuths and takes the rest from the
