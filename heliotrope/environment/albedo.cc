@@ -19,10 +19,19 @@
 namespace heliotrope::environment {
 namespace {
 
-// a0 + a1 cos φ + a2 sin φ: how cos i, cos ε_n and cos α vary around one ring.
+// a0 + a1 cos φ + a2 sin φ: how cos i, cos ε_n and cos α vary around one ring, and the
+// azimuth `centre` = atan2(a2, a1) where it peaks. The centre is the same on every ring for a
+// given direction (Axis), so it is computed once per integration, not per ring.
 struct Harmonic {
-  double a0, a1, a2;
+  double a0, a1, a2, centre;
   double At(double cos_phi, double sin_phi) const { return a0 + a1 * cos_phi + a2 * sin_phi; }
+};
+
+// A direction's components along the rings' frame (u, e1, e2), and its azimuth around u:
+// every ring's harmonic for it has a1, a2 ∝ (v1, v2) with a positive factor, so this centre.
+struct Axis {
+  Eigen::Vector3d v;
+  double centre;
 };
 
 // A point on the ring: its azimuth φ and cos φ, sin φ.
@@ -44,7 +53,7 @@ Arc Above(const Harmonic& h, double level) {
   const double q = (level - h.a0) / amplitude;
   if (q <= -1.0) return {Arc::kAll};
   if (q >= 1.0) return {Arc::kNone};
-  const double centre = std::atan2(h.a2, h.a1), half = std::acos(q);
+  const double centre = h.centre, half = std::acos(q);
   const double cc = h.a1 / amplitude, sc = h.a2 / amplitude, ch = q, sh = std::sqrt((1.0 - q) * (1.0 + q));
   return {Arc::kPart,
           {centre - half, cc * ch + sc * sh, sc * ch - cc * sh},
@@ -107,16 +116,39 @@ Azimuth Middle(const Azimuth& a, const Azimuth& b) {
   return {0.5 * (a.phi + b.phi), c, s};
 }
 
+// A Gauss rule on [−1, 1], with ForEachRing's map at its nodes: τ = π (x + 1) / 2, cos τ and
+// (π/2) sin τ times the weight.
 struct Rule {
   const double* nodes;
   const double* weights;
+  const double* cos_tau;
+  const double* ring_weights;
   int size;
+};
+
+template <int N>
+struct RingMap {
+  std::array<double, N> cos_tau{}, ring_weights{};
+  static const RingMap& Get() {
+    static const RingMap map = [] {
+      const auto& rule = GaussLegendre<N>::Get();
+      RingMap m;
+      for (int i = 0; i < N; ++i) {
+        const double tau = kHalfPi * (rule.nodes[i] + 1.0);
+        m.cos_tau[i] = std::cos(tau);
+        m.ring_weights[i] = std::sin(tau) * kHalfPi * rule.weights[i];
+      }
+      return m;
+    }();
+    return map;
+  }
 };
 
 template <int N>
 Rule RuleOf() {
   const auto& rule = GaussLegendre<N>::Get();
-  return {rule.nodes.data(), rule.weights.data(), N};
+  const auto& map = RingMap<N>::Get();
+  return {rule.nodes.data(), rule.weights.data(), map.cos_tau.data(), map.ring_weights.data(), N};
 }
 
 // The Gauss rule of `points` points for AlbedoQuadrature's member `member`.
@@ -178,9 +210,7 @@ void ForEachRing(const double* breaks, int count, const Rule& rule, F&& f) {
     const double lo = breaks[b], span = breaks[b + 1] - breaks[b];
     if (!(span > 0.0)) continue;
     for (int i = 0; i < rule.size; ++i) {
-      const double tau = kHalfPi * (rule.nodes[i] + 1.0);
-      const double theta = lo + 0.5 * span * (1.0 - std::cos(tau));
-      f(theta, 0.5 * span * std::sin(tau) * kHalfPi * rule.weights[i]);
+      f(lo + 0.5 * span * (1.0 - rule.cos_tau[i]), 0.5 * span * rule.ring_weights[i]);
     }
   }
 }
@@ -199,17 +229,24 @@ struct Ring {
     y = st * r / k;
   }
   // a · w around the ring, for the direction w = (k n_P − u) / r to the surface point.
-  Harmonic Along(double k, const Eigen::Vector3d& a_ue) const {
-    return {(k * x - 1.0) * a_ue.x() / r, k * y * a_ue.y() / r, k * y * a_ue.z() / r};
+  Harmonic Along(double k, const Axis& a) const {
+    const double scale = k * y / r;
+    return {(k * x - 1.0) * a.v.x() / r, scale * a.v.y(), scale * a.v.z(), a.centre};
   }
+  // a · n_P around the ring, n_P = x u + y (cos φ e1 + sin φ e2) the surface normal.
+  Harmonic Normal(const Axis& a) const { return {x * a.v.x(), y * a.v.y(), y * a.v.z(), a.centre}; }
 };
 
 // The integral of ∫ light_c(w) K(α(w)) cos ε_n(w) dΩ over the visible disc, for C light
 // components at once: each is a + b cos φ + c sin φ on a ring, taken where the ring is lit.
 // ReflectedCurrents has C = 1, cos i, lit to the terminator; FullyLitMoments C = 3, the
-// components of the surface normal in S, over the whole disc. `Light` gives a ring's
-// harmonics and its lit arc; `light_breaks` adds the angles θ where a ring's lit arc
+// components of the surface normal in S, over the whole disc. `make_light(axis_of)` is called
+// once, with the function that gives a direction's Axis, and returns the function that gives
+// a ring's harmonics and its lit arc; `light_breaks` adds the angles θ where a ring's lit arc
 // appears, vanishes or fills it.
+// Values at a Gauss rule's points (at most 32: GaussRule), without allocating.
+using Points = Eigen::Array<double, Eigen::Dynamic, 1, 0, 32, 1>;
+
 template <int C>
 struct RingLight {
   std::array<Harmonic, C> h;
@@ -218,12 +255,14 @@ struct RingLight {
 template <int C>
 using FaceSums = std::array<std::array<double, C>, 4>;
 
-template <int C, typename Light, typename LightBreaks>
+template <int C, typename MakeLight, typename LightBreaks>
 FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vector3d& nadir,
                           double sin_angular_radius, const AlbedoQuadrature& quadrature,
-                          Light&& light, LightBreaks&& light_breaks) {
+                          MakeLight&& make_light, LightBreaks&& light_breaks) {
   const Rule ring_rule = GaussRule(quadrature.ring_points, "ring_points");
   const Rule arc_rule = GaussRule(quadrature.arc_points, "arc_points");
+  const Eigen::Map<const Eigen::ArrayXd> arc_nodes(arc_rule.nodes, arc_rule.size),
+      arc_weights(arc_rule.weights, arc_rule.size);
   FaceSums<C> sums{};
   const Rings rings(sin_angular_radius);
   const Eigen::Vector3d u = -nadir;  // zenith at the sub-spacecraft point
@@ -232,6 +271,8 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
   if (AngleBetween(boresight, nadir) >= kHalfPi + rings.theta_m) return sums;
   const double eps_pr = sensor.params().eps_pr, alpha_m = sensor.params().alpha_m;
   const double cos_eps_pr = sensor.cos_eps_pr(), cos_alpha_m = std::cos(alpha_m);
+  const double tan_beta = std::tan(sensor.params().beta);
+  const double k_numerator = 1.0 + tan_beta * std::tan(alpha_m);
 
   std::array<bool, 4> sees{};
   std::array<double, 32> breaks{};
@@ -254,17 +295,19 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
 
   // Components along (u, e1, e2), the ring's frame: n_P = cos γ u + sin γ (cos φ e1 + sin φ e2).
   const Eigen::Vector3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
-  auto in_ring_frame = [&](const Eigen::Vector3d& v) {
-    return Eigen::Vector3d(v.dot(u), v.dot(e1), v.dot(e2));
+  auto axis_of = [&](const Eigen::Vector3d& v) {
+    const Eigen::Vector3d c(v.dot(u), v.dot(e1), v.dot(e2));
+    return Axis{c, std::atan2(c.z(), c.y())};
   };
-  const Eigen::Vector3d x_axis = in_ring_frame(boresight);
-  std::array<Eigen::Vector3d, 4> normal;
-  for (int n = 0; n < 4; ++n) normal[n] = in_ring_frame(sensor.normals()[n]);
+  const Axis x_axis = axis_of(boresight);
+  std::array<Axis, 4> normal;
+  for (int n = 0; n < 4; ++n) normal[n] = axis_of(sensor.normals()[n]);
+  const auto light = make_light(axis_of);
   const double k = rings.k;
 
   ForEachRing(breaks.data(), count, ring_rule, [&](double theta, double d_theta) {
     const Ring ring(rings, theta);
-    const RingLight<C> lit = light(ring, u, e1, e2);
+    const RingLight<C> lit = light(ring);
     if (lit.lit.kind == Arc::kNone) return;
     const Harmonic cos_alpha = ring.Along(k, x_axis);
     const Arc in_view = Above(cos_alpha, 0.0);
@@ -299,8 +342,12 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
           continue;
         }
         // Where the baffle shades the cell, a Gauss rule in v = tan(δ/2), δ = φ − the arc's
-        // middle, on the whole arc or, when it is longer than π, on each half: cos δ and
-        // sin δ are then rational in v, and |v| ≤ 1.
+        // middle, on the whole arc or, when it is longer than π, on each half: |v| ≤ 1, and
+        // (cos δ, sin δ) = (1 − v², 2v) / D with D = 1 + v². A harmonic there is h' / D, h'
+        // the harmonic of the unnormalised (1 − v², 2v) with a0 D for a0; dφ = 2 dv / D; and
+        // the shading law K of cos α = X' / D (sensor::PyramidSensor::IlluminationFromCosAlpha,
+        // (1 + tan β tan α_M) / (1 + tan β tan α)) is (1 + tan β tan α_M) X' /
+        // (X' + tan β √(D² − X'²)). So each point costs one square root and one division.
         const Azimuth ends[3] = {lo, mid, hi};
         const bool split = hi.phi - lo.phi > kPi;
         for (int part = 0; part < (split ? 2 : 1); ++part) {
@@ -310,21 +357,24 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
           // tan(Δ/4) for the half's length Δ ≤ π: |e_b − e_a| / (2 + |e_a + e_b|).
           const double dc = b.c - a.c, ds = b.s - a.s, pc = a.c + b.c, ps = a.s + b.s;
           const double t = std::sqrt(dc * dc + ds * ds) / (2.0 + std::sqrt(pc * pc + ps * ps));
-          std::array<double, C> arc{};
-          for (int q = 0; q < arc_rule.size; ++q) {
-            const double v = t * arc_rule.nodes[q], w = 1.0 / (1.0 + v * v);
-            const double cd = (1.0 - v * v) * w, sd = 2.0 * v * w;
-            const double cp = m.c * cd - m.s * sd, sp = m.s * cd + m.c * sd;
-            const double common = arc_rule.weights[q] * 2.0 * w *
-                                  sensor.IlluminationFromCosAlpha(cos_alpha.At(cp, sp)) *
-                                  cos_eps.At(cp, sp);
-            if constexpr (C == 1) {
-              arc[0] += common * std::max(0.0, lit.h[0].At(cp, sp));
-            } else {
-              for (int j = 0; j < C; ++j) arc[j] += common * lit.h[j].At(cp, sp);
-            }
+          // All the rule's points at once, as arrays, so that the work vectorises.
+          const Points v = t * arc_nodes, v2 = v.square(), d = 1.0 + v2;
+          const Points cd = 1.0 - v2, sd = 2.0 * v;
+          const Points cp = m.c * cd - m.s * sd, sp = m.s * cd + m.c * sd;
+          auto at = [&](const Harmonic& h) { return Points(h.a0 * d + h.a1 * cp + h.a2 * sp); };
+          const Points x = at(cos_alpha);
+          const Points root = ((d - x) * (d + x)).max(0.0).sqrt();
+          const Points numerator =
+              (x >= cos_alpha_m * d).select(1.0, (x > 0.0).select(k_numerator * x, 0.0));
+          const Points denominator = (x >= cos_alpha_m * d).select(1.0, x + tan_beta * root);
+          // 2 dv / D, K, cos ε_n / D, the light / D: 2 K cos ε_n' light' / D³.
+          const Points common =
+              2.0 * arc_weights * numerator * at(cos_eps) / (denominator * d * d * d);
+          for (int j = 0; j < C; ++j) {
+            const double arc = C == 1 ? (common * at(lit.h[j]).max(0.0)).sum()
+                                      : (common * at(lit.h[j])).sum();
+            sum[j] += arc * t;
           }
-          for (int j = 0; j < C; ++j) sum[j] += arc[j] * t;
         }
       }
       for (int j = 0; j < C; ++j) sums[n][j] += sum[j] * weight;
@@ -394,11 +444,11 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
   if (sun_zenith >= kHalfPi + gamma_m) return currents;
   const FaceSums<1> sums = IntegrateDisc<1>(
       sensor, view.body_S, view.sin_angular_radius, quadrature,
-      [&](const Ring& ring, const Eigen::Vector3d& zenith, const Eigen::Vector3d& e1,
-          const Eigen::Vector3d& e2) {
-        const Harmonic cos_i{ring.x * view.sun_S.dot(zenith), ring.y * view.sun_S.dot(e1),
-                             ring.y * view.sun_S.dot(e2)};
-        return RingLight<1>{{cos_i}, Above(cos_i, 0.0)};
+      [&](auto&& axis_of) {
+        return [sun = axis_of(view.sun_S)](const Ring& ring) {
+          const Harmonic cos_i = ring.Normal(sun);
+          return RingLight<1>{{cos_i}, Above(cos_i, 0.0)};
+        };
       },
       [&](const Rings& rings, auto&& add) { AddTerminatorBreaks(rings, sun_zenith, add); });
   const double scale = sensor.params().i_max * albedo / kPi;
@@ -412,12 +462,16 @@ std::array<Eigen::Vector3d, 4> FullyLitMoments(const sensor::PyramidSensor& sens
                                                const AlbedoQuadrature& quadrature) {
   const FaceSums<3> sums = IntegrateDisc<3>(
       sensor, body_S, sin_angular_radius, quadrature,
-      [&](const Ring& ring, const Eigen::Vector3d& zenith, const Eigen::Vector3d& e1,
-          const Eigen::Vector3d& e2) {
-        // n_P = x u + y (cos φ e1 + sin φ e2): its components along S's axes.
-        RingLight<3> light{{}, {Arc::kAll}};
-        for (int j = 0; j < 3; ++j) light.h[j] = {ring.x * zenith[j], ring.y * e1[j], ring.y * e2[j]};
-        return light;
+      [](auto&& axis_of) {
+        // The surface normal's components along S's axes.
+        const std::array<Axis, 3> axes{axis_of(Eigen::Vector3d::UnitX()),
+                                       axis_of(Eigen::Vector3d::UnitY()),
+                                       axis_of(Eigen::Vector3d::UnitZ())};
+        return [axes](const Ring& ring) {
+          RingLight<3> light{{}, {Arc::kAll}};
+          for (int j = 0; j < 3; ++j) light.h[j] = ring.Normal(axes[j]);
+          return light;
+        };
       },
       [](const Rings& /*rings*/, auto&& /*add*/) {});
   std::array<Eigen::Vector3d, 4> moments;
@@ -678,7 +732,7 @@ double LitVisibleFraction(const AlbedoView& view) {
   ForEachRing(breaks.data(), count, RuleOf<32>(), [&](double theta, double d_theta) {
     const Ring ring(rings, theta);
     // The ring's lit arc: cos γ cos ψ + sin γ sin ψ cos φ > 0.
-    const Arc arc = Above({ring.x * cos_zenith, ring.y * sin_zenith, 0.0}, 0.0);
+    const Arc arc = Above({ring.x * cos_zenith, ring.y * sin_zenith, 0.0, 0.0}, 0.0);
     const double length = arc.kind == Arc::kAll ? kTwoPi : arc.kind == Arc::kNone ? 0.0 : arc.hi.phi - arc.lo.phi;
     lit += length * ring.sin_theta * d_theta;
   });
