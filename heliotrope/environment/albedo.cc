@@ -45,6 +45,15 @@ struct Azimuth {
 struct Arc {
   enum Kind { kNone, kAll, kPart } kind;
   Azimuth lo{}, hi{};
+  // Whether the arc holds the azimuth `phi` (−π..π). IntegrateDisc asks it of the middles of
+  // the pieces between the arcs' ends, which lie inside or outside by half a piece at least.
+  bool Contains(double phi) const {
+    if (kind != kPart) return kind == kAll;
+    double from_lo = phi - lo.phi;
+    while (from_lo < 0.0) from_lo += kTwoPi;
+    while (from_lo >= kTwoPi) from_lo -= kTwoPi;
+    return from_lo < hi.phi - lo.phi;
+  }
 };
 
 Arc Above(const Harmonic& h, double level) {
@@ -237,19 +246,21 @@ struct Ring {
   Harmonic Normal(const Axis& a) const { return {x * a.v.x(), y * a.v.y(), y * a.v.z(), a.centre}; }
 };
 
-// The integral of ∫ light_c(w) K(α(w)) cos ε_n(w) dΩ over the visible disc, for C light
-// components at once: each is a + b cos φ + c sin φ on a ring, taken where the ring is lit.
-// ReflectedCurrents has C = 1, cos i, lit to the terminator; FullyLitMoments C = 3, the
-// components of the surface normal in S, over the whole disc. `make_light(axis_of)` is called
-// once, with the function that gives a direction's Axis, and returns the function that gives
-// a ring's harmonics and its lit arc; `light_breaks` adds the angles θ where a ring's lit arc
-// appears, vanishes or fills it.
 // Values at a Gauss rule's points (at most 32: GaussRule), without allocating.
 using Points = Eigen::Array<double, Eigen::Dynamic, 1, 0, 32, 1>;
 
+// The integral of ∫ light_c(w) K(α(w)) cos ε_n(w) dΩ over the visible disc, for C light
+// components at once: each is a + b cos φ + c sin φ on a ring, taken where the ring is lit.
+// ReflectedCurrents has C = 1, cos i, lit to the terminator; LitMoments C = 3, the components
+// of the surface normal in S, lit to the terminator or over the whole disc.
+// `make_light(axis_of)` is called once, with the function that gives a direction's Axis, and
+// returns the function that gives a ring's harmonics, cos i there and its lit arc (where
+// cos i > 0); `light_breaks` adds the angles θ where a ring's lit arc appears, vanishes or
+// fills it.
 template <int C>
 struct RingLight {
   std::array<Harmonic, C> h;
+  Harmonic cos_i;
   Arc lit;
 };
 template <int C>
@@ -329,12 +340,12 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
         const Azimuth& lo = cuts[c];
         const Azimuth& hi = cuts[c + 1];
         if (!(hi.phi > lo.phi)) continue;
-        const Azimuth mid = Middle(lo, hi);
-        if (lit.lit.kind == Arc::kPart && !(lit.h[0].At(mid.c, mid.s) > 0.0)) continue;
-        if (!(cos_eps.At(mid.c, mid.s) > cos_eps_pr)) continue;
-        const double x_mid = cos_alpha.At(mid.c, mid.s);
-        if (!(x_mid > 0.0)) continue;
-        if (x_mid >= cos_alpha_m) {  // K = 1 on the whole arc
+        // Lit, seen by the face and in front of the sensor throughout, or not at all.
+        const double phi_mid = 0.5 * (lo.phi + hi.phi);
+        if (!lit.lit.Contains(phi_mid) || !face.Contains(phi_mid) || !in_view.Contains(phi_mid)) {
+          continue;
+        }
+        if (unshaded.Contains(phi_mid)) {  // K = 1 on the whole arc
           for (int j = 0; j < C; ++j) {
             sum[j] += ProductAntiderivative(lit.h[j], cos_eps, hi) -
                       ProductAntiderivative(lit.h[j], cos_eps, lo);
@@ -348,6 +359,7 @@ FaceSums<C> IntegrateDisc(const sensor::PyramidSensor& sensor, const Eigen::Vect
         // the shading law K of cos α = X' / D (sensor::PyramidSensor::IlluminationFromCosAlpha,
         // (1 + tan β tan α_M) / (1 + tan β tan α)) is (1 + tan β tan α_M) X' /
         // (X' + tan β √(D² − X'²)). So each point costs one square root and one division.
+        const Azimuth mid = Middle(lo, hi);
         const Azimuth ends[3] = {lo, mid, hi};
         const bool split = hi.phi - lo.phi > kPi;
         for (int part = 0; part < (split ? 2 : 1); ++part) {
@@ -447,7 +459,7 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
       [&](auto&& axis_of) {
         return [sun = axis_of(view.sun_S)](const Ring& ring) {
           const Harmonic cos_i = ring.Normal(sun);
-          return RingLight<1>{{cos_i}, Above(cos_i, 0.0)};
+          return RingLight<1>{{cos_i}, cos_i, Above(cos_i, 0.0)};
         };
       },
       [&](const Rings& rings, auto&& add) { AddTerminatorBreaks(rings, sun_zenith, add); });
@@ -456,27 +468,52 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
   return currents;
 }
 
-std::array<Eigen::Vector3d, 4> FullyLitMoments(const sensor::PyramidSensor& sensor,
-                                               const Eigen::Vector3d& body_S,
-                                               double sin_angular_radius,
-                                               const AlbedoQuadrature& quadrature) {
+namespace {
+
+// The moments over the part of the visible disc that `sun_S` lights, or (null) over all of it.
+std::array<Eigen::Vector3d, 4> Moments(const sensor::PyramidSensor& sensor,
+                                       const Eigen::Vector3d& body_S, double sin_angular_radius,
+                                       const Eigen::Vector3d* sun_S,
+                                       const AlbedoQuadrature& quadrature) {
+  const double sun_zenith = sun_S ? AngleBetween(*sun_S, -body_S) : 0.0;
   const FaceSums<3> sums = IntegrateDisc<3>(
       sensor, body_S, sin_angular_radius, quadrature,
-      [](auto&& axis_of) {
-        // The surface normal's components along S's axes.
+      [&](auto&& axis_of) {
+        // The surface normal's components along S's axes, and along the Sun.
         const std::array<Axis, 3> axes{axis_of(Eigen::Vector3d::UnitX()),
                                        axis_of(Eigen::Vector3d::UnitY()),
                                        axis_of(Eigen::Vector3d::UnitZ())};
-        return [axes](const Ring& ring) {
-          RingLight<3> light{{}, {Arc::kAll}};
+        const Axis sun = axis_of(sun_S ? *sun_S : -body_S);
+        const bool whole = sun_S == nullptr;
+        return [axes, sun, whole](const Ring& ring) {
+          RingLight<3> light{{}, ring.Normal(sun), {Arc::kAll}};
+          if (!whole) light.lit = Above(light.cos_i, 0.0);
           for (int j = 0; j < 3; ++j) light.h[j] = ring.Normal(axes[j]);
           return light;
         };
       },
-      [](const Rings& /*rings*/, auto&& /*add*/) {});
+      [&](const Rings& rings, auto&& add) {
+        if (sun_S) AddTerminatorBreaks(rings, sun_zenith, add);
+      });
   std::array<Eigen::Vector3d, 4> moments;
   for (int n = 0; n < 4; ++n) moments[n] = Eigen::Vector3d(sums[n][0], sums[n][1], sums[n][2]);
   return moments;
+}
+
+}  // namespace
+
+std::array<Eigen::Vector3d, 4> FullyLitMoments(const sensor::PyramidSensor& sensor,
+                                               const Eigen::Vector3d& body_S,
+                                               double sin_angular_radius,
+                                               const AlbedoQuadrature& quadrature) {
+  return Moments(sensor, body_S, sin_angular_radius, nullptr, quadrature);
+}
+
+std::array<Eigen::Vector3d, 4> LitMoments(const sensor::PyramidSensor& sensor,
+                                          const Eigen::Vector3d& body_S,
+                                          double sin_angular_radius, const Eigen::Vector3d& sun_S,
+                                          const AlbedoQuadrature& quadrature) {
+  return Moments(sensor, body_S, sin_angular_radius, &sun_S, quadrature);
 }
 
 bool FullyLit(const AlbedoView& view) {
@@ -489,22 +526,28 @@ constexpr int kPolarSteps = 180;  // 1° from the boresight to its opposite
 constexpr int kAzimuths = 360;    // 1° around it
 constexpr double kStepRad = kPi / kPolarSteps;
 constexpr int kValues = 12;       // three moments for each of four faces
+const double kCosBoresightSunMax = std::cos(kBoresightSunMaxRad);
 using NodeValues = std::array<double, kValues>;
 }  // namespace
 
 struct ReflectedLightTable::Nodes {
   static constexpr std::uint8_t kEmpty = 0, kBusy = 1, kReady = 2;
-  Nodes() : state((kPolarSteps + 1) * kAzimuths), values((kPolarSteps + 1) * kAzimuths) {
+  static constexpr std::size_t kCount = (kPolarSteps + 1) * kAzimuths;
+  // The values are left unwritten until a node is filled, so that a table costs memory only
+  // for the nodes it fills.
+  Nodes() : state(kCount), values(new NodeValues[kCount]) {
     for (auto& s : state) s.store(kEmpty, std::memory_order_relaxed);
   }
   std::vector<std::atomic<std::uint8_t>> state;
-  std::vector<NodeValues> values;
+  std::unique_ptr<NodeValues[]> values;
   std::atomic<long> integrated{0};
 };
 
 ReflectedLightTable::ReflectedLightTable(const sensor::PyramidSensor& sensor,
                                          double sin_angular_radius)
-    : sensor_(sensor), k_(sin_angular_radius), nodes_(std::make_unique<Nodes>()) {
+    : sensor_(sensor),
+      k_(sin_angular_radius),
+      nodes_{std::make_unique<Nodes>(), std::make_unique<Nodes>()} {
   if (!(k_ > 0.0 && k_ < 1.0)) {
     throw ParameterError("R / d of the reflected-light table", fmt::format("{}", k_),
                          "a number in (0, 1): the spacecraft outside the body");
@@ -513,7 +556,8 @@ ReflectedLightTable::ReflectedLightTable(const sensor::PyramidSensor& sensor,
 ReflectedLightTable::~ReflectedLightTable() = default;
 
 long ReflectedLightTable::nodes_integrated() const {
-  return nodes_->integrated.load(std::memory_order_relaxed);
+  return nodes_[0]->integrated.load(std::memory_order_relaxed) +
+         nodes_[1]->integrated.load(std::memory_order_relaxed);
 }
 
 namespace {
@@ -537,7 +581,8 @@ std::array<double, 4> CatmullRom(double t) {
 }
 }  // namespace
 
-std::array<Eigen::Vector3d, 4> ReflectedLightTable::Moments(const Eigen::Vector3d& body_S) const {
+std::array<Eigen::Vector3d, 4> ReflectedLightTable::Moments(const Eigen::Vector3d& body_S,
+                                                            bool boresight_sun) const {
   const double fi = OffBoresightAngle(body_S) / kStepRad,
                fj = heliotrope::Azimuth(body_S) / kStepRad;
   const int i0 = std::min(static_cast<int>(fi), kPolarSteps - 1);
@@ -547,7 +592,7 @@ std::array<Eigen::Vector3d, 4> ReflectedLightTable::Moments(const Eigen::Vector3
   for (int di = 0; di < 4; ++di) {
     for (int dj = 0; dj < 4; ++dj) {
       const auto [i, j] = Wrapped(i0 - 1 + di, j0 - 1 + dj);
-      const NodeValues v = NodeAt(i, j);
+      const NodeValues v = NodeAt(boresight_sun ? 1 : 0, i, j);
       const double w = wi[di] * wj[dj];
       for (int q = 0; q < kValues; ++q) sum[q] += w * v[q];
     }
@@ -588,21 +633,24 @@ NodeSymmetry SymmetryOf(int j) {
 
 }  // namespace
 
-std::array<double, 12> ReflectedLightTable::NodeAt(int i, int j) const {
+std::array<double, 12> ReflectedLightTable::NodeAt(int grid, int i, int j) const {
+  Nodes& nodes = *nodes_[grid];
   const std::size_t index = static_cast<std::size_t>(i) * kAzimuths + static_cast<std::size_t>(j);
-  std::atomic<std::uint8_t>& state = nodes_->state[index];
-  if (state.load(std::memory_order_acquire) == Nodes::kReady) return nodes_->values[index];
+  std::atomic<std::uint8_t>& state = nodes.state[index];
+  if (state.load(std::memory_order_acquire) == Nodes::kReady) return nodes.values[index];
   NodeValues values;
   const NodeSymmetry symmetry = SymmetryOf(j);
   const bool integrate = symmetry.canonical_j == j;
   if (integrate) {
+    const Eigen::Vector3d body_S = SunFromAngles(i * kStepRad, j * kStepRad);
     const std::array<Eigen::Vector3d, 4> moments =
-        FullyLitMoments(sensor_, SunFromAngles(i * kStepRad, j * kStepRad), k_);
+        grid == 0 ? FullyLitMoments(sensor_, body_S, k_)
+                  : LitMoments(sensor_, body_S, k_, Eigen::Vector3d::UnitX());
     for (int n = 0; n < 4; ++n) {
       for (int c = 0; c < 3; ++c) values[3 * n + c] = moments[n][c];
     }
   } else {
-    const NodeValues canonical = NodeAt(i, symmetry.canonical_j);
+    const NodeValues canonical = NodeAt(grid, i, symmetry.canonical_j);
     const std::array<Eigen::Vector3d, 4>& normals = sensor_.normals();
     for (int n = 0; n < 4; ++n) {
       // The face whose normal g takes onto this face's.
@@ -619,20 +667,39 @@ std::array<double, 12> ReflectedLightTable::NodeAt(int i, int j) const {
   }
   std::uint8_t expected = Nodes::kEmpty;
   if (state.compare_exchange_strong(expected, Nodes::kBusy, std::memory_order_acq_rel)) {
-    nodes_->values[index] = values;
+    nodes.values[index] = values;
     state.store(Nodes::kReady, std::memory_order_release);
-    if (integrate) nodes_->integrated.fetch_add(1, std::memory_order_relaxed);
+    if (integrate) nodes.integrated.fetch_add(1, std::memory_order_relaxed);
   }
   return values;
 }
 
-sensor::Currents ReflectedLightTable::FullyLitCurrents(const AlbedoView& view,
-                                                       double albedo) const {
-  const std::array<Eigen::Vector3d, 4> moments = Moments(view.body_S);
+sensor::Currents ReflectedLightTable::CurrentsFrom(const AlbedoView& view, double albedo,
+                                                   bool boresight_sun) const {
+  const std::array<Eigen::Vector3d, 4> moments = Moments(view.body_S, boresight_sun);
   const double scale = sensor_.params().i_max * albedo / kPi;
   sensor::Currents currents;
   for (int n = 0; n < 4; ++n) currents[n] = std::max(0.0, scale * view.sun_S.dot(moments[n]));
   return currents;
+}
+
+sensor::Currents ReflectedLightTable::FullyLitCurrents(const AlbedoView& view,
+                                                       double albedo) const {
+  return CurrentsFrom(view, albedo, false);
+}
+
+sensor::Currents ReflectedLightTable::BoresightSunCurrents(const AlbedoView& view,
+                                                           double albedo) const {
+  return CurrentsFrom(view, albedo, true);
+}
+
+std::optional<sensor::Currents> ReflectedLightTable::Currents(const AlbedoView& view,
+                                                              double albedo) const {
+  if (FullyLit(view)) return FullyLitCurrents(view, albedo);
+  if (k_ <= kBoresightSunMaxSinRadius && view.sun_S.x() >= kCosBoresightSunMax) {
+    return BoresightSunCurrents(view, albedo);
+  }
+  return std::nullopt;
 }
 
 std::shared_ptr<const ReflectedLightTable> SharedReflectedLightTable(
@@ -683,38 +750,60 @@ ReflectedLightCache::ReflectedLightCache(double update_rad,
 
 bool ReflectedLightCache::Reusable(const AlbedoView& view) const {
   if (integrations_ + lookups_ == 0) return false;
-  if (view.sin_angular_radius != last_.sin_angular_radius &&
-      !(std::abs(std::asin(view.sin_angular_radius) - last_radius_) <= update_rad_)) {
+  if (!(view.sin_angular_radius >= min_sin_radius_ && view.sin_angular_radius <= max_sin_radius_)) {
     return false;
   }
   if (view.body_S.dot(last_.body_S) >= cos_update_ && view.sun_S.dot(last_.sun_S) >= cos_update_) {
     return true;
   }
+  // The angle between the body and the Sun within update of its own: its cosine within the
+  // cosines of the ends (cos falls over [0, π]).
+  const double cos_apart = view.body_S.dot(view.sun_S);
   Eigen::Matrix3d frame;
-  return last_frame_ok_ && std::abs(AngleBetween(view.body_S, view.sun_S) - last_apart_) <= update_rad_ &&
-         ViewFrame(view, &frame) &&
-         frame.cwiseProduct(last_frame_).sum() >= min_common_trace_;
+  return last_frame_ok_ && cos_apart >= min_cos_apart_ && cos_apart <= max_cos_apart_ &&
+         ViewFrame(view, &frame) && frame.cwiseProduct(last_frame_).sum() >= min_common_trace_;
 }
 
 sensor::Currents ReflectedLightCache::At(const sensor::PyramidSensor& sensor,
                                          const AlbedoView& view, double albedo,
                                          const AlbedoQuadrature& quadrature) {
   ++calls_;
+  if (NothingLitInView(view)) {
+    ++unlit_;
+    return {0.0, 0.0, 0.0, 0.0};
+  }
   if (Reusable(view)) return currents_;
-  if (table_ && albedo <= kTableAlbedoMax && FullyLit(view) &&
+  std::optional<sensor::Currents> looked_up;
+  if (table_ && albedo <= kTableAlbedoMax &&
       std::abs(view.sin_angular_radius - table_->sin_angular_radius()) <=
           1e-9 * table_->sin_angular_radius()) {
-    currents_ = table_->FullyLitCurrents(view, albedo);
+    looked_up = table_->Currents(view, albedo);
+  }
+  if (looked_up) {
+    currents_ = *looked_up;
     ++lookups_;
   } else {
     currents_ = ReflectedCurrents(sensor, view, albedo, quadrature);
     ++integrations_;
   }
   last_ = view;
-  last_radius_ = std::asin(view.sin_angular_radius);
-  last_apart_ = AngleBetween(view.body_S, view.sun_S);
+  // The bounds of the reuse rule for this view (Reusable).
+  const double radius = std::asin(view.sin_angular_radius);
+  min_sin_radius_ = std::min(view.sin_angular_radius, std::sin(std::max(0.0, radius - update_rad_)));
+  max_sin_radius_ = std::max(view.sin_angular_radius, std::sin(std::min(kHalfPi, radius + update_rad_)));
+  const double apart = AngleBetween(view.body_S, view.sun_S);
+  min_cos_apart_ = std::cos(std::min(kPi, apart + update_rad_));
+  max_cos_apart_ = std::cos(std::max(0.0, apart - update_rad_));
   last_frame_ok_ = ViewFrame(view, &last_frame_);
   return currents_;
+}
+
+bool NothingLitInView(const AlbedoView& view) {
+  const double k = view.sin_angular_radius;
+  // The Sun within the disc's angular radius asin k of its centre: every point the spacecraft
+  // sees is beyond the terminator (the Sun 90° + γ_m or more from the zenith, cos γ_m = k).
+  // The disc's near edge 90° or more from the boresight: all of it behind the sensor.
+  return view.sun_S.dot(view.body_S) >= std::sqrt((1.0 - k) * (1.0 + k)) || view.body_S.x() <= -k;
 }
 
 double LitVisibleFraction(const AlbedoView& view) {

@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <memory>
+#include <optional>
 
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
@@ -106,6 +107,18 @@ std::array<Eigen::Vector3d, 4> FullyLitMoments(const sensor::PyramidSensor& sens
                                                double sin_angular_radius,
                                                const AlbedoQuadrature& quadrature = {});
 
+/// [sr] The moments over the part of the visible disc that the Sun at `sun_S` (unit) lights:
+/// ReflectedCurrents for that Sun is I_max (ρ/π) sun_S · M_n. For a Sun s near `sun_S`, s · M_n
+/// is ReflectedCurrents for s but for the sliver of surface between the two terminators, where
+/// |cos i| is at most the angle between the Suns: its error is second order in that angle
+/// (kSunOffsetErrorPerDeg2), the first-order change being exactly (s − sun_S) · M_n, since cos i
+/// vanishes on the terminator. FullyLitMoments where sun_S lights the whole visible disc. Pure,
+/// allocation-free.
+std::array<Eigen::Vector3d, 4> LitMoments(const sensor::PyramidSensor& sensor,
+                                          const Eigen::Vector3d& body_S,
+                                          double sin_angular_radius, const Eigen::Vector3d& sun_S,
+                                          const AlbedoQuadrature& quadrature = {});
+
 /// [-] Up to this ρ ReflectedLightTable meets the accuracy of ReflectedCurrents (its error grows
 /// with ρ; at ρ = 1 it reaches 1.12 × that bound, 30 km above the Moon); ReflectedLightCache
 /// integrates above it.
@@ -114,14 +127,31 @@ inline constexpr double kTableAlbedoMax = 0.5;
 /// The Sun lights every point of the body that the spacecraft sees: s · (−body) ≥ √(1 − k²).
 bool FullyLit(const AlbedoView& view);
 
-/// FullyLitMoments on a grid of the body's directions in S for one R/d, with bicubic
-/// (Catmull–Rom) interpolation between the nodes: at 1° spacing within the accuracy of
-/// ReflectedCurrents (docs/albedo.md). A node is filled the first time a lookup needs it and
-/// kept, so a run pays only for the directions it visits: integrated at azimuths 0° to 45°,
-/// elsewhere taken from the pyramid's symmetry (a quarter turn about the boresight or a mirror
-/// between neighbouring faces takes the faces onto one another); lookups may run on any number
-/// of threads at once (a node being integrated by one thread is integrated again, not waited
-/// for, by another). Allocation-free after construction.
+/// [rad] Up to this angle of the Sun from the boresight (+X), ReflectedLightTable serves any
+/// view, lit to the terminator or fully, from the moments of the part that a Sun on the
+/// boresight lights: the constant solar orientation holds the Sun there. 1°.
+inline constexpr double kBoresightSunMaxRad = 0.017453292519943295;
+
+/// [-] ReflectedLightTable serves a Sun near the boresight only up to this R/d (the Moon from
+/// 54 km, the Earth from 197 km): closer, the terminator crosses the near surface too fast
+/// for 1° nodes (at 20 km it misses the accuracy by 10 times).
+inline constexpr double kBoresightSunMaxSinRadius = 0.97;
+
+/// [I_max per degree², per unit ρ] What serving a Sun off the boresight from the boresight
+/// Sun's moments adds (LitMoments): within 1 % plus this × ρ × (the Sun's angle from the
+/// boresight in degrees)² of the integration, from 50 km to 100,000 km above the Moon (worst
+/// found 0.0015: docs/albedo.md). At kBoresightSunMaxRad and the Moon's ρ, 3.6e-4 I_max.
+inline constexpr double kSunOffsetErrorPerDeg2 = 0.003;
+
+/// Two grids of moments over the body's directions in S, for one R/d: FullyLitMoments, and
+/// LitMoments for the Sun on the boresight; with bicubic (Catmull–Rom) interpolation between the
+/// nodes: at 1° spacing within the accuracy of ReflectedCurrents (docs/albedo.md). A node is
+/// filled the first time a lookup needs it and kept, so a run pays only for the directions it
+/// visits: integrated at azimuths 0° to 45°, elsewhere taken from the pyramid's symmetry (a
+/// quarter turn about the boresight or a mirror between neighbouring faces takes the faces onto
+/// one another, and the boresight onto itself); lookups may run on any number of threads at
+/// once (a node being integrated by one thread is integrated again, not waited for, by
+/// another). Allocation-free after construction.
 class ReflectedLightTable {
  public:
   ReflectedLightTable(const sensor::PyramidSensor& sensor, double sin_angular_radius);
@@ -130,19 +160,29 @@ class ReflectedLightTable {
   ReflectedLightTable& operator=(const ReflectedLightTable&) = delete;
 
   double sin_angular_radius() const { return k_; }
+  /// ReflectedCurrents for a view of this table's R/d that a grid serves: fully lit (FullyLit),
+  /// from the first grid; else the Sun within kBoresightSunMaxRad of the boresight and R/d at
+  /// most kBoresightSunMaxSinRadius, from the second; else none. Interpolated.
+  std::optional<sensor::Currents> Currents(const AlbedoView& view, double albedo) const;
   /// ReflectedCurrents for a fully lit view (FullyLit) of this table's R/d, interpolated.
   sensor::Currents FullyLitCurrents(const AlbedoView& view, double albedo) const;
-  /// The moments at `body_S` (unit), interpolated.
-  std::array<Eigen::Vector3d, 4> Moments(const Eigen::Vector3d& body_S) const;
-  long nodes_integrated() const;  ///< filled by integration so far (a measure of the lazy filling)
+  /// ReflectedCurrents for a view of this table's R/d from the boresight Sun's moments,
+  /// interpolated: within kSunOffsetErrorPerDeg2 of it for a Sun near the boresight.
+  sensor::Currents BoresightSunCurrents(const AlbedoView& view, double albedo) const;
+  /// The moments at `body_S` (unit), interpolated: FullyLitMoments, or with `boresight_sun`
+  /// LitMoments for the Sun on the boresight.
+  std::array<Eigen::Vector3d, 4> Moments(const Eigen::Vector3d& body_S,
+                                         bool boresight_sun = false) const;
+  long nodes_integrated() const;  ///< filled by integration so far, both grids (the lazy filling)
   const sensor::PyramidSensor& sensor() const { return sensor_; }
 
  private:
   struct Nodes;
-  std::array<double, 12> NodeAt(int i, int j) const;
+  std::array<double, 12> NodeAt(int grid, int i, int j) const;
+  sensor::Currents CurrentsFrom(const AlbedoView& view, double albedo, bool boresight_sun) const;
   sensor::PyramidSensor sensor_;
   double k_;
-  std::unique_ptr<Nodes> nodes_;
+  std::array<std::unique_ptr<Nodes>, 2> nodes_;  // FullyLitMoments, LitMoments of the boresight Sun
 };
 
 /// The table of `sensor` and `sin_angular_radius`, shared by every caller that asks for the same
@@ -170,9 +210,11 @@ inline constexpr double kCommonTurnAllowance = 4.0;
 ///     kCommonTurnAllowance × `update_rad` takes the body's direction, and the plane of the two,
 ///     to where they are now (the spacecraft has turned, the geometry has not).
 /// Reusing adds at most kReuseErrorPerDeg (docs/albedo.md). Computed anew, the currents come
-/// from `table` (optional) where the body is fully lit and the table is for its R/d, and from
-/// the integration elsewhere. One per run and body: the sensor, the albedo and the quadrature
-/// must stay those of the first call. Deterministic and allocation-free.
+/// from `table` (optional) where it is for the view's R/d and serves the view (fully lit, or
+/// the Sun near the boresight: ReflectedLightTable::Currents), and from the integration
+/// elsewhere; where no lit point is in view (NothingLitInView) they are 0, exactly, whatever
+/// was computed before. One per run and body: the sensor, the albedo and the quadrature must
+/// stay those of the first call. Deterministic and allocation-free.
 class ReflectedLightCache {
  public:
   explicit ReflectedLightCache(double update_rad = 0.0,
@@ -181,7 +223,8 @@ class ReflectedLightCache {
                              double albedo, const AlbedoQuadrature& quadrature = {});
   long integrations() const { return integrations_; }  ///< calls that integrated
   long lookups() const { return lookups_; }  ///< calls that looked the table up
-  long reuses() const { return calls_ - integrations_ - lookups_; }
+  long unlit() const { return unlit_; }  ///< calls with no lit point in view (NothingLitInView): 0
+  long reuses() const { return calls_ - integrations_ - lookups_ - unlit_; }
   long calls() const { return calls_; }
 
  private:
@@ -190,15 +233,21 @@ class ReflectedLightCache {
   double cos_update_, update_rad_, min_common_trace_;
   std::shared_ptr<const ReflectedLightTable> table_;
   AlbedoView last_;
-  // The last integration's angular radius, angle between the body and the Sun, and frame
-  // (body, the Sun's direction across it, their cross product; `last_frame_ok_`: the Sun not
-  // along the body's direction, where the plane of the two is undefined).
-  double last_radius_ = 0.0, last_apart_ = 0.0;
+  // Where the last computed view's rule reaches: R/d, and the cosine of the angle between the
+  // body and the Sun; that view's frame (body, the Sun's direction across it, their cross
+  // product; `last_frame_ok_`: the Sun not along the body's direction, where the plane of the
+  // two is undefined).
+  double min_sin_radius_ = 0.0, max_sin_radius_ = 0.0, min_cos_apart_ = 0.0, max_cos_apart_ = 0.0;
   Eigen::Matrix3d last_frame_ = Eigen::Matrix3d::Identity();
   bool last_frame_ok_ = false;
   sensor::Currents currents_{0.0, 0.0, 0.0, 0.0};
-  long integrations_ = 0, lookups_ = 0, calls_ = 0;
+  long integrations_ = 0, lookups_ = 0, unlit_ = 0, calls_ = 0;
 };
+
+/// No lit point of the body is in the sensor's view, so that ReflectedCurrents is exactly 0: the
+/// Sun is behind the body's disc (sun · body ≥ √(1 − k²), k = R/d: the Sun lights no point the
+/// spacecraft sees), or the whole disc is behind the sensor (body · X ≤ −k).
+bool NothingLitInView(const AlbedoView& view);
 
 /// [-] The lit fraction of the visible disc, by solid angle as seen from the spacecraft.
 double LitVisibleFraction(const AlbedoView& view);

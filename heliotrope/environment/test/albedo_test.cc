@@ -4,6 +4,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "heliotrope/core/parameter_error.h"
@@ -252,6 +253,60 @@ RC_GTEST_PROP(FullyLitMomentsProperty, DottedWithTheSunTheyAreTheCurrents, ()) {
   }
 }
 
+// The Sun `offset_rad` from `sun`, turned about a random axis across it.
+Eigen::Vector3d SunOffBy(const Eigen::Vector3d& sun, double offset_rad) {
+  const Eigen::Vector3d across =
+      Eigen::AngleAxisd(*testing::UniformReal(0.0, kTwoPi), sun) * sun.unitOrthogonal();
+  return Eigen::AngleAxisd(offset_rad, across) * sun;
+}
+
+// The lit part's moments, dotted with their own Sun, are ReflectedCurrents to rounding; for a
+// Sun up to 2° away they are within 1 % plus kSunOffsetErrorPerDeg2 ρ (offset in degrees)² of
+// the reference integration for that Sun, from 50 km to 100,000 km above the Moon, at ρ = 1.
+RC_GTEST_PROP(LitMomentsProperty, TheirSunsCurrentsAndANearSunsToSecondOrder, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const Eigen::Vector3d sun = *testing::SunInBand(0.0, kPi);
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(1.7, 5.0)));
+  const auto moments = LitMoments(Sensor(), body, k, sun);
+  const Currents own = ReflectedCurrents(Sensor(), {body, sun, k}, 1.0);
+  const double offset_deg = *testing::UniformReal(0.0, 2.0);
+  const AlbedoView near{body, SunOffBy(sun, DegToRad(offset_deg)), k};
+  const Currents reference = ReflectedCurrents(Sensor(), near, 1.0, kAlbedoReference);
+  for (int n = 0; n < 4; ++n) {
+    RC_ASSERT(std::abs(std::max(0.0, sun.dot(moments[n]) / kPi) - own[n]) <= 1e-12 + 1e-10 * own[n]);
+    const double from_moments = std::max(0.0, near.sun_S.dot(moments[n]) / kPi);
+    RC_ASSERT(std::abs(from_moments - reference[n]) <=
+              std::max(0.01 * reference[n], 1e-5) + kSunOffsetErrorPerDeg2 * offset_deg * offset_deg);
+  }
+}
+
+// With no lit point in view the currents are exactly 0 — the integration's and the reference's.
+RC_GTEST_PROP(NothingLitInViewProperty, MeansExactlyZero, ()) {
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(1.0, 5.0)));
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  // Half the draws with the Sun near the body's direction, where its disc may hide it.
+  const Eigen::Vector3d sun = *rc::gen::arbitrary<bool>()
+                                  ? SunOffBy(body, *testing::UniformReal(0.0, 1.2 * std::asin(k)))
+                                  : *testing::SunInBand(0.0, kPi);
+  const AlbedoView view{body, sun, k};
+  RC_CLASSIFY(NothingLitInView(view), "nothing lit in view");
+  if (!NothingLitInView(view)) return;
+  RC_ASSERT(ReflectedCurrents(Sensor(), view, 1.0) == (Currents{0.0, 0.0, 0.0, 0.0}));
+  RC_ASSERT(ReflectedCurrents(Sensor(), view, 1.0, kAlbedoReference) == (Currents{0.0, 0.0, 0.0, 0.0}));
+}
+
+TEST(NothingLitInViewTest, TheSunBehindTheDiscOrTheDiscBehindTheSensor) {
+  const double k = 0.5;  // the disc 30° in radius
+  const Eigen::Vector3d ahead = Eigen::Vector3d::UnitX();
+  auto at = [](double deg) { return Eigen::Vector3d(std::cos(DegToRad(deg)), std::sin(DegToRad(deg)), 0.0); };
+  EXPECT_TRUE(NothingLitInView({ahead, at(29.9), k}));
+  EXPECT_FALSE(NothingLitInView({ahead, at(30.1), k}));
+  // The body 119.9° and 120.1° from the boresight: its near edge 89.9° and 90.1° from it.
+  EXPECT_FALSE(NothingLitInView({at(119.9), at(-60.0), k}));
+  EXPECT_TRUE(NothingLitInView({at(120.1), at(-60.0), k}));
+  EXPECT_GT(ReflectedCurrents(Sensor(), {ahead, at(31.0), k}, 1.0)[2], 0.0);
+}
+
 TEST(FullyLitTest, TheLimbsCircleAgainstTheTerminator) {
   const double k = 0.5;  // γ_m = 60°: fully lit while the Sun is within 30° of the zenith
   const Eigen::Vector3d body = -Eigen::Vector3d::UnitZ();
@@ -280,6 +335,51 @@ RC_GTEST_PROP(ReflectedLightTableProperty, WithinTheAccuracyOfTheIntegration, ()
     RC_ASSERT(std::abs(looked_up[n] - reference[n]) <= std::max(0.01 * reference[n], 1e-5));
   }
   RC_ASSERT(table.nodes_integrated() > 0 && table.nodes_integrated() <= 16);
+}
+
+// The second grid serves a Sun within 1° of the boresight, lit to the terminator or fully: its
+// currents are within 1 % or 1e-5 I_max, plus kSunOffsetErrorPerDeg2 ρ (the Sun's angle from
+// the boresight in degrees)², of the reference integration at ρ = kTableAlbedoMax, from 54 km
+// (R/d = kBoresightSunMaxSinRadius) to 10,000 km above the Moon, any direction of the body.
+RC_GTEST_PROP(ReflectedLightTableProperty, ServesASunNearTheBoresight, ()) {
+  const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
+  const double lowest_km = kMoonRadiusKm / kBoresightSunMaxSinRadius - kMoonRadiusKm;
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(
+                                                                       std::log10(lowest_km), 4.0)));
+  const ReflectedLightTable table(Sensor(), k);
+  const double offset_deg = *testing::UniformReal(0.0, RadToDeg(kBoresightSunMaxRad));
+  const AlbedoView view{body, SunOffBy(Eigen::Vector3d::UnitX(), DegToRad(offset_deg)), k};
+  const std::optional<Currents> looked_up = table.Currents(view, kTableAlbedoMax);
+  RC_ASSERT(looked_up.has_value());
+  const Currents reference = ReflectedCurrents(Sensor(), view, kTableAlbedoMax, kAlbedoReference);
+  for (int n = 0; n < 4; ++n) {
+    RC_ASSERT(std::isfinite((*looked_up)[n]) && (*looked_up)[n] >= 0.0);
+    RC_ASSERT(std::abs((*looked_up)[n] - reference[n]) <=
+              std::max(0.01 * reference[n], 1e-5) +
+                  kSunOffsetErrorPerDeg2 * kTableAlbedoMax * offset_deg * offset_deg);
+  }
+  RC_CLASSIFY(FullyLit(view), "fully lit");
+}
+
+TEST(ReflectedLightTableTest, ServesOnlyWhatItsGridsHold) {
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + 100.0);
+  const ReflectedLightTable table(Sensor(), k);
+  const Eigen::Vector3d body = Eigen::Vector3d(0.1, 1.0, 0.2).normalized();  // the terminator in view
+  auto off_boresight = [](double deg) {
+    return Eigen::Vector3d(std::cos(DegToRad(deg)), 0.0, std::sin(DegToRad(deg)));
+  };
+  ASSERT_FALSE(FullyLit({body, off_boresight(0.0), k}));
+  ASSERT_FALSE(NothingLitInView({body, off_boresight(0.0), k}));
+  EXPECT_TRUE(table.Currents({body, off_boresight(0.99), k}, 0.12).has_value());
+  EXPECT_FALSE(table.Currents({body, off_boresight(1.01), k}, 0.12).has_value());
+  // Fully lit, any Sun: the first grid.
+  const Eigen::Vector3d lit_sun = FullyLitSun(body, k, 0.5, 1.0);
+  EXPECT_EQ(*table.Currents({body, lit_sun, k}, 0.12), table.FullyLitCurrents({body, lit_sun, k}, 0.12));
+  // Closer than kBoresightSunMaxSinRadius the second grid does not serve.
+  const double close_k = 0.5 * (kBoresightSunMaxSinRadius + 1.0);
+  const ReflectedLightTable close(Sensor(), close_k);
+  ASSERT_FALSE(FullyLit({body, off_boresight(0.5), close_k}));
+  EXPECT_FALSE(close.Currents({body, off_boresight(0.5), close_k}, 0.12).has_value());
 }
 
 // What reuse costs: after any geometry 50 km to 100,000 km above the Moon, and any move the
@@ -317,7 +417,11 @@ RC_GTEST_PROP(ReflectedLightCacheProperty, ReuseWithinTheStatedError, ()) {
   // Every such move is reused, but where the Sun crosses the body's direction (the plane of
   // the two turns over).
   const double apart = AngleBetween(body, sun);
-  if (apart > 2.0 * update && apart < kPi - 2.0 * update) RC_ASSERT(cache.reuses() == 1);
+  // (Views with no lit point in view are 0 without the cache.)
+  if (apart > 2.0 * update && apart < kPi - 2.0 * update && !NothingLitInView(view) &&
+      !NothingLitInView(moved)) {
+    RC_ASSERT(cache.reuses() == 1);
+  }
   for (int n = 0; n < 4; ++n) {
     RC_ASSERT(std::abs(reused[n] - exact[n]) <= 0.01 * exact[n] + kReuseErrorPerDeg * 0.1);
   }
@@ -353,24 +457,31 @@ RC_GTEST_PROP(ReflectedLightCacheProperty, ReusesOnlyWithinTheRule, ()) {
 TEST(ReflectedLightTableTest, NodesFromTheSymmetryAreAsGoodAsTheIntegration) {
   const double k = kMoonRadiusKm / (kMoonRadiusKm + 100.0);
   const ReflectedLightTable table(Sensor(), k);
-  double worst_integrated = 0.0, worst_looked_up = 0.0;
-  for (int i : {1, 37, 90, 151}) {
-    for (int j = 0; j < 360; j += 7) {
-      const Eigen::Vector3d body = SunFromAngles(DegToRad(i), DegToRad(j));
-      const auto looked_up = table.Moments(body);
-      const auto integrated = FullyLitMoments(Sensor(), body, k);
-      const auto reference = FullyLitMoments(Sensor(), body, k, kAlbedoReference);
-      for (int n = 0; n < 4; ++n) {
-        const double scale = 1.0 + reference[n].norm();
-        worst_integrated = std::max(worst_integrated, (integrated[n] - reference[n]).norm() / scale);
-        worst_looked_up = std::max(worst_looked_up, (looked_up[n] - reference[n]).norm() / scale);
+  const Eigen::Vector3d boresight = Eigen::Vector3d::UnitX();
+  for (bool boresight_sun : {false, true}) {
+    SCOPED_TRACE(boresight_sun ? "the boresight Sun's grid" : "the fully lit grid");
+    double worst_integrated = 0.0, worst_looked_up = 0.0;
+    for (int i : {1, 37, 90, 151}) {
+      for (int j = 0; j < 360; j += 7) {
+        const Eigen::Vector3d body = SunFromAngles(DegToRad(i), DegToRad(j));
+        const auto looked_up = table.Moments(body, boresight_sun);
+        const auto integrated = boresight_sun ? LitMoments(Sensor(), body, k, boresight)
+                                              : FullyLitMoments(Sensor(), body, k);
+        const auto reference =
+            boresight_sun ? LitMoments(Sensor(), body, k, boresight, kAlbedoReference)
+                          : FullyLitMoments(Sensor(), body, k, kAlbedoReference);
+        for (int n = 0; n < 4; ++n) {
+          const double scale = 1.0 + reference[n].norm();
+          worst_integrated = std::max(worst_integrated, (integrated[n] - reference[n]).norm() / scale);
+          worst_looked_up = std::max(worst_looked_up, (looked_up[n] - reference[n]).norm() / scale);
+        }
       }
     }
+    EXPECT_GT(worst_integrated, 0.0);
+    EXPECT_LE(worst_looked_up, 1.5 * worst_integrated);
   }
-  EXPECT_GT(worst_integrated, 0.0);
-  EXPECT_LE(worst_looked_up, 1.5 * worst_integrated);
-  // 4 polar angles, 4 × 4 nodes around each lookup, from 46 of the 360 azimuths at most.
-  EXPECT_LE(table.nodes_integrated(), 4 * 4 * 46);
+  // Per grid, 4 polar angles, 4 × 4 nodes around each lookup, from 46 of the 360 azimuths at most.
+  EXPECT_LE(table.nodes_integrated(), 2 * 4 * 4 * 46);
 }
 
 TEST(ReflectedLightTableTest, SharedByTheSameSensorAndSize) {
@@ -417,6 +528,14 @@ TEST(ReflectedLightCacheTest, IntegratesOnlyWhenTheGeometryHasMoved) {
   const AlbedoView farther{far.body_S, far.sun_S, k * (1.0 + 2.0 * update)};
   cache.At(Sensor(), farther, 0.12);
   EXPECT_EQ(cache.integrations(), 5);
+  // No lit point in view: 0, without integrating, and the cache's last integration kept.
+  const AlbedoView behind{Eigen::Vector3d(-1.0, 0.1, 0.0).normalized(), sun, k};
+  ASSERT_TRUE(NothingLitInView(behind));
+  EXPECT_EQ(cache.At(Sensor(), behind, 0.12), (Currents{0.0, 0.0, 0.0, 0.0}));
+  EXPECT_EQ(cache.unlit(), 1);
+  EXPECT_EQ(cache.integrations(), 5);
+  EXPECT_EQ(cache.At(Sensor(), farther, 0.12), ReflectedCurrents(Sensor(), farther, 0.12));
+  EXPECT_EQ(cache.integrations(), 5);
   // update 0: every new geometry integrates.
   ReflectedLightCache every(0.0);
   every.At(Sensor(), view, 0.12), every.At(Sensor(), near, 0.12);
@@ -440,8 +559,8 @@ TEST(ReflectedLightCacheTest, IntegratesOnlyWhenTheGeometryHasMoved) {
   // Above kTableAlbedoMax, or at another size, it integrates.
   ReflectedLightCache bright(update, table), other_size(update, table);
   bright.At(Sensor(), lit, 0.9);
-  ASSERT_TRUE(FullyLit({body, lit.sun_S, 0.99 * k}));
-  other_size.At(Sensor(), {body, lit.sun_S, 0.99 * k}, 0.12);
+  ASSERT_TRUE(FullyLit({body, lit.sun_S, 1.01 * k}));
+  other_size.At(Sensor(), {body, lit.sun_S, 1.01 * k}, 0.12);
   EXPECT_EQ(bright.integrations() + other_size.integrations(), 2);
   EXPECT_EQ(bright.lookups() + other_size.lookups(), 0);
 }
