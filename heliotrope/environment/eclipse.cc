@@ -37,9 +37,15 @@ double VisibleFraction(double sun_radius_rad, double body_radius_rad, double sep
 
 double VisibleFraction(const Eigen::Vector3d& sun_km, const Eigen::Vector3d& body_km,
                        double body_radius_km) {
+  return VisibleFraction(sun_km, kSunRadiusKm, body_km, body_radius_km);
+}
+
+double VisibleFraction(const Eigen::Vector3d& sun_km, double sun_radius_km,
+                       const Eigen::Vector3d& body_km, double body_radius_km) {
+  // Named for the Sun behind a body; any disc serves.
   const double sun_d = sun_km.norm(), body_d = body_km.norm();
-  if (!(body_d < sun_d)) return 1.0;  // behind the Sun (or a degenerate input)
-  const double sin_sun = std::min(kSunRadiusKm / sun_d, 1.0);
+  if (!(body_d < sun_d)) return 1.0;  // behind the disc (or a degenerate input)
+  const double sin_sun = std::min(sun_radius_km / sun_d, 1.0);
   const double sin_body = std::min(body_radius_km / body_d, 1.0);
   // Most of the time the discs are apart: c >= r_sun + r_body, i.e. cos c <= cos(r_sun +
   // r_body) (both angles in [0, π]), decided without an inverse trigonometric function; the

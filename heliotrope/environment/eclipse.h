@@ -24,11 +24,18 @@ double DiscOverlapArea(double r1, double r2, double separation);
 /// 1 - overlap / (π r_sun²), in [0, 1].
 double VisibleFraction(double sun_radius_rad, double body_radius_rad, double separation_rad);
 
+/// [-] The visible fraction of a sphere's disc seen from a point — of radius `disc_radius_km` at
+/// `disc_km` — behind another, of radius `body_radius_km` at `body_km` (all [km] from the point,
+/// any frame): the Sun behind the Moon, or the Earth behind it seen from lunar orbit. A body
+/// farther than the disc hides nothing. The point must be outside both (an orbit's periapsis
+/// is checked above the surface, ValidateOrbitParams); inside, a disc is taken as a
+/// hemisphere's and the fraction stays finite. Decided without an inverse trigonometric
+/// function where the discs are apart or one hides the other whole.
+double VisibleFraction(const Eigen::Vector3d& disc_km, double disc_radius_km,
+                       const Eigen::Vector3d& body_km, double body_radius_km);
+
 /// [-] The visible fraction of the Sun's disc seen from a point, for the Sun at `sun_km` and
-/// a sphere of radius `body_radius_km` at `body_km` (both [km] from the point, any frame).
-/// A body farther than the Sun hides nothing. The point must be outside the body (an orbit's
-/// periapsis is checked above the surface, ValidateOrbitParams); inside, the body's disc is
-/// taken as a hemisphere's and the fraction stays finite.
+/// a sphere of radius `body_radius_km` at `body_km`: the one above with the Sun's radius.
 double VisibleFraction(const Eigen::Vector3d& sun_km, const Eigen::Vector3d& body_km,
                        double body_radius_km);
 

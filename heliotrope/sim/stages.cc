@@ -46,17 +46,11 @@ void SenseReflectedLight(const SpacecraftModel& model, const Eigen::Vector3d& su
     // The other body may hide this one's disc (the Earth behind the Moon, seen from lunar
     // orbit): its visible part, as for the Sun's disc, taken as uniformly bright.
     const Seen& other = bodies[1 - b];
-    const double other_km = other.at_km->norm();
     double visible = 1.0;
-    if (other_km > other.radius_km && other_km < distance_km) {
-      // Apart by more than the sum of the angular radii r, r': cos(r + r') from R/d and R'/d'.
-      const double k_other = other.radius_km / other_km;
-      const double cos_sum = std::sqrt((1.0 - k * k) * (1.0 - k_other * k_other)) - k * k_other;
-      if (!(bodies[b].at_km->dot(*other.at_km) < cos_sum * distance_km * other_km)) {
-        visible = environment::VisibleFraction(std::asin(k), std::asin(k_other),
-                                               AngleBetween(*bodies[b].at_km, *other.at_km));
-        if (!(visible > 0.0)) continue;
-      }
+    if (other.at_km->norm() > other.radius_km) {
+      visible = environment::VisibleFraction(*bodies[b].at_km, bodies[b].radius_km, *other.at_km,
+                                             other.radius_km);
+      if (!(visible > 0.0)) continue;
     }
     const environment::AlbedoView view{
         .body_S = R_SB * (state->x.q_NB.conjugate() * (*bodies[b].at_km / distance_km)),
