@@ -73,7 +73,7 @@ void Run(const AlbedoOptions& options) {
 
 struct AlbedoOrbitOptions {
   ConfigOptions config;
-  double step_s = 30.0;
+  double step_s = study::kAlbedoOrbitDefaultStepS;
   int threads = DefaultThreads();
   std::optional<std::string> out;
 };
@@ -132,7 +132,9 @@ void AddAlbedoOrbitCommand(CLI::App& app) {
       "dark threshold (docs/albedo.md)");
   auto options = std::make_shared<AlbedoOrbitOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--step-s", options->step_s, "[s] between the orbit's points (default 30)");
+  command->add_option("--step-s", options->step_s,
+                      fmt::format("[s] between the orbit's points (default {})",
+                                  study::kAlbedoOrbitDefaultStepS));
   AddThreadsOption(*command, options->threads);
   command->add_option("--out", options->out, "CSV file to write (default: stdout)");
   command->callback([options] {

@@ -194,7 +194,7 @@ class Report {
     fmt::print("report: the reflected light over one orbit\n");
     WriteFileAtomically(o_.out + "/albedo_orbit.csv",
                         io::AlbedoOrbitCsv(study::StudyAlbedoOverOrbit(
-                            config_.scenario, kAlbedoOrbitStepS, o_.threads)));
+                            config_.scenario, study::kAlbedoOrbitDefaultStepS, o_.threads)));
     Figure("albedo_orbit", "heliotrope albedo-orbit --out albedo_orbit.csv");
   }
 
@@ -317,7 +317,6 @@ class Report {
   const bool orbit_ = config_.scenario.orbit.central_body != "none";  // the lunar pages
   const std::vector<std::string> error_maps_ = SingleReadingEstimatorNames();
   static constexpr const char* kPaper = "paper";                 // the paper's estimator
-  static constexpr double kAlbedoOrbitStepS = 30.0;              // albedo-orbit's default step
   const std::vector<std::string> turns_ = {kPaper, "tracking"};  // the paper's; the default
   io::Json figures_ = io::Json::object();
   std::vector<study::ErrorMapRow> paper_map_;  // the paper estimator's error map

@@ -35,6 +35,9 @@ struct AlbedoOrbitStudy {
   std::vector<AlbedoOrbitPoint> points;
 };
 
+/// [s] The study's step unless told otherwise (`albedo-orbit --step-s`, and the report's).
+inline constexpr double kAlbedoOrbitDefaultStepS = 30.0;
+
 /// Over one period of `scenario`'s circular orbit, every `step_s`: the central body's light only (the Earth seen from the Moon gives
 /// at most 6e-5 I_max), the Sun at 1 AU, with the sun's eclipse fraction on the direct
 /// currents. The worst attitude is searched on grids of the body's direction (6°, then 1.5°

@@ -223,7 +223,7 @@ def albedo_orbit(out, manifest):
     light_ax.plot(t, column(rows, "hold_max"), color="C3", lw=2.4, alpha=0.5, label="hold, any face and roll")
     for n in range(1, 5):
         light_ax.plot(t, column(rows, f"hold_{n}"), lw=0.8, ls="--", label=f"hold, face {n} (roll 0)")
-    threshold = albedo_threshold(manifest)
+    threshold = float(rows[0]["dark_threshold"])
     light_ax.axhline(threshold, color="C2", lw=0.8, ls=":", label=f"dark threshold {threshold:g} I_max")
     light_ax.set(ylabel="reflected current [I_max]", ylim=(0, None),
                  title="The central body's reflected light over one orbit (the Sun at 1 AU)")
@@ -242,14 +242,6 @@ def albedo_orbit(out, manifest):
                         step="mid", label=None)
         ax.grid(alpha=0.3)
     save(fig, out, "albedo_orbit")
-
-
-def albedo_threshold(manifest):
-    """The dark threshold the study applies: albedo.fsw_dark_threshold, or 0.08 I_max if it is 0."""
-    for key, value, _ in manifest["parameters"]:
-        if key == "albedo.fsw_dark_threshold" and float(value) > 0.0:
-            return float(value)
-    return 0.08
 
 
 # ---- The HTML: numbers for people, tables that fit the page ----------------------------------

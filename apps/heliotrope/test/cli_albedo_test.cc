@@ -73,7 +73,7 @@ TEST(CliAlbedoTest, AlbedoOrbitWritesTheOrbitsRows) {
   std::string header, line;
   std::getline(file, header);
   EXPECT_EQ(header.rfind("t_s,sun_zenith_deg,sun_fraction,lit_visible_fraction,hold_1,hold_2,hold_3,"
-                         "hold_4,hold_max,worst,", 0),
+                         "hold_4,hold_max,worst,dark_threshold,", 0),
             0u);
   EXPECT_NE(header.find("err_paper_deg,err_paper_thr_deg"), std::string::npos);
   int rows = 0;
