@@ -133,6 +133,43 @@ void BM_FullyLitTable(benchmark::State& state) {
 }
 BENCHMARK(BM_FullyLitTable);
 
+// The same 4,096 bodies at 100 km with the Sun within 1° of the boresight (the constant solar
+// orientation), most with the terminator in view: the integration, and the lookup in the
+// table's second grid (its nodes integrated before the timing starts).
+std::vector<environment::AlbedoView> BoresightSunViews() {
+  std::vector<environment::AlbedoView> views = AlbedoViews(100.0, false);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const double offset_rad = 0.017 * static_cast<double>(i % 7) / 7.0, around = 0.9 * static_cast<double>(i);
+    views[i].sun_S = Eigen::Vector3d(std::cos(offset_rad), std::sin(offset_rad) * std::cos(around),
+                                     std::sin(offset_rad) * std::sin(around));
+  }
+  return views;
+}
+
+void BM_BoresightSunIntegrated(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const std::vector<environment::AlbedoView> views = BoresightSunViews();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(environment::ReflectedCurrents(sensor, views[i], 0.12));
+    i = (i + 1) % views.size();
+  }
+}
+BENCHMARK(BM_BoresightSunIntegrated);
+
+void BM_BoresightSunTable(benchmark::State& state) {
+  const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
+  const std::vector<environment::AlbedoView> views = BoresightSunViews();
+  const environment::ReflectedLightTable table(sensor, views.front().sin_angular_radius);
+  for (const environment::AlbedoView& view : views) table.BoresightSunCurrents(view, 0.12);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(table.BoresightSunCurrents(views[i], 0.12));
+    i = (i + 1) % views.size();
+  }
+}
+BENCHMARK(BM_BoresightSunTable);
+
 // The Earth seen from the Moon (k = 0.0166, ρ = 0.3): a point, Lambert's phase law.
 void BM_PointBody(benchmark::State& state) {
   const sensor::PyramidSensor sensor(sensor::DefaultPyramidSensorParams());
