@@ -443,6 +443,7 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
                                    double albedo, const AlbedoQuadrature& quadrature) {
   // Checked first, whatever the geometry (IntegrateDisc checks it again).
   GaussRule(quadrature.ring_points, "ring_points"), GaussRule(quadrature.arc_points, "arc_points");
+  if (NothingLitInView(view)) return {0.0, 0.0, 0.0, 0.0};  // a point body's phase law too
   if (albedo * view.sin_angular_radius * view.sin_angular_radius <= kPointBodyMax &&
       quadrature.ring_points == AlbedoQuadrature{}.ring_points &&
       quadrature.arc_points == AlbedoQuadrature{}.arc_points) {

@@ -119,9 +119,9 @@ std::array<Eigen::Vector3d, 4> LitMoments(const sensor::PyramidSensor& sensor,
                                           double sin_angular_radius, const Eigen::Vector3d& sun_S,
                                           const AlbedoQuadrature& quadrature = {});
 
-/// [-] Up to this ρ ReflectedLightTable meets the accuracy of ReflectedCurrents (its error grows
-/// with ρ; at ρ = 1 it reaches 1.12 × that bound, 30 km above the Moon); ReflectedLightCache
-/// integrates above it.
+/// [-] Up to this ρ ReflectedLightTable's first grid meets the accuracy of ReflectedCurrents, and
+/// its second that plus kSunOffsetErrorPerDeg2 (the error grows with ρ; at ρ = 1 the first
+/// reaches 1.12 × the bound, 30 km above the Moon); ReflectedLightCache integrates above it.
 inline constexpr double kTableAlbedoMax = 0.5;
 
 /// The Sun lights every point of the body that the spacecraft sees: s · (−body) ≥ √(1 − k²).
@@ -137,15 +137,18 @@ inline constexpr double kBoresightSunMaxRad = 0.017453292519943295;
 /// for 1° nodes (at 20 km it misses the accuracy by 10 times).
 inline constexpr double kBoresightSunMaxSinRadius = 0.97;
 
-/// [I_max per degree², per unit ρ] What serving a Sun off the boresight from the boresight
-/// Sun's moments adds (LitMoments): within 1 % plus this × ρ × (the Sun's angle from the
-/// boresight in degrees)² of the integration, from 50 km to 100,000 km above the Moon (worst
-/// found 0.0015: docs/albedo.md). At kBoresightSunMaxRad and the Moon's ρ, 3.6e-4 I_max.
+/// [I_max per degree², per unit ρ] What answering for a Sun s from the moments of a Sun s₀ adds
+/// (LitMoments): s · M_n(s₀) is within 1 % plus this × ρ × (the angle between the Suns in
+/// degrees)² of the integration for s, up to 2° apart, from 50 km to 100,000 km above the Moon
+/// (a property test; it passes at half this). ReflectedLightTable's second grid, interpolated,
+/// stays within 1 % or 1e-5 I_max plus this at ρ ≤ kTableAlbedoMax, from 54 km to 10,000 km
+/// (another). At kBoresightSunMaxRad and the Moon's ρ, 3.6e-4 I_max.
 inline constexpr double kSunOffsetErrorPerDeg2 = 0.003;
 
 /// Two grids of moments over the body's directions in S, for one R/d: FullyLitMoments, and
 /// LitMoments for the Sun on the boresight; with bicubic (Catmull–Rom) interpolation between the
-/// nodes: at 1° spacing within the accuracy of ReflectedCurrents (docs/albedo.md). A node is
+/// nodes: at 1° spacing the first within the accuracy of ReflectedCurrents, the second within
+/// that plus kSunOffsetErrorPerDeg2 for the Sun's angle from the boresight (docs/albedo.md). A node is
 /// filled the first time a lookup needs it and kept, so a run pays only for the directions it
 /// visits: integrated at azimuths 0° to 45°, elsewhere taken from the pyramid's symmetry (a
 /// quarter turn about the boresight or a mirror between neighbouring faces takes the faces onto
@@ -244,7 +247,8 @@ class ReflectedLightCache {
   long integrations_ = 0, lookups_ = 0, unlit_ = 0, calls_ = 0;
 };
 
-/// No lit point of the body is in the sensor's view, so that ReflectedCurrents is exactly 0: the
+/// No lit point of the body is in the sensor's view, so that ReflectedCurrents is exactly 0 (a
+/// point body's too, whose phase law would otherwise leave a trace of light at g near π): the
 /// Sun is behind the body's disc (sun · body ≥ √(1 − k²), k = R/d: the Sun lights no point the
 /// spacecraft sees), or the whole disc is behind the sensor (body · X ≤ −k).
 bool NothingLitInView(const AlbedoView& view);

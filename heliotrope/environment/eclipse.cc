@@ -40,25 +40,24 @@ double VisibleFraction(const Eigen::Vector3d& sun_km, const Eigen::Vector3d& bod
   return VisibleFraction(sun_km, kSunRadiusKm, body_km, body_radius_km);
 }
 
-double VisibleFraction(const Eigen::Vector3d& sun_km, double sun_radius_km,
+double VisibleFraction(const Eigen::Vector3d& disc_km, double disc_radius_km,
                        const Eigen::Vector3d& body_km, double body_radius_km) {
-  // Named for the Sun behind a body; any disc serves.
-  const double sun_d = sun_km.norm(), body_d = body_km.norm();
-  if (!(body_d < sun_d)) return 1.0;  // behind the disc (or a degenerate input)
-  const double sin_sun = std::min(sun_radius_km / sun_d, 1.0);
+  const double disc_d = disc_km.norm(), body_d = body_km.norm();
+  if (!(body_d < disc_d)) return 1.0;  // behind the disc (or a degenerate input)
+  const double sin_disc = std::min(disc_radius_km / disc_d, 1.0);
   const double sin_body = std::min(body_radius_km / body_d, 1.0);
-  // Most of the time the discs are apart: c >= r_sun + r_body, i.e. cos c <= cos(r_sun +
+  // Most of the time the discs are apart: c >= r_disc + r_body, i.e. cos c <= cos(r_disc +
   // r_body) (both angles in [0, π]), decided without an inverse trigonometric function; the
   // full overlap is computed only in the penumbra and the annular phase.
-  const double cos_sum = std::sqrt((1.0 - sin_sun) * (1.0 + sin_sun)) *
+  const double cos_sum = std::sqrt((1.0 - sin_disc) * (1.0 + sin_disc)) *
                              std::sqrt((1.0 - sin_body) * (1.0 + sin_body)) -
-                         sin_sun * sin_body;
-  const double cos_c_d = sun_km.dot(body_km);  // cos c, times sun_d body_d
-  if (cos_c_d <= cos_sum * sun_d * body_d) return 1.0;
-  // ... and in the umbra: c <= r_body - r_sun (with r_body >= r_sun), cos c >= cos(r_body - r_sun).
-  const double cos_difference = cos_sum + 2.0 * sin_sun * sin_body;
-  if (sin_body >= sin_sun && cos_c_d >= cos_difference * sun_d * body_d) return 0.0;
-  return VisibleFraction(std::asin(sin_sun), std::asin(sin_body), AngleBetween(sun_km, body_km));
+                         sin_disc * sin_body;
+  const double cos_c_d = disc_km.dot(body_km);  // cos c, times disc_d body_d
+  if (cos_c_d <= cos_sum * disc_d * body_d) return 1.0;
+  // ... and in the umbra: c <= r_body - r_disc (with r_body >= r_disc), cos c >= cos(r_body - r_disc).
+  const double cos_difference = cos_sum + 2.0 * sin_disc * sin_body;
+  if (sin_body >= sin_disc && cos_c_d >= cos_difference * disc_d * body_d) return 0.0;
+  return VisibleFraction(std::asin(sin_disc), std::asin(sin_body), AngleBetween(disc_km, body_km));
 }
 
 Occultation Occult(const Eigen::Vector3d& sun_km, const Eigen::Vector3d& moon_km,

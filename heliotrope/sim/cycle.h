@@ -37,7 +37,7 @@ struct RunState {
   int n_pulses = 0;
   fault::FdirState fdir;  ///< the fault management's memory
   bool gyro_sampled = false;  ///< a new gyro sample this cycle
-  /// The reflected light's last integrations, the Moon's and the Earth's (SpacecraftModel::albedo)
+  /// The reflected light's last computations, the Moon's and the Earth's (SpacecraftModel::albedo)
   std::array<environment::ReflectedLightCache, 2> albedo;
   double max_albedo_current = 0.0;  ///< [× I_max] on any cell so far
   bool ended = false;   ///< the run is over

@@ -61,8 +61,9 @@ struct SpacecraftModel {
   /// The cells see the Moon's and the Earth's reflected light: an environment, albedo.enabled
   /// and a reflectance above 0
   bool albedo;
-  /// For a circular orbit: the central body's fully lit reflected light, tabulated at the
-  /// orbit's R/a (environment::SharedReflectedLightTable); nullptr otherwise
+  /// For a circular orbit: the central body's reflected light where fully lit or with the Sun
+  /// near the boresight, tabulated at the orbit's R/a (environment::SharedReflectedLightTable);
+  /// nullptr otherwise
   std::shared_ptr<const environment::ReflectedLightTable> albedo_table;
   double fsw_dark_threshold;  ///< [current unit] albedo.fsw_dark_threshold × I_max
 

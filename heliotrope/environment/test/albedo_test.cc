@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -281,8 +282,9 @@ RC_GTEST_PROP(LitMomentsProperty, TheirSunsCurrentsAndANearSunsToSecondOrder, ()
 }
 
 // With no lit point in view the currents are exactly 0 — the integration's and the reference's.
+// (To 10⁶ km, where the Moon is a point body.)
 RC_GTEST_PROP(NothingLitInViewProperty, MeansExactlyZero, ()) {
-  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(1.0, 5.0)));
+  const double k = kMoonRadiusKm / (kMoonRadiusKm + std::pow(10.0, *testing::UniformReal(1.0, 6.0)));
   const Eigen::Vector3d body = *testing::SunInBand(0.0, kPi);
   // Half the draws with the Sun near the body's direction, where its disc may hide it.
   const Eigen::Vector3d sun = *rc::gen::arbitrary<bool>()
@@ -374,7 +376,9 @@ TEST(ReflectedLightTableTest, ServesOnlyWhatItsGridsHold) {
   EXPECT_FALSE(table.Currents({body, off_boresight(1.01), k}, 0.12).has_value());
   // Fully lit, any Sun: the first grid.
   const Eigen::Vector3d lit_sun = FullyLitSun(body, k, 0.5, 1.0);
-  EXPECT_EQ(*table.Currents({body, lit_sun, k}, 0.12), table.FullyLitCurrents({body, lit_sun, k}, 0.12));
+  const std::optional<Currents> fully_lit = table.Currents({body, lit_sun, k}, 0.12);
+  ASSERT_TRUE(fully_lit.has_value());
+  EXPECT_EQ(*fully_lit, table.FullyLitCurrents({body, lit_sun, k}, 0.12));
   // Closer than kBoresightSunMaxSinRadius the second grid does not serve.
   const double close_k = 0.5 * (kBoresightSunMaxSinRadius + 1.0);
   const ReflectedLightTable close(Sensor(), close_k);
@@ -461,7 +465,9 @@ TEST(ReflectedLightTableTest, NodesFromTheSymmetryAreAsGoodAsTheIntegration) {
   for (bool boresight_sun : {false, true}) {
     SCOPED_TRACE(boresight_sun ? "the boresight Sun's grid" : "the fully lit grid");
     double worst_integrated = 0.0, worst_looked_up = 0.0;
-    for (int i : {1, 37, 90, 151}) {
+    // For the boresight Sun, bodies 72° to 108° from the boresight: the terminator in view
+    // (nearer, the Sun is behind the disc; farther, the disc is fully lit).
+    for (int i : boresight_sun ? std::array<int, 4>{73, 84, 97, 107} : std::array<int, 4>{1, 37, 90, 151}) {
       for (int j = 0; j < 360; j += 7) {
         const Eigen::Vector3d body = SunFromAngles(DegToRad(i), DegToRad(j));
         const auto looked_up = table.Moments(body, boresight_sun);
@@ -495,7 +501,8 @@ TEST(ReflectedLightTableTest, SharedByTheSameSensorAndSize) {
 }
 
 // The cache integrates when the geometry has moved beyond its threshold and reuses the last
-// integration within it; with a table it looks fully lit views up and integrates the rest.
+// computation within it; with a table it looks up the views the table serves (fully lit, or
+// the Sun near the boresight) and integrates the rest.
 TEST(ReflectedLightCacheTest, IntegratesOnlyWhenTheGeometryHasMoved) {
   const double k = kMoonRadiusKm / (kMoonRadiusKm + 100.0), update = DegToRad(0.1);
   const Eigen::Vector3d body = Eigen::Vector3d(-1.0, 0.3, 0.2).normalized();
@@ -556,6 +563,14 @@ TEST(ReflectedLightCacheTest, IntegratesOnlyWhenTheGeometryHasMoved) {
   EXPECT_EQ(tabled.integrations(), 0);
   const Currents integrated = ReflectedCurrents(Sensor(), lit, 0.12);
   for (int n = 0; n < 4; ++n) EXPECT_NEAR(looked_up[n], integrated[n], std::max(0.01 * integrated[n], 1e-5));
+  // The terminator in view and the Sun within 1° of the boresight: the second grid.
+  const AlbedoView near_boresight{Eigen::Vector3d(0.1, 1.0, 0.2).normalized(),
+                                  Eigen::Vector3d(1.0, 0.01, 0.0).normalized(), k};
+  ASSERT_FALSE(FullyLit(near_boresight));
+  ASSERT_FALSE(NothingLitInView(near_boresight));
+  EXPECT_EQ(tabled.At(Sensor(), near_boresight, 0.12), table->BoresightSunCurrents(near_boresight, 0.12));
+  EXPECT_EQ(tabled.lookups(), 3);
+  EXPECT_EQ(tabled.integrations(), 0);
   // Above kTableAlbedoMax, or at another size, it integrates.
   ReflectedLightCache bright(update, table), other_size(update, table);
   bright.At(Sensor(), lit, 0.9);

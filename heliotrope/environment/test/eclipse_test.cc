@@ -95,6 +95,26 @@ RC_GTEST_PROP(VisibleFractionProperty, InUnitIntervalAndMonotonicInSeparation, (
   if (d1 <= rb - rs) RC_ASSERT(f1 == 0.0);
 }
 
+// Any disc behind any body, from positions: the angular form's fraction for the discs' angular
+// radii and separation (the Earth behind the Moon seen from lunar orbit, say), with the
+// position form's shortcuts exact — 1 apart, 0 hidden whole — and nothing hidden by a body
+// farther than the disc.
+RC_GTEST_PROP(VisibleFractionProperty, ADiscBehindABodyFromPositions, ()) {
+  const double disc_radius_km = *UniformReal(1000.0, 10000.0), disc_d = *UniformReal(1e5, 1e6);
+  const double body_radius_km = *UniformReal(500.0, 3000.0);
+  const double body_d = body_radius_km * *UniformReal(1.05, 20.0);  // outside the body
+  const double disc_r = std::asin(disc_radius_km / disc_d), body_r = std::asin(body_radius_km / body_d);
+  const double separation = (disc_r + body_r) * *UniformReal(0.0, 1.3);
+  const Eigen::Vector3d disc = disc_d * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d body =
+      body_d * Eigen::Vector3d(std::cos(separation), std::sin(separation), 0.0);
+  const double f = VisibleFraction(disc, disc_radius_km, body, body_radius_km);
+  RC_ASSERT(std::abs(f - VisibleFraction(disc_r, body_r, separation)) <= 1e-9);
+  if (separation > (disc_r + body_r) * 1.0000001) RC_ASSERT(f == 1.0);
+  if (separation < (body_r - disc_r) * 0.9999999) RC_ASSERT(f == 0.0);
+  RC_ASSERT(VisibleFraction(body, body_radius_km, disc, disc_radius_km) == 1.0);
+}
+
 TEST(OccultTest, FullDiscNoneAndWhichBody) {
   const Eigen::Vector3d sun = kAuKm * Eigen::Vector3d::UnitX();
   // 100 km above the Moon, on its day side: the Moon behind the spacecraft.

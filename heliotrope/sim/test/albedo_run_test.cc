@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -95,13 +97,13 @@ TEST(AlbedoRunTest, TheCellsReadTheDirectPlusTheMoonsReflectedLight) {
     ASSERT_NEAR(c.sun.moon_km.norm(), c.sun.r_N_km.norm(), 1e-9);
     const environment::AlbedoView view = environment::MakeAlbedoView(
         moon_S, sun_S, environment::kMoonRadiusKm, c.sun.moon_km.norm());
-    // Fully lit, the circular orbit's table answers (a table of the same R/d: its nodes are
-    // the model's to rounding); else the integration.
+    // Where the circular orbit's table serves (fully lit, or the Sun near the boresight; a
+    // table of the same R/d: its nodes are the model's to rounding), the table; else the
+    // integration.
+    const std::optional<sensor::Currents> looked_up =
+        environment::SharedReflectedLightTable(sensor, view.sin_angular_radius)->Currents(view, 0.12);
     const sensor::Currents expected =
-        environment::FullyLit(view)
-            ? environment::SharedReflectedLightTable(sensor, view.sin_angular_radius)
-                  ->FullyLitCurrents(view, 0.12)
-            : environment::ReflectedCurrents(sensor, view, 0.12);
+        looked_up.value_or(environment::ReflectedCurrents(sensor, view, 0.12));
     ++(environment::FullyLit(view) ? fully_lit : partly_lit);
     const sensor::Currents direct = sensor::MeasureCurrents(sensor, sun_S);
     const double d2 = c.sun.distance_au * c.sun.distance_au;
@@ -184,9 +186,11 @@ TEST(AlbedoRunTest, DisabledOrDarkBodiesOrNoOrbitAddNothing) {
   EXPECT_GT(on.result.max_albedo_current, 0.01);
 }
 
-// The reused integrations (albedo.update_deg, 0.1° by default) stay within the error
+// The reused computations (albedo.update_deg, 0.1° by default) stay within the error
 // docs/albedo.md states for them, on a run that turns at up to a degree a second: the
-// model's accuracy (1 % of the current or 1e-5 I_max) plus kReuseErrorPerDeg ρ per degree.
+// model's accuracy (1 % of the current or 1e-5 I_max) plus kReuseErrorPerDeg ρ per degree
+// (and kSunOffsetErrorPerDeg2 ρ where the table's second grid served, the Sun within 1° of
+// the boresight).
 TEST(AlbedoRunTest, ReusingAnIntegrationStaysWithinTheModelsAccuracy) {
   Scenario s = LunarTurn();
   s.albedo.earth = 0.0;
@@ -203,14 +207,20 @@ TEST(AlbedoRunTest, ReusingAnIntegrationStaysWithinTheModelsAccuracy) {
     const double d2 = c.sun.distance_au * c.sun.distance_au;
     for (int n = 0; n < 4; ++n) {
       const double truth = exact[n] / d2;
+      const double off_boresight_deg = RadToDeg(AngleBetween(sun_S, Eigen::Vector3d::UnitX()));
+      const double second_grid =
+          off_boresight_deg <= RadToDeg(environment::kBoresightSunMaxRad)
+              ? environment::kSunOffsetErrorPerDeg2 * 0.12 * off_boresight_deg * off_boresight_deg
+              : 0.0;
       ASSERT_NEAR(c.albedo[n], truth,
-                  std::max(0.01 * truth, 1e-5) +
+                  std::max(0.01 * truth, 1e-5) + second_grid +
                       environment::kReuseErrorPerDeg * 0.12 * RadToDeg(s.albedo.update_rad))
           << "t = " << c.t_s << " cell " << n + 1;
     }
     // Where the table does not serve, a cycle either integrated (exactly ReflectedCurrents) or
-    // reused an earlier integration.
-    if (!environment::FullyLit(view) && exact != sensor::Currents{0.0, 0.0, 0.0, 0.0}) {
+    // reused an earlier computation.
+    if (!environment::FullyLit(view) && RadToDeg(AngleBetween(sun_S, Eigen::Vector3d::UnitX())) > 1.0 &&
+        exact != sensor::Currents{0.0, 0.0, 0.0, 0.0}) {
       ++partly_lit_cycles;
       if (c.albedo[0] != exact[0] / d2 || c.albedo[1] != exact[1] / d2) ++reused_cycles;
     }
