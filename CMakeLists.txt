@@ -15,6 +15,9 @@ option(HELIOTROPE_BUILD_TESTS "Build the unit and property tests" ${PROJECT_IS_T
 option(HELIOTROPE_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(HELIOTROPE_BUILD_CLI "Build the heliotrope command" ${PROJECT_IS_TOP_LEVEL})
 option(HELIOTROPE_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+option(HELIOTROPE_BUILD_PYTHON
+       "Build the Python module where pybind11 and Python 3 are found (not under sanitizers)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(HELIOTROPE_INSTALL "Generate the install rules and the CMake package"
        ${PROJECT_IS_TOP_LEVEL})
 
@@ -108,4 +111,8 @@ endif()
 if(HELIOTROPE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(HELIOTROPE_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

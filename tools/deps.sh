@@ -3,9 +3,11 @@
 # missing; does nothing (and needs no network) when all are there. Run as root.
 # OpenMPI is optional for the build (`mpirun -np K heliotrope campaign`); the tests use it.
 # clang-14 and libclang-rt-14-dev build the libFuzzer targets (the fuzz preset).
+# python3-dev, pybind11-dev, python3-numpy and python3-pytest build and test the Python module.
 set -eu
 packages="cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev libfmt-dev \
 nlohmann-json3-dev liberfa-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev libopenmpi-dev openmpi-bin python3-matplotlib \
+python3-dev pybind11-dev python3-numpy python3-pytest \
 clang-14 libclang-rt-14-dev"
 missing=""
 for p in $packages; do
