@@ -451,10 +451,8 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
   }
   sensor::Currents currents{0.0, 0.0, 0.0, 0.0};
   const Eigen::Vector3d u = -view.body_S;
-  // Nothing lit in view: the Sun more than 90° + γ_m from the zenith lights no visible point.
+  // (The Sun more than 90° + γ_m from the zenith, lighting no visible point, is NothingLitInView.)
   const double sun_zenith = AngleBetween(view.sun_S, u);
-  const double gamma_m = kHalfPi - std::asin(view.sin_angular_radius);
-  if (sun_zenith >= kHalfPi + gamma_m) return currents;
   const FaceSums<1> sums = IntegrateDisc<1>(
       sensor, view.body_S, view.sin_angular_radius, quadrature,
       [&](auto&& axis_of) {
