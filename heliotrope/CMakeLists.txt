@@ -64,6 +64,10 @@ add_library(heliotrope_io
   io/format.cc
   io/json.cc
   io/study_csv.cc
+  io/table.cc
+  io/recovery.cc
+  io/run_json.cc
+  io/campaign_json.cc
   io/trace_csv.cc
   io/cases_csv.cc
   io/campaign_store.cc

@@ -19,6 +19,10 @@ set_target_properties(heliotrope_python PROPERTIES OUTPUT_NAME heliotrope
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_include_directories(heliotrope_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(heliotrope_python PRIVATE heliotrope_io fmt::fmt heliotrope_warnings)
+# GCC 12's link-time optimisation of the module inlines std::string's copies into
+# fault::Labels and campaign::Summarize and then warns of a bound it cannot prove
+# (-Wstringop-overflow on a size it derived as >= 2^63): a known false positive of that GCC.
+target_link_options(heliotrope_python PRIVATE -Wno-stringop-overflow)
 install(TARGETS heliotrope_python LIBRARY DESTINATION ${Python3_SITEARCH} COMPONENT python
         EXCLUDE_FROM_ALL)
 

@@ -8,15 +8,33 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "heliotrope/campaign/runner.h"
+#include "heliotrope/campaign/summary.h"
+#include "heliotrope/core/parallel.h"
+#include "heliotrope/core/parameter_error.h"
+#include "heliotrope/estimation/registry.h"
+#include "heliotrope/io/campaign_json.h"
+#include "heliotrope/io/cases_csv.h"
 #include "heliotrope/io/config.h"
+#include "heliotrope/io/json.h"
+#include "heliotrope/io/recovery.h"
+#include "heliotrope/io/run_json.h"
+#include "heliotrope/io/table.h"
+#include "heliotrope/io/trace_csv.h"
+#include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 
 namespace py = pybind11;
+using namespace pybind11::literals;
 
 namespace heliotrope::python {
 namespace {
@@ -66,56 +84,325 @@ std::vector<std::string> SetArguments(const py::object& set) {
   return out;
 }
 
-// The configuration, as `--config` and `--set` give it to the CLI; its errors as ValueError.
-io::Config Load(const std::optional<std::string>& config, const py::object& set) {
+// The configuration, as `--config`, `--set` and `--estimator` give it to the CLI; its errors
+// as ValueError, its warnings as Python warnings (the CLI's go to stderr).
+struct Loaded {
+  io::Config config;
+  std::vector<std::string> sets;  // as --set arguments, for the rerun commands
+};
+
+Loaded Load(const std::optional<std::string>& config, const py::object& set,
+            const std::optional<std::string>& estimator = std::nullopt) {
+  Loaded out{{}, SetArguments(set)};
+  std::vector<std::string> sets = out.sets;
+  if (estimator) {
+    try {
+      estimation::ValidateEstimatorName(*estimator);
+    } catch (const ParameterError& error) {
+      throw py::value_error(
+          fmt::format("estimator: '{}' is not allowed: {}", *estimator, error.allowed()));
+    }
+    sets.push_back("estimator.name=" + *estimator);
+  }
   try {
-    return io::LoadConfig(config, SetArguments(set));
+    out.config = io::LoadConfig(config, sets);
   } catch (const io::ConfigError& error) {
     throw py::value_error(error.what());
   }
+  for (const std::string& warning : out.config.warnings) {
+    PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1);
+  }
+  return out;
 }
 
-// The sensor frame's directions → the four currents, one C++ loop, without the GIL.
-py::array_t<double> Currents(const py::array_t<double, py::array::c_style | py::array::forcecast>& sun_s,
-                             const std::optional<std::string>& config, const py::object& set) {
-  const io::Config loaded = Load(config, set);
-  const sensor::PyramidSensor sensor(loaded.sensor);
-  if (sun_s.ndim() != 2 || sun_s.shape(1) != 3) {
-    throw py::value_error(fmt::format("sun_s: an (N, 3) array of directions in the sensor frame, not "
-                                      "an array of shape ({})",
-                                      fmt::join(std::vector<py::ssize_t>(sun_s.shape(), sun_s.shape() + sun_s.ndim()), ", ")));
+// The worker threads of a call: `threads`, or all cores for 0.
+int Threads(long threads) {
+  if (threads < 0) {
+    throw py::value_error(fmt::format("threads = {} is not allowed: 0 (all cores) or more", threads));
   }
-  const py::ssize_t n = sun_s.shape(0);
+  if (threads > 0) return static_cast<int>(std::min<long>(threads, 1024));
+  return static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+}
+
+// Rows per task when the rows of one call are shared among the cores.
+constexpr long kRowsPerTask = 1L << 15;
+
+// An (N, columns) C-ordered float64 array's shape, checked; `name` for the message.
+py::ssize_t Rows(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                 py::ssize_t columns, const char* name, const char* what) {
+  if (a.ndim() != 2 || a.shape(1) != columns) {
+    throw py::value_error(fmt::format(
+        "{}: an (N, {}) array of {}, not an array of shape ({})", name, columns, what,
+        fmt::join(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()), ", ")));
+  }
+  return a.shape(0);
+}
+
+using Input = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// The sensor frame's directions → the four currents: sensor::MeasureCurrentsRows on the
+// cores, without the GIL.
+py::array_t<double> Currents(const Input& sun_s, const std::optional<std::string>& config,
+                             const py::object& set) {
+  const Loaded loaded = Load(config, set);
+  const sensor::PyramidSensor sensor(loaded.config.sensor);
+  const py::ssize_t n = Rows(sun_s, 3, "sun_s", "directions in the sensor frame");
   py::array_t<double> out({n, py::ssize_t{4}});
   const double* in = sun_s.data();
   double* currents = out.mutable_data();
-  std::optional<std::string> error;
+  std::atomic<long> first_bad{n};
   {
     const py::gil_scoped_release release;
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d v(in[3 * i], in[3 * i + 1], in[3 * i + 2]);
-      const std::optional<Eigen::Vector3d> unit = TryNormalize(v);
-      if (!unit) {
-        error = fmt::format("sun_s[{}] = ({}, {}, {}) {}", i, v.x(), v.y(), v.z(),
-                            v.allFinite() ? "is zero; give a non-zero direction"
-                                          : "has a non-finite component; all three must be finite");
-        break;
+    const long tasks = (n + kRowsPerTask - 1) / kRowsPerTask;
+    ParallelFor(tasks, Threads(0), [&](long task) {
+      const long begin = task * kRowsPerTask;
+      const long rows = std::min<long>(kRowsPerTask, n - begin);
+      const std::optional<long> bad = sensor::MeasureCurrentsRows(
+          sensor, {in + 3 * begin, static_cast<std::size_t>(3 * rows)},
+          {currents + 4 * begin, static_cast<std::size_t>(4 * rows)});
+      if (!bad) return;
+      long now = first_bad.load();
+      while (begin + *bad < now && !first_bad.compare_exchange_weak(now, begin + *bad)) {
       }
-      const sensor::Currents c = sensor::MeasureCurrents(sensor, *unit);
-      for (int k = 0; k < 4; ++k) currents[4 * i + k] = c[static_cast<std::size_t>(k)];
-    }
+    });
   }
-  if (error) throw py::value_error(*error);
+  if (first_bad < n) {
+    const long i = first_bad;
+    const Eigen::Vector3d v(in[3 * i], in[3 * i + 1], in[3 * i + 2]);
+    throw py::value_error(fmt::format("sun_s[{}] = ({}, {}, {}) {}", i, v.x(), v.y(), v.z(),
+                                      v.allFinite() ? "is zero; give a non-zero direction"
+                                                    : "has a non-finite component; all three must be finite"));
+  }
   return out;
 }
 
 // Every key's value as `heliotrope config --set ...` prints it, as a nested dict (the TOML
 // values read by Python's tomllib).
 py::dict Config(const std::optional<std::string>& config, const py::object& set) {
-  const io::Config loaded = Load(config, set);
+  const Loaded loaded = Load(config, set);
   std::string document;
-  for (const io::ResolvedKey& key : loaded.resolved) document += key.key + " = " + key.value + "\n";
+  for (const io::ResolvedKey& key : loaded.config.resolved) {
+    document += key.key + " = " + key.value + "\n";
+  }
   return py::module_::import("tomllib").attr("loads")(document).cast<py::dict>();
+}
+
+// A JSON document as Python objects (the CLI's --json, read back by Python's json).
+py::object FromJson(const io::Json& json) {
+  return py::module_::import("json").attr("loads")(io::WriteJson(json));
+}
+
+// The statuses' names, indexed by EstimateStatus.
+py::object StatusNames() {
+  py::list names;
+  for (int k = 0; k <= static_cast<int>(estimation::EstimateStatus::kCoasting); ++k) {
+    names.append(std::string(estimation::StatusName(static_cast<estimation::EstimateStatus>(k))));
+  }
+  return py::module_::import("numpy").attr("array")(names);
+}
+
+// Four currents per row → the estimates, as `recover --json` gives each row.
+py::dict Recover(const Input& currents, const std::optional<std::string>& estimator,
+                 const std::optional<std::string>& config, const py::object& set) {
+  const Loaded loaded = Load(config, set, estimator);
+  std::optional<io::Recoverer> recoverer;
+  try {
+    recoverer.emplace(loaded.config);
+  } catch (const ParameterError& error) {
+    throw py::value_error(error.what());
+  }
+  const py::ssize_t n = Rows(currents, 4, "currents", "readings i1..i4 [I_max]");
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  py::array_t<double> sun_s({n, py::ssize_t{3}});
+  py::array_t<double> alpha_deg(n), phi_deg(n), spread_deg(n), residual(n);
+  py::array_t<std::int64_t> lit(n);
+  py::array_t<std::uint8_t> status(n);
+  py::array_t<bool> unique(n);
+  const double* in = currents.data();
+  double* s = sun_s.mutable_data();
+  double *alpha = alpha_deg.mutable_data(), *phi = phi_deg.mutable_data();
+  double *spread = spread_deg.mutable_data(), *miss = residual.mutable_data();
+  std::int64_t* lit_out = lit.mutable_data();
+  std::uint8_t* status_out = status.mutable_data();
+  bool* unique_out = unique.mutable_data();
+  {
+    const py::gil_scoped_release release;
+    const long tasks = (n + kRowsPerTask - 1) / kRowsPerTask;
+    ParallelFor(tasks, Threads(0), [&](long task) {
+      const long end = std::min<long>(n, (task + 1) * kRowsPerTask);
+      for (long i = task * kRowsPerTask; i < end; ++i) {
+        const sensor::Currents c{in[4 * i], in[4 * i + 1], in[4 * i + 2], in[4 * i + 3]};
+        const io::Recovery r = recoverer->Recover(c);
+        const estimation::SunEstimate& e = r.estimate;
+        const bool ok = e.ok();
+        for (int k = 0; k < 3; ++k) s[3 * i + k] = ok ? e.sun_S[k] : kNaN;
+        alpha[i] = ok ? RadToDeg(e.alpha()) : kNaN;
+        phi[i] = ok ? RadToDeg(e.phi()) : kNaN;
+        lit_out[i] = e.lit;
+        status_out[i] = static_cast<std::uint8_t>(e.status);
+        const bool listed = ok && e.n_candidates > 0;  // the fits that list the others
+        unique_out[i] = listed && e.unique;
+        spread[i] = listed ? RadToDeg(e.spread_rad) : kNaN;
+        miss[i] = ok || e.status == estimation::EstimateStatus::kInconsistent ? r.residual : kNaN;
+      }
+    });
+  }
+  py::dict out;
+  out["sun_s"] = sun_s;
+  out["alpha_deg"] = alpha_deg;
+  out["phi_deg"] = phi_deg;
+  out["lit"] = lit;
+  out["status"] = StatusNames().attr("take")(status);
+  out["unique"] = unique;
+  out["spread_deg"] = spread_deg;
+  out["residual"] = residual;
+  return out;
+}
+
+// A table's rows as a dict of 1-D arrays, one per column, named as the CSV's header:
+// integers as int64, seeds as uint64, flags as bool, numbers as float64 (NaN for an empty
+// field), texts as str.
+template <typename Row>
+py::dict Table(std::span<const io::Column<Row>> columns, const std::vector<Row>& rows) {
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  py::dict out;
+  for (const io::Column<Row>& column : columns) {
+    const std::string name(column.name);
+    switch (column.kind) {
+      case io::CellKind::kInteger: {
+        py::array_t<std::int64_t> a(n);
+        for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = std::get<long>(column.value(rows[static_cast<std::size_t>(i)]));
+        out[name.c_str()] = a;
+        break;
+      }
+      case io::CellKind::kSeed: {
+        py::array_t<std::uint64_t> a(n);
+        for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = std::get<std::uint64_t>(column.value(rows[static_cast<std::size_t>(i)]));
+        out[name.c_str()] = a;
+        break;
+      }
+      case io::CellKind::kFlag: {
+        py::array_t<bool> a(n);
+        for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = std::get<bool>(column.value(rows[static_cast<std::size_t>(i)]));
+        out[name.c_str()] = a;
+        break;
+      }
+      case io::CellKind::kReal: {
+        py::array_t<double> a(n);
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const io::Cell cell = column.value(rows[static_cast<std::size_t>(i)]);
+          a.mutable_at(i) = std::holds_alternative<double>(cell) ? std::get<double>(cell)
+                                                                  : std::numeric_limits<double>::quiet_NaN();
+        }
+        out[name.c_str()] = a;
+        break;
+      }
+      case io::CellKind::kText: {
+        py::list texts;
+        for (const Row& row : rows) texts.append(std::get<std::string>(column.value(row)));
+        out[name.c_str()] = py::module_::import("numpy").attr("array")(texts, "dtype"_a = "str");
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+// The library's errors for what the caller gave, as ValueError.
+template <typename Fn>
+auto Checked(const Fn& fn) {
+  try {
+    return fn();
+  } catch (const ParameterError& error) {
+    throw py::value_error(error.what());
+  } catch (const io::ConfigError& error) {
+    throw py::value_error(error.what());
+  }
+}
+
+// One run, as `simulate --json` (and --case K [--seed S]); with `trace`, trace.csv's columns.
+py::dict Simulate(const std::optional<std::string>& config, const py::object& set, bool trace,
+                  const std::optional<long>& case_index, const std::optional<std::uint64_t>& seed) {
+  const Loaded loaded = Load(config, set);
+  const io::Config& c = loaded.config;
+  if (seed && !case_index) throw py::value_error("seed goes with case=K (a campaign's case)");
+  if (case_index && *case_index < 0) {
+    throw py::value_error(fmt::format("case = {} is not allowed: a case number >= 0", *case_index));
+  }
+  if (seed && *seed > static_cast<std::uint64_t>(io::kMaxSeed)) {
+    throw py::value_error(fmt::format("seed = {} is not allowed: 0..{}", *seed, io::kMaxSeed));
+  }
+  const sim::Scenario scenario = Checked([&] {
+    sim::Scenario s = case_index ? campaign::MakeCase(c.scenario, c.dispersion,
+                                                      seed.value_or(c.campaign_seed), *case_index)
+                                 : c.scenario;
+    sim::ValidateScenario(s);
+    return s;
+  });
+  std::vector<sim::TraceRow> rows;
+  sim::RunResult result;
+  {
+    const py::gil_scoped_release release;
+    result = trace ? sim::RunSimulation(scenario, [&](const sim::TraceRow& row) { rows.push_back(row); })
+                   : sim::RunSimulation(scenario);
+  }
+  py::dict out = FromJson(io::RunSummaryJson(scenario, result));
+  if (trace) out["trace"] = Table(io::TraceColumns(), rows);
+  return out;
+}
+
+// A campaign, as `heliotrope campaign`: the cases in case order, and summary.json. Ctrl-C
+// stops it between cases (KeyboardInterrupt).
+py::dict Campaign(const std::optional<long>& cases_arg, const std::optional<std::uint64_t>& seed_arg,
+                  long threads_arg, const std::optional<std::string>& config, const py::object& set) {
+  const Loaded loaded = Load(config, set);
+  const io::Config& c = loaded.config;
+  const long cases = cases_arg.value_or(c.cases);
+  if (cases < 1 || cases > io::kMaxCases) {
+    throw py::value_error(fmt::format("cases = {} is not allowed: 1..{}", cases, io::kMaxCases));
+  }
+  const std::uint64_t seed = seed_arg.value_or(c.campaign_seed);
+  if (seed > static_cast<std::uint64_t>(io::kMaxSeed)) {
+    throw py::value_error(fmt::format("seed = {} is not allowed: 0..{}", seed, io::kMaxSeed));
+  }
+  const int threads = Threads(threads_arg);
+  Checked([&] {
+    sim::ValidateScenario(c.scenario);
+    return 0;
+  });
+  std::vector<long> todo(static_cast<std::size_t>(cases));
+  for (long k = 0; k < cases; ++k) todo[static_cast<std::size_t>(k)] = k;
+  std::vector<campaign::CaseRecord> records(static_cast<std::size_t>(cases));
+  double simulated_s = 0.0;
+  std::atomic<bool> interrupted{false};
+  const std::thread::id caller = std::this_thread::get_id();
+  // Polled between cases: on the calling thread (Python's signals are its), a pending Ctrl-C.
+  const auto stop = [&] {
+    if (std::this_thread::get_id() == caller && !interrupted) {
+      const py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) interrupted = true;
+    }
+    return interrupted.load();
+  };
+  const auto start = std::chrono::steady_clock::now();
+  {
+    const py::gil_scoped_release release;
+    campaign::RunCases(c.scenario, c.dispersion, seed, todo, threads,
+                       [&](const campaign::CaseRecord& r) {
+                         records[static_cast<std::size_t>(r.case_index)] = r;
+                         simulated_s += r.sim_time_s;
+                       },
+                       stop);
+  }
+  if (interrupted) throw py::error_already_set();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const io::CampaignRun run{cases,  seed,        threads,
+                            cases,  wall_s,      simulated_s,
+                            io::RerunArguments(config, loaded.sets, std::nullopt)};
+  py::dict out;
+  out["cases"] = Table(io::CaseColumns(), records);
+  out["summary"] = FromJson(io::CampaignSummaryJson(campaign::Summarize(records), run));
+  return out;
 }
 
 }  // namespace
@@ -123,15 +410,81 @@ py::dict Config(const std::optional<std::string>& config, const py::object& set)
 
 PYBIND11_MODULE(heliotrope, m) {
   using namespace heliotrope::python;
-  m.doc() = "heliotrope: the four-cell pyramid sun sensor, its Sun-direction estimators, the "
-            "constant solar orientation and its Monte Carlo campaign (docs/python.md).";
+  m.doc() =
+      "heliotrope: the four-cell pyramid sun sensor, its Sun-direction estimators, the constant "
+      "solar orientation and its Monte Carlo campaign, from numpy (docs/python.md).\n\n"
+      "Every function takes the configuration as the command line does: config, a TOML file "
+      "as --config; set, a dict {\"sensor.alpha_m_deg\": 72.0} or a list of \"key=value\" "
+      "strings as --set. A bad key, value or argument raises ValueError with the command "
+      "line's one-line message; the configuration's warnings are UserWarnings. The long calls "
+      "release the GIL.";
   m.def("currents", &Currents, py::arg("sun_s"), py::arg("config") = py::none(),
         py::arg("set") = py::none(),
-        "currents(sun_s, config=None, set=None) -> ndarray (N, 4)\n\n"
-        "The four cells' currents [I_max] for an (N, 3) array of Sun directions in the sensor "
-        "frame S (+X the boresight; rows need not be unit, but a zero or non-finite row raises "
-        "ValueError). config: a TOML file as --config; set: a dict {\"sensor.alpha_m_deg\": 72.0} "
-        "or a list of \"key=value\" strings as --set.");
+        "currents(sun_s, config=None, set=None) -> ndarray (N, 4) of float64\n\n"
+        "The four cells' currents i1..i4 [I_max] for an (N, 3) array of Sun directions in the "
+        "sensor frame S (+X the boresight). Rows need not be unit; a zero or non-finite row "
+        "raises ValueError naming it. Each row equals `heliotrope currents --sun X,Y,Z "
+        "--json`'s currents, bit for bit. The rows are shared among the cores.");
+  m.def("recover", &Recover, py::arg("currents"), py::arg("estimator") = py::none(),
+        py::arg("config") = py::none(), py::arg("set") = py::none(),
+        "recover(currents, estimator=None, config=None, set=None) -> dict of arrays\n\n"
+        "The Sun direction from each row of an (N, 4) array of currents i1..i4 [I_max], as "
+        "`heliotrope recover --currents i1,i2,i3,i4 --json` gives it for that row. estimator: "
+        "paper, model, wls or tracking (as --estimator; None: the configuration's "
+        "estimator.name, paper by default). The keys:\n"
+        "  sun_s (N, 3): the unit Sun direction in S; NaN where status is not ok\n"
+        "  alpha_deg, phi_deg (N,): its off-boresight angle and azimuth [deg]; NaN where not ok\n"
+        "  lit (N,) int64: the faces counted lit\n"
+        "  status (N,) str: ok, no_sun, not_finite, negative, over_range, inconsistent\n"
+        "  unique (N,) bool: the only direction that fits (the estimators that list the other "
+        "fits: model, tracking); False where they list none or the status is not ok\n"
+        "  spread_deg (N,): [deg] the largest angle between the fits; NaN where none are listed\n"
+        "  residual (N,): [I_max] how far the sensor model is from the currents at the answer "
+        "(the best fit's miss when inconsistent); NaN for the other statuses\n"
+        "Readings the command line refuses (not_finite, negative, over_range) are rows with "
+        "that status here, not errors.");
+  m.def("simulate", &Simulate, py::arg("config") = py::none(), py::arg("set") = py::none(),
+        py::arg("trace") = false, py::arg("case") = py::none(), py::arg("seed") = py::none(),
+        "simulate(config=None, set=None, trace=False, case=None, seed=None) -> dict\n\n"
+        "One simulated turn to the Sun and hold, by default the paper's test turn; with case=K "
+        "(and seed, default campaign.seed) a campaign's case K. The keys are `heliotrope "
+        "simulate --json`'s:\n"
+        "  success (bool), acquisition_time_s [s] (start of the success window, counted from "
+        "sun_first_visible_s; None on failure), fuel_kg [kg], pulses (thruster firings)\n"
+        "  max_alpha_err_deg, max_phi_err_deg, max_angle_err_deg [deg]: the largest recovery "
+        "errors over the cycles with an estimate (phi where alpha >= "
+        "scenario.phi_err_min_alpha_deg); max_angle_err_after_10s_deg from 10 s after the Sun "
+        "is first seen\n"
+        "  final_pointing_err_deg [deg], final_rate_deg_s [deg/s] (largest |w_i|) at the end; "
+        "sim_time_s [s] simulated\n"
+        "  inconsistent_readings: cycles with a reading no direction fits (not steered by)\n"
+        "  failure: None, or why the run stopped early (a non-finite state)\n"
+        "  eclipse_s [s] with the solar disc partly or wholly hidden; sun_first_visible_s [s]; "
+        "max_reacquisition_after_eclipse_s [s] (None without an eclipse after the first "
+        "success)\n"
+        "  max_albedo_current [I_max]: the largest current of reflected light on a cell\n"
+        "  faults: per injected fault, component, index, kind, start_s, detected_s, isolated\n"
+        "  detections: per fault-management decision, component, index, detected_s, isolated\n"
+        "With trace=True also \"trace\": a dict of 1-D arrays named as trace.csv's columns, one "
+        "element per control cycle (t_s [s], alpha/phi true and estimated [deg] (NaN without an "
+        "estimate), sun_b_* (the Sun in B), w_*_deg_s [deg/s], q_* (q_NB, scalar first), mode "
+        "(str), lit, fuel_kg [kg] used so far, sun_fraction, fdir (str), albedo_1..4 [I_max]).");
+  m.def("campaign", &Campaign, py::arg("cases") = py::none(), py::arg("seed") = py::none(),
+        py::arg("threads") = 0, py::arg("config") = py::none(), py::arg("set") = py::none(),
+        "campaign(cases=None, seed=None, threads=0, config=None, set=None) -> dict\n\n"
+        "The Monte Carlo campaign, as `heliotrope campaign --cases N --seed S --threads T`: "
+        "cases (default campaign.cases), seed (default campaign.seed), threads (0: all cores; "
+        "the results do not depend on it). Ctrl-C stops it between cases (KeyboardInterrupt). "
+        "The keys:\n"
+        "  cases: a dict of 1-D arrays named as cases.csv's columns, in case order (case, "
+        "seed, success, acquisition_time_s [s] (NaN on failure), fuel_kg, pulses, "
+        "sun_in_view_at_start, initial_alpha_deg, initial_rate_deg_s, max_alpha_err_deg, "
+        "max_phi_err_deg, final_pointing_err_deg, final_rate_deg_s, sim_time_s, "
+        "inconsistent_readings, eclipse_at_start, eclipse_s, orbit_phase_deg and "
+        "epoch_offset_s (NaN without an orbit), fault, detected)\n"
+        "  summary: the summary.json object (success rates with Wilson 95% intervals, "
+        "acquisition time and fuel distributions, by start and by fault class, the worst cases "
+        "with the commands that rerun them, the timing of this call)");
   m.def("config", &Config, py::arg("config") = py::none(), py::arg("set") = py::none(),
         "config(config=None, set=None) -> dict\n\n"
         "The merged configuration as a nested dict: every key with its value as `heliotrope "

@@ -1,5 +1,5 @@
 #pragma once
-// The campaign summary as JSON (summary.json) and as the table the command prints; the
+// The campaign summary as the table the command prints (summary.json is io/campaign_json.h); the
 // report's table of the paper's figures beside this run's (docs/report.md).
 
 #include <cstdint>
@@ -9,26 +9,17 @@
 
 #include "heliotrope/campaign/summary.h"
 #include "heliotrope/environment/environment.h"
+#include "heliotrope/io/campaign_json.h"
 #include "heliotrope/io/json.h"
 #include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/error_map.h"
 
 namespace heliotrope::cli {
 
-struct CampaignRun {
-  long cases;
-  std::uint64_t seed;
-  int threads;
-  long cases_run;          ///< cases this invocation ran (fewer than `cases` on --resume)
-  double wall_s;           ///< of this invocation
-  double simulated_s;      ///< of the cases it ran
-  std::string rerun_args;  ///< the --config/--set arguments to repeat in a rerun command
-};
+// How the campaign was run (io::CampaignRun), and its rerun commands.
+using io::CampaignRun;
+using io::RerunCommand;
 
-/// The rerun command of case k.
-std::string RerunCommand(const CampaignRun& run, long case_index);
-
-std::string SummaryJson(const campaign::CampaignSummary& summary, const CampaignRun& run);
 std::string SummaryTable(const campaign::CampaignSummary& summary, const CampaignRun& run);
 
 /// One figure the paper prints (study/paper_figures.h) beside the one this run measured.

@@ -47,7 +47,7 @@ void RunAll(const CampaignOptions& o, const io::Config& config, std::uint64_t se
 void Finish(const CampaignOptions& o, const io::CampaignStore& store, const CampaignRun& run,
             int ranks) {
   const campaign::CampaignSummary summary = campaign::Summarize(store.records());
-  WriteFileAtomically(store.summary_json(), SummaryJson(summary, run));
+  WriteFileAtomically(store.summary_json(), io::WriteJson(io::CampaignSummaryJson(summary, run)) + "\n");
   fmt::print("{}", SummaryTable(summary, run));
   if (ranks > 1) fmt::print("({} MPI ranks of {} threads each)\n", ranks, o.threads);
   if (summary.internal_failures > 0) {
@@ -61,11 +61,7 @@ void Finish(const CampaignOptions& o, const io::CampaignStore& store, const Camp
 }  // namespace
 
 std::string RerunSuffix(const ConfigOptions& config) {
-  std::string suffix;
-  if (config.config_path) suffix += fmt::format(" --config {}", *config.config_path);
-  for (const std::string& set : config.sets) suffix += fmt::format(" --set '{}'", set);
-  if (config.estimator) suffix += fmt::format(" --estimator {}", *config.estimator);
-  return suffix;
+  return io::RerunArguments(config.config_path, config.sets, config.estimator);
 }
 
 void RunCampaign(const CampaignOptions& o) {

@@ -13,6 +13,7 @@
 #include "heliotrope/campaign/runner.h"
 #include "heliotrope/io/cases_csv.h"
 #include "heliotrope/io/json.h"
+#include "heliotrope/io/run_json.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sim/simulation.h"
 
@@ -26,55 +27,6 @@ struct SimulateOptions {
   std::optional<std::string> out;
   bool json = false;
 };
-
-// One object per injected fault: what it was and what the FDIR made of it.
-io::Json FaultsJson(const sim::Scenario& s, const sim::RunResult& r) {
-  io::Json out = io::Json::array();
-  for (const fault::FaultDetection& d : fault::MatchDetections(s.faults, r.fdir_events)) {
-    out.push_back({{"component", fault::ComponentName(d.fault.component)},
-                   {"index", d.fault.index},
-                   {"kind", fault::KindName(d.fault.kind)},
-                   {"start_s", d.fault.start_s},
-                   {"detected_s", d.detected ? io::Json(d.detected_s) : io::Json(nullptr)},
-                   {"isolated", d.isolated}});
-  }
-  return out;
-}
-
-// What the FDIR decided: one object per decision, whether or not a fault was injected.
-io::Json DetectionsJson(const sim::RunResult& r) {
-  io::Json out = io::Json::array();
-  for (const fault::FdirEvent& e : r.fdir_events) {
-    out.push_back({{"component", fault::ComponentName(e.component)},
-                   {"index", e.index == 0 ? io::Json(nullptr) : io::Json(e.index)},
-                   {"detected_s", e.detected_s},
-                   {"isolated", e.isolated}});
-  }
-  return out;
-}
-
-io::Json SummaryJson(const sim::Scenario& s, const sim::RunResult& r) {
-  return {{"success", r.success},
-          {"acquisition_time_s", io::ValueOrNull(r.acquisition_time_s)},
-          {"fuel_kg", r.fuel_kg},
-          {"pulses", r.pulses},
-          {"max_alpha_err_deg", RadToDeg(r.max_alpha_err_rad)},
-          {"max_phi_err_deg", RadToDeg(r.max_phi_err_rad)},
-          {"max_angle_err_deg", RadToDeg(r.max_angle_err_rad)},
-          {"max_angle_err_after_10s_deg", RadToDeg(r.max_angle_err_after_10s_rad)},
-          {"final_pointing_err_deg", RadToDeg(r.final_pointing_err_rad)},
-          {"final_rate_deg_s", RadToDeg(r.final_rate_rad_s)},
-          {"sim_time_s", r.sim_time_s},
-          {"inconsistent_readings", r.inconsistent_readings},
-          {"failure", r.failure.empty() ? io::Json(nullptr) : io::Json(r.failure)},
-          {"eclipse_s", r.eclipse_s},
-          {"sun_first_visible_s", io::ValueOrNull(r.sun_first_visible_s)},
-          {"max_reacquisition_after_eclipse_s",
-           io::ValueOrNull(r.max_reacquisition_after_eclipse_s)},
-          {"max_albedo_current", r.max_albedo_current},
-          {"faults", FaultsJson(s, r)},
-          {"detections", DetectionsJson(r)}};
-}
 
 // The run in words: the outcome, fuel, errors and the first mode changes.
 void PrintRun(const io::Config& config, const sim::RunResult& result, double wall_s) {
@@ -140,7 +92,7 @@ void Run(const SimulateOptions& options) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
-    fmt::print("{}\n", io::WriteJson(SummaryJson(scenario, result)));
+    fmt::print("{}\n", io::WriteJson(io::RunSummaryJson(scenario, result)));
     return;
   }
   PrintRun(config, result, wall_s);

@@ -13,22 +13,48 @@ namespace heliotrope::io {
 
 namespace {
 
-// An optional number: empty when there is none.
-std::string Optional(const std::optional<double>& value) {
-  return value ? fmt::format("{}", *value) : std::string();
+// An optional number: nothing when there is none.
+Cell Optional(const std::optional<double>& value) {
+  return value ? Cell(*value) : Cell();
 }
+
+using C = campaign::CaseRecord;
+constexpr CellKind kInteger = CellKind::kInteger, kSeed = CellKind::kSeed,
+                   kFlag = CellKind::kFlag, kReal = CellKind::kReal, kText = CellKind::kText;
+
+// cases.csv's columns, in kCasesHeader's order (a test checks the two agree).
+constexpr Column<C> kCaseColumns[] = {
+    {"case", kInteger, [](const C& c) { return Cell(c.case_index); }},
+    {"seed", kSeed, [](const C& c) { return Cell(c.campaign_seed); }},
+    {"success", kFlag, [](const C& c) { return Cell(c.success); }},
+    {"acquisition_time_s", kReal, [](const C& c) { return Optional(c.acquisition_time_s); }},
+    {"fuel_kg", kReal, [](const C& c) { return Cell(c.fuel_kg); }},
+    {"pulses", kInteger, [](const C& c) { return Cell(c.pulses); }},
+    {"sun_in_view_at_start", kFlag, [](const C& c) { return Cell(c.sun_in_view_at_start); }},
+    {"initial_alpha_deg", kReal, [](const C& c) { return Cell(c.initial_alpha_deg); }},
+    {"initial_rate_deg_s", kReal, [](const C& c) { return Cell(c.initial_rate_deg_s); }},
+    {"max_alpha_err_deg", kReal, [](const C& c) { return Cell(c.max_alpha_err_deg); }},
+    {"max_phi_err_deg", kReal, [](const C& c) { return Cell(c.max_phi_err_deg); }},
+    {"final_pointing_err_deg", kReal, [](const C& c) { return Cell(c.final_pointing_err_deg); }},
+    {"final_rate_deg_s", kReal, [](const C& c) { return Cell(c.final_rate_deg_s); }},
+    {"sim_time_s", kReal, [](const C& c) { return Cell(c.sim_time_s); }},
+    {"inconsistent_readings", kInteger, [](const C& c) { return Cell(c.inconsistent_readings); }},
+    {"eclipse_at_start", kFlag, [](const C& c) { return Cell(c.eclipse_at_start); }},
+    {"eclipse_s", kReal, [](const C& c) { return Cell(c.eclipse_s); }},
+    {"orbit_phase_deg", kReal, [](const C& c) { return Optional(c.orbit_phase_deg); }},
+    {"epoch_offset_s", kReal, [](const C& c) { return Optional(c.epoch_offset_s); }},
+    {"fault", kText, [](const C& c) { return Cell(c.fault); }},
+    {"detected", kText, [](const C& c) { return Cell(c.detected); }},
+};
 
 }  // namespace
 
+std::span<const Column<campaign::CaseRecord>> CaseColumns() { return kCaseColumns; }
+
 std::string FormatCaseRow(const campaign::CaseRecord& c) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.case_index,
-                     c.campaign_seed, c.success ? "true" : "false", Optional(c.acquisition_time_s),
-                     c.fuel_kg, c.pulses, c.sun_in_view_at_start ? "true" : "false",
-                     c.initial_alpha_deg, c.initial_rate_deg_s, c.max_alpha_err_deg,
-                     c.max_phi_err_deg, c.final_pointing_err_deg, c.final_rate_deg_s, c.sim_time_s,
-                     c.inconsistent_readings, c.eclipse_at_start ? "true" : "false", c.eclipse_s,
-                     Optional(c.orbit_phase_deg), Optional(c.epoch_offset_s), c.fault,
-                     c.detected);
+  std::string row;
+  AppendCsvRow(CaseColumns(), c, &row);
+  return row;
 }
 
 namespace {

@@ -5,12 +5,14 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "heliotrope/campaign/runner.h"
+#include "heliotrope/io/table.h"
 
 namespace heliotrope::io {
 
@@ -20,6 +22,9 @@ inline constexpr const char* kCasesHeader =
     "sim_time_s,inconsistent_readings,eclipse_at_start,eclipse_s,orbit_phase_deg,epoch_offset_s,fault,"
     "detected";
 inline constexpr const char* kFailuresHeader = "case,seed,reason";
+
+/// cases.csv's columns (kCasesHeader's names): what each holds and how a record gives it.
+std::span<const Column<campaign::CaseRecord>> CaseColumns();
 
 /// One row and its newline; acquisition_time_s is empty for a failed case.
 std::string FormatCaseRow(const campaign::CaseRecord& record);

@@ -1,8 +1,10 @@
 #pragma once
 /// The trace of one simulated run, as CSV: one row per control cycle.
 
+#include <span>
 #include <string>
 
+#include "heliotrope/io/table.h"
 #include "heliotrope/sim/simulation.h"
 
 namespace heliotrope::io {
@@ -17,6 +19,9 @@ inline constexpr const char* kTraceHeader =
     "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
     "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir,"
     "albedo_1,albedo_2,albedo_3,albedo_4";
+
+/// trace.csv's columns (kTraceHeader's names): what each holds and how a row gives it.
+std::span<const Column<sim::TraceRow>> TraceColumns();
 
 /// Appends one row (numbers in shortest round-trip form) and a newline.
 void AppendTraceRow(const sim::TraceRow& row, std::string* out);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -68,6 +69,75 @@ Currents MeasureCurrentsWithIllumination(const PyramidSensor& sensor, const Eige
     currents[n] = cos_eps > sensor.cos_eps_pr() ? scale * cos_eps : 0.0;
   }
   return currents;
+}
+
+namespace {
+
+// Rows per block of MeasureCurrentsRows: the branch-free pass over a block, then (rarely) the
+// block again row by row when one of its rows is not in TryNormalize's fast path.
+constexpr long kRowsPerBlock = 256;
+
+}  // namespace
+
+std::optional<long> MeasureCurrentsRows(const PyramidSensor& sensor,
+                                        std::span<const double> sun_rows,
+                                        std::span<double> currents_rows) {
+  const long n = static_cast<long>(sun_rows.size() / 3);
+  const double* __restrict in = sun_rows.data();
+  double* __restrict out = currents_rows.data();
+  const double i_max = sensor.params().i_max;
+  const double cos_half_pi = kCosHalfPi;
+  const double cos_alpha_m = std::cos(sensor.params().alpha_m);
+  const double tan_beta = std::tan(sensor.params().beta);
+  const double k_numerator = 1.0 + tan_beta * std::tan(sensor.params().alpha_m);
+  const double cos_eps_pr = sensor.cos_eps_pr();
+  const double cb = sensor.cos_beta();
+  const double sb = sensor.sin_beta();
+  for (long begin = 0; begin < n; begin += kRowsPerBlock) {
+    const long end = std::min(n, begin + kRowsPerBlock);
+    const long m = end - begin;
+    // The block's unit vectors as three columns, then the currents from them: short loops
+    // without branches that keep the divisions and square roots in flight.
+    double ux[kRowsPerBlock], uy[kRowsPerBlock], uz[kRowsPerBlock];
+    long fast = 0;
+    const double* rows = in + 3 * begin;
+    for (long i = 0; i < m; ++i) {
+      const double x = rows[3 * i], y = rows[3 * i + 1], z = rows[3 * i + 2];
+      // TryNormalize's fast path: v / |v|, exact for a squared norm well inside the range.
+      const double norm2 = x * x + y * y + z * z;
+      fast += (norm2 > 1e-280) & (norm2 < 1e280);
+      const double norm = std::sqrt(norm2);
+      ux[i] = x / norm;
+      uy[i] = y / norm;
+      uz[i] = z / norm;
+    }
+    double* currents = out + 4 * begin;
+    for (long i = 0; i < m; ++i) {
+      const double u = ux[i];
+      // IlluminationFromCosAlpha(u), every branch computed and one selected.
+      const double tan_alpha = std::sqrt((1.0 - u) * (1.0 + u)) / u;
+      const double shaded = k_numerator / (1.0 + tan_beta * tan_alpha);
+      const double k = u <= cos_half_pi ? 0.0 : (u >= cos_alpha_m ? 1.0 : shaded);
+      const double scale = i_max * k;
+      const bool lit = k != 0.0;
+      // The faces' normals (cos β, 0, ±sin β), (cos β, ±sin β, 0): each dot has two terms.
+      const double along = u * cb;
+      const double cos_eps[4] = {along + uz[i] * sb, along + uz[i] * -sb, along + uy[i] * sb,
+                                 along + uy[i] * -sb};
+      for (int f = 0; f < 4; ++f) {
+        currents[4 * i + f] = lit & (cos_eps[f] > cos_eps_pr) ? scale * cos_eps[f] : 0.0;
+      }
+    }
+    if (fast == end - begin) continue;
+    for (long i = begin; i < end; ++i) {
+      const std::optional<Eigen::Vector3d> unit =
+          TryNormalize(Eigen::Vector3d(in[3 * i], in[3 * i + 1], in[3 * i + 2]));
+      if (!unit) return i;
+      const Currents c = MeasureCurrents(sensor, *unit);
+      for (int f = 0; f < 4; ++f) out[4 * i + f] = c[static_cast<std::size_t>(f)];
+    }
+  }
+  return std::nullopt;
 }
 
 Currents MeasureCurrentsAt(const PyramidSensor& sensor, double alpha, double phi) {

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
+#include <span>
 
 namespace heliotrope::sensor {
 
@@ -86,6 +88,17 @@ Currents MeasureCurrents(const PyramidSensor& sensor, const Eigen::Vector3d& sun
 /// studies that sweep many azimuths at one α. `k` must be IlluminationFromCosAlpha(X).
 Currents MeasureCurrentsWithIllumination(const PyramidSensor& sensor, const Eigen::Vector3d& sun_S,
                                          double k);
+
+/// MeasureCurrents for many directions in one call: `sun_rows` holds n directions in S as rows
+/// (x, y, z), of any length, and `currents_rows` (4 n values) receives each row's i1…i4. Each
+/// row's currents equal MeasureCurrents(sensor, TryNormalize(row)) bit for bit. Returns the
+/// index of the first row that is zero or has a non-finite component, or nothing when every
+/// row is a direction; from that row on `currents_rows` is unspecified. Branch-free over the
+/// rows, so directions in random order cost no mispredicted branches. Allocation-free.
+/// \pre sun_rows.size() is a multiple of 3 and currents_rows.size() == 4 · sun_rows.size() / 3.
+std::optional<long> MeasureCurrentsRows(const PyramidSensor& sensor,
+                                        std::span<const double> sun_rows,
+                                        std::span<double> currents_rows);
 
 /// Currents for the Sun at off-boresight angle α and azimuth φ (eq. 6). α ≥ π/2 gives
 /// zero currents exactly, as the paper's step 2 says, whatever cos α rounds to.

@@ -4,9 +4,12 @@
 #include <rapidcheck/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/math/angles.h"
@@ -230,6 +233,63 @@ TEST(PyramidSensorTest, NormalizeSunVectorRejectsZeroAndNonFinite) {
   }
   EXPECT_TRUE(NormalizeSunVector({0, 0, 1e-310}).isApprox(Eigen::Vector3d::UnitZ()));
   EXPECT_TRUE(NormalizeSunVector({3e307, 4e307, 0}).isApprox(Eigen::Vector3d(0.6, 0.8, 0)));
+}
+
+// The rows' currents, each as MeasureCurrents gives it for the row made unit; false when
+// a row is not a direction.
+bool RowByRow(const PyramidSensor& sensor, const std::vector<double>& rows,
+              std::vector<double>* currents) {
+  currents->clear();
+  for (std::size_t i = 0; i < rows.size(); i += 3) {
+    const auto unit = TryNormalize(Eigen::Vector3d(rows[i], rows[i + 1], rows[i + 2]));
+    if (!unit) return false;
+    const Currents c = MeasureCurrents(sensor, *unit);
+    currents->insert(currents->end(), c.begin(), c.end());
+  }
+  return true;
+}
+
+TEST(PyramidSensorTest, RowsAreMeasureCurrentsBitForBit) {
+  // Directions of every length (the tiny and huge ones off TryNormalize's fast path, in
+  // some blocks only), over the whole sphere, for the paper's sensor and another.
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<int> scale(-300, 300);
+  for (const PyramidSensorParams& params : {DefaultPyramidSensorParams(), Params(50, 30, 90, 2.5)}) {
+    const PyramidSensor sensor(params);
+    std::vector<double> rows(3 * 5000);
+    for (double& v : rows) v = normal(random);
+    for (std::size_t i = 0; i < 3000; i += 3) {  // the first blocks: every length
+      const double s = std::pow(10.0, scale(random));
+      for (std::size_t k = 0; k < 3; ++k) rows[i + k] *= s;
+    }
+    rows[3 * 4000] = 1.0, rows[3 * 4000 + 1] = 0.0, rows[3 * 4000 + 2] = 0.0;  // the boresight
+    std::vector<double> expected;
+    ASSERT_TRUE(RowByRow(sensor, rows, &expected));
+    std::vector<double> got(expected.size(), -1.0);
+    EXPECT_EQ(MeasureCurrentsRows(sensor, rows, got), std::nullopt);
+    EXPECT_EQ(std::memcmp(got.data(), expected.data(), got.size() * sizeof(double)), 0);
+  }
+}
+
+TEST(PyramidSensorTest, RowsNameTheFirstRowThatIsNoDirection) {
+  const PyramidSensor sensor(DefaultPyramidSensorParams());
+  for (const Eigen::Vector3d& bad : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, kNaN, 0),
+                                    Eigen::Vector3d(kInf, 0, 0), Eigen::Vector3d(0, 0, -kInf)}) {
+    for (const long at : {0L, 255L, 256L, 700L}) {
+      std::vector<double> rows(3 * 1000, 0.5), currents(4 * 1000);
+      for (int k = 0; k < 3; ++k) rows[static_cast<std::size_t>(3 * at + k)] = bad[k];
+      rows[3 * 900] = 0.0, rows[3 * 900 + 1] = 0.0, rows[3 * 900 + 2] = 0.0;  // a later one
+      EXPECT_EQ(MeasureCurrentsRows(sensor, rows, currents), at) << bad.transpose();
+      // The rows before it are measured.
+      const Currents first = MeasureCurrents(sensor, Eigen::Vector3d(1, 1, 1).normalized());
+      if (at > 0) {
+        EXPECT_EQ(currents[0], first[0]);
+      }
+    }
+  }
+  std::vector<double> none;
+  EXPECT_EQ(MeasureCurrentsRows(sensor, none, none), std::nullopt);
 }
 
 }  // namespace
