@@ -32,4 +32,10 @@ if(HELIOTROPE_BUILD_TESTS AND HELIOTROPE_BUILD_CLI)
                    ${CMAKE_CURRENT_SOURCE_DIR}/test)
   set_tests_properties(python_module PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HELIOTROPE_CLI=$<TARGET_FILE:heliotrope_cli>")
+  # The benchmark script, small, so that it keeps working (its figures: docs/performance.md).
+  add_test(NAME python_bench_runs
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench.py
+                   --cli $<TARGET_FILE:heliotrope_cli> --rows 1000 --cases 20 --repeats 1)
+  set_tests_properties(python_bench_runs PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()

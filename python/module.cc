@@ -1,20 +1,23 @@
 // The Python module `heliotrope` (docs/python.md): bindings only — each function loads the
 // configuration as the CLI does, calls the library, and hands back numpy arrays and dicts.
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <limits>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "heliotrope/campaign/runner.h"
@@ -25,6 +28,7 @@
 #include "heliotrope/io/campaign_json.h"
 #include "heliotrope/io/cases_csv.h"
 #include "heliotrope/io/config.h"
+#include "heliotrope/io/format.h"
 #include "heliotrope/io/json.h"
 #include "heliotrope/io/recovery.h"
 #include "heliotrope/io/run_json.h"
@@ -59,9 +63,10 @@ std::string TomlValue(const py::handle& value, const std::string& key) {
     for (const py::handle item : value) items.push_back(TomlValue(item, key));
     return fmt::format("[{}]", fmt::join(items, ", "));
   }
-  throw py::value_error(fmt::format("set['{}']: a {} is not a configuration value; give a bool, "
-                                    "a number, a string or a list of them",
-                                    key, py::type::of(value).attr("__name__").cast<std::string>()));
+  throw py::value_error(
+      fmt::format("set['{}']: a {} is not a configuration value; give a bool, "
+                  "a number, a string or a list of them",
+                  key, py::type::of(value).attr("__name__").cast<std::string>()));
 }
 
 std::vector<std::string> SetArguments(const py::object& set) {
@@ -75,10 +80,12 @@ std::vector<std::string> SetArguments(const py::object& set) {
     return out;
   }
   if (py::isinstance<py::str>(set)) {
-    throw py::value_error("set: give a dict {\"key\": value} or a list of \"key=value\" strings, not one string");
+    throw py::value_error(
+        "set: give a dict {\"key\": value} or a list of \"key=value\" strings, not one string");
   }
   for (const py::handle item : set) {
-    if (!py::isinstance<py::str>(item)) throw py::value_error("set: every item of the list is a \"key=value\" string");
+    if (!py::isinstance<py::str>(item))
+      throw py::value_error("set: every item of the list is a \"key=value\" string");
     out.push_back(item.cast<std::string>());
   }
   return out;
@@ -99,8 +106,8 @@ Loaded Load(const std::optional<std::string>& config, const py::object& set,
     try {
       estimation::ValidateEstimatorName(*estimator);
     } catch (const ParameterError& error) {
-      throw py::value_error(
-          fmt::format("estimator: '{}' is not allowed: {}", *estimator, error.allowed()));
+      throw py::value_error(fmt::format("estimator: '{}' is not allowed: {}",
+                                        io::Shorten(*estimator), error.allowed()));
     }
     sets.push_back("estimator.name=" + *estimator);
   }
@@ -110,17 +117,18 @@ Loaded Load(const std::optional<std::string>& config, const py::object& set,
     throw py::value_error(error.what());
   }
   for (const std::string& warning : out.config.warnings) {
-    PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1);
+    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) < 0) throw py::error_already_set();
   }
   return out;
 }
 
 // The worker threads of a call: `threads`, or all cores for 0.
 int Threads(long threads) {
-  if (threads < 0) {
-    throw py::value_error(fmt::format("threads = {} is not allowed: 0 (all cores) or more", threads));
+  if (threads < 0 || threads > kMaxThreads) {
+    throw py::value_error(
+        fmt::format("threads = {} is not allowed: 0 (all cores) .. {}", threads, kMaxThreads));
   }
-  if (threads > 0) return static_cast<int>(std::min<long>(threads, 1024));
+  if (threads > 0) return static_cast<int>(threads);
   return static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
 }
 
@@ -131,9 +139,9 @@ constexpr long kRowsPerTask = 1L << 15;
 py::ssize_t Rows(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                  py::ssize_t columns, const char* name, const char* what) {
   if (a.ndim() != 2 || a.shape(1) != columns) {
-    throw py::value_error(fmt::format(
-        "{}: an (N, {}) array of {}, not an array of shape ({})", name, columns, what,
-        fmt::join(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()), ", ")));
+    throw py::value_error(
+        fmt::format("{}: an (N, {}) array of {}, not an array of shape ({})", name, columns, what,
+                    fmt::join(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()), ", ")));
   }
   return a.shape(0);
 }
@@ -157,9 +165,9 @@ py::array_t<double> Currents(const Input& sun_s, const std::optional<std::string
     ParallelFor(tasks, Threads(0), [&](long task) {
       const long begin = task * kRowsPerTask;
       const long rows = std::min<long>(kRowsPerTask, n - begin);
-      const std::optional<long> bad = sensor::MeasureCurrentsRows(
-          sensor, {in + 3 * begin, static_cast<std::size_t>(3 * rows)},
-          {currents + 4 * begin, static_cast<std::size_t>(4 * rows)});
+      const std::optional<long> bad =
+          sensor::MeasureCurrentsRows(sensor, {in + 3 * begin, static_cast<std::size_t>(3 * rows)},
+                                      {currents + 4 * begin, static_cast<std::size_t>(4 * rows)});
       if (!bad) return;
       long now = first_bad.load();
       while (begin + *bad < now && !first_bad.compare_exchange_weak(now, begin + *bad)) {
@@ -169,9 +177,10 @@ py::array_t<double> Currents(const Input& sun_s, const std::optional<std::string
   if (first_bad < n) {
     const long i = first_bad;
     const Eigen::Vector3d v(in[3 * i], in[3 * i + 1], in[3 * i + 2]);
-    throw py::value_error(fmt::format("sun_s[{}] = ({}, {}, {}) {}", i, v.x(), v.y(), v.z(),
-                                      v.allFinite() ? "is zero; give a non-zero direction"
-                                                    : "has a non-finite component; all three must be finite"));
+    throw py::value_error(
+        fmt::format("sun_s[{}] = ({}, {}, {}) {}", i, v.x(), v.y(), v.z(),
+                    v.allFinite() ? "is zero; give a non-zero direction"
+                                  : "has a non-finite component; all three must be finite"));
   }
   return out;
 }
@@ -271,19 +280,23 @@ py::dict Table(std::span<const io::Column<Row>> columns, const std::vector<Row>&
     switch (column.kind) {
       case io::CellKind::kInteger: {
         py::array_t<std::int64_t> a(n);
-        for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = std::get<long>(column.value(rows[static_cast<std::size_t>(i)]));
+        for (py::ssize_t i = 0; i < n; ++i)
+          a.mutable_at(i) = std::get<long>(column.value(rows[static_cast<std::size_t>(i)]));
         out[name.c_str()] = a;
         break;
       }
       case io::CellKind::kSeed: {
         py::array_t<std::uint64_t> a(n);
-        for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = std::get<std::uint64_t>(column.value(rows[static_cast<std::size_t>(i)]));
+        for (py::ssize_t i = 0; i < n; ++i)
+          a.mutable_at(i) =
+              std::get<std::uint64_t>(column.value(rows[static_cast<std::size_t>(i)]));
         out[name.c_str()] = a;
         break;
       }
       case io::CellKind::kFlag: {
         py::array_t<bool> a(n);
-        for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = std::get<bool>(column.value(rows[static_cast<std::size_t>(i)]));
+        for (py::ssize_t i = 0; i < n; ++i)
+          a.mutable_at(i) = std::get<bool>(column.value(rows[static_cast<std::size_t>(i)]));
         out[name.c_str()] = a;
         break;
       }
@@ -291,8 +304,9 @@ py::dict Table(std::span<const io::Column<Row>> columns, const std::vector<Row>&
         py::array_t<double> a(n);
         for (py::ssize_t i = 0; i < n; ++i) {
           const io::Cell cell = column.value(rows[static_cast<std::size_t>(i)]);
-          a.mutable_at(i) = std::holds_alternative<double>(cell) ? std::get<double>(cell)
-                                                                  : std::numeric_limits<double>::quiet_NaN();
+          a.mutable_at(i) = std::holds_alternative<double>(cell)
+                                ? std::get<double>(cell)
+                                : std::numeric_limits<double>::quiet_NaN();
         }
         out[name.c_str()] = a;
         break;
@@ -343,8 +357,9 @@ py::dict Simulate(const std::optional<std::string>& config, const py::object& se
   sim::RunResult result;
   {
     const py::gil_scoped_release release;
-    result = trace ? sim::RunSimulation(scenario, [&](const sim::TraceRow& row) { rows.push_back(row); })
-                   : sim::RunSimulation(scenario);
+    result =
+        trace ? sim::RunSimulation(scenario, [&](const sim::TraceRow& row) { rows.push_back(row); })
+              : sim::RunSimulation(scenario);
   }
   py::dict out = FromJson(io::RunSummaryJson(scenario, result));
   if (trace) out["trace"] = Table(io::TraceColumns(), rows);
@@ -353,8 +368,9 @@ py::dict Simulate(const std::optional<std::string>& config, const py::object& se
 
 // A campaign, as `heliotrope campaign`: the cases in case order, and summary.json. Ctrl-C
 // stops it between cases (KeyboardInterrupt).
-py::dict Campaign(const std::optional<long>& cases_arg, const std::optional<std::uint64_t>& seed_arg,
-                  long threads_arg, const std::optional<std::string>& config, const py::object& set) {
+py::dict Campaign(const std::optional<long>& cases_arg,
+                  const std::optional<std::uint64_t>& seed_arg, long threads_arg,
+                  const std::optional<std::string>& config, const py::object& set) {
   const Loaded loaded = Load(config, set);
   const io::Config& c = loaded.config;
   const long cases = cases_arg.value_or(c.cases);
@@ -374,11 +390,17 @@ py::dict Campaign(const std::optional<long>& cases_arg, const std::optional<std:
   for (long k = 0; k < cases; ++k) todo[static_cast<std::size_t>(k)] = k;
   std::vector<campaign::CaseRecord> records(static_cast<std::size_t>(cases));
   double simulated_s = 0.0;
+  // Polled between cases: a pending Ctrl-C, looked for on the calling thread when it is
+  // Python's main thread (the one its signal handlers run on), at most every 0.1 s.
   std::atomic<bool> interrupted{false};
   const std::thread::id caller = std::this_thread::get_id();
-  // Polled between cases: on the calling thread (Python's signals are its), a pending Ctrl-C.
+  const py::module_ threading = py::module_::import("threading");
+  const bool main_thread = threading.attr("current_thread")().is(threading.attr("main_thread")());
+  auto last_look = std::chrono::steady_clock::now();
   const auto stop = [&] {
-    if (std::this_thread::get_id() == caller && !interrupted) {
+    if (main_thread && std::this_thread::get_id() == caller && !interrupted &&
+        std::chrono::steady_clock::now() - last_look > std::chrono::milliseconds(100)) {
+      last_look = std::chrono::steady_clock::now();
       const py::gil_scoped_acquire acquire;
       if (PyErr_CheckSignals() != 0) interrupted = true;
     }
@@ -387,17 +409,23 @@ py::dict Campaign(const std::optional<long>& cases_arg, const std::optional<std:
   const auto start = std::chrono::steady_clock::now();
   {
     const py::gil_scoped_release release;
-    campaign::RunCases(c.scenario, c.dispersion, seed, todo, threads,
-                       [&](const campaign::CaseRecord& r) {
-                         records[static_cast<std::size_t>(r.case_index)] = r;
-                         simulated_s += r.sim_time_s;
-                       },
-                       stop);
+    campaign::RunCases(
+        c.scenario, c.dispersion, seed, todo, threads,
+        [&](const campaign::CaseRecord& r) {
+          records[static_cast<std::size_t>(r.case_index)] = r;
+          simulated_s += r.sim_time_s;
+        },
+        stop);
   }
   if (interrupted) throw py::error_already_set();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const io::CampaignRun run{cases,  seed,        threads,
-                            cases,  wall_s,      simulated_s,
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const io::CampaignRun run{cases,
+                            seed,
+                            threads,
+                            cases,
+                            wall_s,
+                            simulated_s,
                             io::RerunArguments(config, loaded.sets, std::nullopt)};
   py::dict out;
   out["cases"] = Table(io::CaseColumns(), records);
@@ -415,9 +443,9 @@ PYBIND11_MODULE(heliotrope, m) {
       "solar orientation and its Monte Carlo campaign, from numpy (docs/python.md).\n\n"
       "Every function takes the configuration as the command line does: config, a TOML file "
       "as --config; set, a dict {\"sensor.alpha_m_deg\": 72.0} or a list of \"key=value\" "
-      "strings as --set. A bad key, value or argument raises ValueError with the command "
-      "line's one-line message; the configuration's warnings are UserWarnings. The long calls "
-      "release the GIL.";
+      "strings as --set. A bad key or value raises ValueError with the command line's one-line "
+      "message, a bad argument ValueError naming it; the configuration's warnings are "
+      "UserWarnings. The long calls release the GIL.";
   m.def("currents", &Currents, py::arg("sun_s"), py::arg("config") = py::none(),
         py::arg("set") = py::none(),
         "currents(sun_s, config=None, set=None) -> ndarray (N, 4) of float64\n\n"
@@ -431,7 +459,7 @@ PYBIND11_MODULE(heliotrope, m) {
         "The Sun direction from each row of an (N, 4) array of currents i1..i4 [I_max], as "
         "`heliotrope recover --currents i1,i2,i3,i4 --json` gives it for that row. estimator: "
         "paper, model, wls or tracking (as --estimator; None: the configuration's "
-        "estimator.name, paper by default). The keys:\n"
+        "estimator.name, tracking unless set). The keys:\n"
         "  sun_s (N, 3): the unit Sun direction in S; NaN where status is not ok\n"
         "  alpha_deg, phi_deg (N,): its off-boresight angle and azimuth [deg]; NaN where not ok\n"
         "  lit (N,) int64: the faces counted lit\n"
@@ -458,8 +486,10 @@ PYBIND11_MODULE(heliotrope, m) {
         "  final_pointing_err_deg [deg], final_rate_deg_s [deg/s] (largest |w_i|) at the end; "
         "sim_time_s [s] simulated\n"
         "  inconsistent_readings: cycles with a reading no direction fits (not steered by)\n"
-        "  failure: None, or why the run stopped early (a non-finite state)\n"
-        "  eclipse_s [s] with the solar disc partly or wholly hidden; sun_first_visible_s [s]; "
+        "  failure: None, or why the run stopped early (a non-finite state, a rate beyond what the "
+        "integration follows)\n"
+        "  eclipse_s [s] with the solar disc partly or wholly hidden; sun_first_visible_s [s] "
+        "(None if the Sun never shows); "
         "max_reacquisition_after_eclipse_s [s] (None without an eclipse after the first "
         "success)\n"
         "  max_albedo_current [I_max]: the largest current of reflected light on a cell\n"
@@ -484,7 +514,9 @@ PYBIND11_MODULE(heliotrope, m) {
         "epoch_offset_s (NaN without an orbit), fault, detected)\n"
         "  summary: the summary.json object (success rates with Wilson 95% intervals, "
         "acquisition time and fuel distributions, by start and by fault class, the worst cases "
-        "with the commands that rerun them, the timing of this call)");
+        "with the commands that rerun them, the timing of this call)\n"
+        "The cases are held in memory (a few hundred bytes each); for campaigns of millions of "
+        "cases use the command line, which streams them to cases.csv.");
   m.def("config", &Config, py::arg("config") = py::none(), py::arg("set") = py::none(),
         "config(config=None, set=None) -> dict\n\n"
         "The merged configuration as a nested dict: every key with its value as `heliotrope "

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "heliotrope/core/parallel.h"
 #include "heliotrope/io/config.h"
 #include "heliotrope/sim/simulation.h"
 
@@ -63,7 +64,7 @@ CLI::Validator EstimatorValidator();
 CLI::Validator IntegerIn(std::int64_t lo, std::int64_t hi, const std::string& note = "");
 
 /// The most worker threads (--threads).
-inline constexpr int kMaxThreads = 1024;
+using heliotrope::kMaxThreads;
 
 /// Loads the configuration; prints its warnings to stderr.
 io::Config Load(const ConfigOptions& options);

@@ -12,6 +12,9 @@
 
 namespace heliotrope {
 
+/// The most workers a caller may ask for (--threads, the Python module's threads).
+inline constexpr int kMaxThreads = 1024;
+
 /// Calls work(k) for every k in [0, n) on min(threads, n) workers (the caller is one of them)
 /// and returns when all are done. When a call throws, no worker takes a new index; the calls
 /// already running finish, and the first exception thrown is rethrown here.

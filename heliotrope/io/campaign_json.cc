@@ -80,20 +80,19 @@ std::string RerunCommand(const CampaignRun& run, long case_index) {
 }
 
 Json CampaignSummaryJson(const campaign::CampaignSummary& s, const CampaignRun& run) {
-  return {
-      {"cases", run.cases},
-      {"seed", run.seed},
-      {"all", GroupJson(s.all)},
-      {"sun_in_view_at_start", GroupJson(s.sun_in_view)},
-      {"sun_not_in_view_at_start", GroupJson(s.sun_not_in_view)},
-      {"eclipse_at_start", GroupJson(s.eclipse_at_start)},
-      {"sunlit_at_start", GroupJson(s.sunlit_at_start)},
-      {"by_fault", ByFaultJson(s)},
-      {"worst", WorstJson(s, run)},
-      {"internal_failures", InternalFailuresJson(s, run)},
-      {"inconsistent_readings",
-       {{"total", s.inconsistent_readings}, {"cases", s.cases_with_inconsistent_readings}}},
-      {"timing", TimingJson(run)}};
+  return {{"cases", run.cases},
+          {"seed", run.seed},
+          {"all", GroupJson(s.all)},
+          {"sun_in_view_at_start", GroupJson(s.sun_in_view)},
+          {"sun_not_in_view_at_start", GroupJson(s.sun_not_in_view)},
+          {"eclipse_at_start", GroupJson(s.eclipse_at_start)},
+          {"sunlit_at_start", GroupJson(s.sunlit_at_start)},
+          {"by_fault", ByFaultJson(s)},
+          {"worst", WorstJson(s, run)},
+          {"internal_failures", InternalFailuresJson(s, run)},
+          {"inconsistent_readings",
+           {{"total", s.inconsistent_readings}, {"cases", s.cases_with_inconsistent_readings}}},
+          {"timing", TimingJson(run)}};
 }
 
 }  // namespace heliotrope::io

@@ -14,13 +14,11 @@ namespace heliotrope::io {
 namespace {
 
 // An optional number: nothing when there is none.
-Cell Optional(const std::optional<double>& value) {
-  return value ? Cell(*value) : Cell();
-}
+Cell Optional(const std::optional<double>& value) { return value ? Cell(*value) : Cell(); }
 
 using C = campaign::CaseRecord;
-constexpr CellKind kInteger = CellKind::kInteger, kSeed = CellKind::kSeed,
-                   kFlag = CellKind::kFlag, kReal = CellKind::kReal, kText = CellKind::kText;
+constexpr CellKind kInteger = CellKind::kInteger, kSeed = CellKind::kSeed, kFlag = CellKind::kFlag,
+                   kReal = CellKind::kReal, kText = CellKind::kText;
 
 // cases.csv's columns, in kCasesHeader's order (a test checks the two agree).
 constexpr Column<C> kCaseColumns[] = {

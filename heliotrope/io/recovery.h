@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "heliotrope/estimation/sun_estimate.h"
 #include "heliotrope/io/config.h"

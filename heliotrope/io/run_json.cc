@@ -50,8 +50,7 @@ Json RunSummaryJson(const sim::Scenario& s, const sim::RunResult& r) {
           {"failure", r.failure.empty() ? Json(nullptr) : Json(r.failure)},
           {"eclipse_s", r.eclipse_s},
           {"sun_first_visible_s", ValueOrNull(r.sun_first_visible_s)},
-          {"max_reacquisition_after_eclipse_s",
-           ValueOrNull(r.max_reacquisition_after_eclipse_s)},
+          {"max_reacquisition_after_eclipse_s", ValueOrNull(r.max_reacquisition_after_eclipse_s)},
           {"max_albedo_current", r.max_albedo_current},
           {"faults", FaultsJson(s, r)},
           {"detections", DetectionsJson(r)}};

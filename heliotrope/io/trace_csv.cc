@@ -6,8 +6,7 @@ namespace heliotrope::io {
 namespace {
 
 using R = sim::TraceRow;
-constexpr CellKind kInteger = CellKind::kInteger, kReal = CellKind::kReal,
-                   kText = CellKind::kText;
+constexpr CellKind kInteger = CellKind::kInteger, kReal = CellKind::kReal, kText = CellKind::kText;
 
 // An estimated angle [deg], nothing when the cycle has no estimate.
 Cell Estimated(const R& r, double angle_rad) {

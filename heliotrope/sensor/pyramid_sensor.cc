@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "heliotrope/core/parameter_error.h"
-#include "heliotrope/math/angles.h"
 #include "heliotrope/core/parameter_ranges.h"
+#include "heliotrope/math/angles.h"
 
 namespace heliotrope::sensor {
 namespace {
@@ -87,9 +87,9 @@ std::optional<long> MeasureCurrentsRows(const PyramidSensor& sensor,
   double* __restrict out = currents_rows.data();
   const double i_max = sensor.params().i_max;
   const double cos_half_pi = kCosHalfPi;
-  const double cos_alpha_m = std::cos(sensor.params().alpha_m);
-  const double tan_beta = std::tan(sensor.params().beta);
-  const double k_numerator = 1.0 + tan_beta * std::tan(sensor.params().alpha_m);
+  const double cos_alpha_m = sensor.cos_alpha_m();
+  const double tan_beta = sensor.tan_beta();
+  const double k_numerator = sensor.k_numerator();
   const double cos_eps_pr = sensor.cos_eps_pr();
   const double cb = sensor.cos_beta();
   const double sb = sensor.sin_beta();
@@ -103,8 +103,9 @@ std::optional<long> MeasureCurrentsRows(const PyramidSensor& sensor,
     const double* rows = in + 3 * begin;
     for (long i = 0; i < m; ++i) {
       const double x = rows[3 * i], y = rows[3 * i + 1], z = rows[3 * i + 2];
-      // TryNormalize's fast path: v / |v|, exact for a squared norm well inside the range.
-      const double norm2 = x * x + y * y + z * z;
+      // TryNormalize's fast path: v / |v|, exact for a squared norm well inside the range
+      // (the squared norm summed as Eigen sums it there).
+      const double norm2 = Eigen::Vector3d(x, y, z).squaredNorm();
       fast += (norm2 > 1e-280) & (norm2 < 1e280);
       const double norm = std::sqrt(norm2);
       ux[i] = x / norm;
@@ -120,7 +121,9 @@ std::optional<long> MeasureCurrentsRows(const PyramidSensor& sensor,
       const double k = u <= cos_half_pi ? 0.0 : (u >= cos_alpha_m ? 1.0 : shaded);
       const double scale = i_max * k;
       const bool lit = k != 0.0;
-      // The faces' normals (cos β, 0, ±sin β), (cos β, ±sin β, 0): each dot has two terms.
+      // The faces' normals (cos β, 0, ±sin β), (cos β, ±sin β, 0): each dot has two terms
+      // (the zero term adds ±0 to the sum, which leaves it as it is; a test checks the
+      // normals are these).
       const double along = u * cb;
       const double cos_eps[4] = {along + uz[i] * sb, along + uz[i] * -sb, along + uy[i] * sb,
                                  along + uy[i] * -sb};

@@ -62,6 +62,11 @@ class PyramidSensor {
   double sin_beta() const { return sin_beta_; }
   /// cos ε_PR: a face is dark when cos ε_n ≤ this.
   double cos_eps_pr() const { return cos_eps_pr_; }
+  double tan_beta() const { return tan_beta_; }
+  /// cos α_M: the Sun is unshaded when X = cos α ≥ this.
+  double cos_alpha_m() const { return cos_alpha_m_; }
+  /// 1 + tan β tan α_M, the shading law's numerator (eq. 4).
+  double k_numerator() const { return k_numerator_; }
 
   /// Illumination coefficient K for a sun vector with boresight component X = cos α
   /// (eq. 4): 1 for α ≤ α_M, the shading law above it, 0 for α ≥ 90°.

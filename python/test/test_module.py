@@ -30,6 +30,22 @@ def test_currents_match_the_cli_row_by_row():
         np.testing.assert_array_equal(expected, cli["currents"])
 
 
+def test_currents_of_many_rows_of_every_length():
+    # More rows than one task takes (the rows are shared among the cores), tiny and huge
+    # ones among them (off the fast path): each row as the CLI computes it.
+    rng = np.random.default_rng(3)
+    sun = rng.normal(size=(100_000, 3)) * 10.0 ** rng.integers(-300, 300, size=(100_000, 1))
+    got = heliotrope.currents(sun)
+    for i in [0, 1, 32767, 32768, 65536, 99_999, *rng.integers(0, 100_000, size=20)]:
+        cli = cli_json("currents", "--sun", ",".join(repr(float(x)) for x in sun[i]), "--json")
+        np.testing.assert_array_equal(got[i], cli["currents"])
+    # The first row that is no direction is the one named, whichever core met it first.
+    sun[70_000] = 0.0
+    sun[40_000] = (np.inf, 0.0, 0.0)
+    with pytest.raises(ValueError, match=r"sun_s\[40000\].*non-finite"):
+        heliotrope.currents(sun)
+
+
 def test_currents_take_the_configuration_as_the_cli_does():
     sun = np.array([[1.0, 0.3, 0.1]])
     for set_ in ({"sensor.alpha_m_deg": 40.0}, ["sensor.alpha_m_deg=40"]):
@@ -55,6 +71,14 @@ def test_currents_refuse_a_wrong_shape_and_a_bad_key():
     cli = subprocess.run([CLI, "config", "--set", "sensor.alpha_m_deg=200.0"], capture_output=True, text=True)
     assert cli.returncode != 0
     assert str(error.value) in cli.stderr
+
+
+def test_the_configurations_warnings_are_the_clis():
+    with pytest.warns(UserWarning) as warned:
+        heliotrope.config(set={"sensor.eps_pr_deg": 70.0})
+    cli = subprocess.run([CLI, "config", "--set", "sensor.eps_pr_deg=70.0"], capture_output=True, text=True)
+    assert cli.returncode == 0
+    assert [f"heliotrope: warning: {w.message}" for w in warned] == cli.stderr.splitlines()
 
 
 def test_config_is_the_clis_every_key_nested():
@@ -123,6 +147,8 @@ def test_recover_matches_the_cli_row_by_row(estimator):
         assert got["unique"][i] == cli.get("unique", False)
         assert_same(got["spread_deg"][i], as_number(cli.get("spread_deg")))
     assert {"ok", "no_sun", "negative", "not_finite", "over_range"} <= statuses
+    if estimator in (None, "model"):  # the estimators that fit the model say so
+        assert "inconsistent" in statuses
 
 
 def test_recover_round_trips_the_currents_of_a_grid():
@@ -227,7 +253,8 @@ def test_campaign_is_the_clis(tmp_path):
 
 def test_campaign_refuses_what_the_cli_refuses():
     for kwargs, what in [({"cases": 0}, "cases = 0"), ({"cases": 3, "threads": -1}, "threads = -1"),
-                         ({"cases": 3, "seed": 2**63}, "seed = ")]:
+                         ({"cases": 3, "seed": 2**63}, "seed = "),
+                         ({"cases": 3, "threads": 2000}, "threads = 2000")]:
         with pytest.raises(ValueError, match=what):
             heliotrope.campaign(**kwargs)
 
@@ -260,6 +287,18 @@ def test_long_calls_release_the_gil():
     for start, end in spans.values():
         third = (end - start) / 3
         assert any(start + third < t < end - third for t in ticks)
+
+
+def test_ctrl_c_stops_a_campaign():
+    import _thread
+    import threading
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            heliotrope.campaign(100_000, threads=2)  # minutes, uninterrupted
+    finally:
+        timer.cancel()
 
 
 def test_quickstart_example_runs(tmp_path):

@@ -255,7 +255,8 @@ TEST(PyramidSensorTest, RowsAreMeasureCurrentsBitForBit) {
   std::mt19937_64 random(11);
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<int> scale(-300, 300);
-  for (const PyramidSensorParams& params : {DefaultPyramidSensorParams(), Params(50, 30, 90, 2.5)}) {
+  for (const PyramidSensorParams& params :
+       {DefaultPyramidSensorParams(), Params(50, 30, 90, 2.5)}) {
     const PyramidSensor sensor(params);
     std::vector<double> rows(3 * 5000);
     for (double& v : rows) v = normal(random);
@@ -263,7 +264,29 @@ TEST(PyramidSensorTest, RowsAreMeasureCurrentsBitForBit) {
       const double s = std::pow(10.0, scale(random));
       for (std::size_t k = 0; k < 3; ++k) rows[i + k] *= s;
     }
-    rows[3 * 4000] = 1.0, rows[3 * 4000 + 1] = 0.0, rows[3 * 4000 + 2] = 0.0;  // the boresight
+    // The edges: the boresight and its opposite, α = 90° as the double has it, signed
+    // zeros, the face normals, α_M and the cut-off ε_PR on face 1.
+    const double half_pi_cos = std::cos(kHalfPi);
+    std::vector<Eigen::Vector3d> edges = {
+        {1, 0, 0},
+        {-1, 0, 0},
+        {0, 1, 0},
+        {half_pi_cos, 1, 0},
+        {-0.0, 1, 0},
+        {1, -0.0, -0.0},
+        {-0.0, -0.0, 1},
+        {std::cos(params.alpha_m), std::sin(params.alpha_m), 0},
+        {std::cos(params.beta + params.eps_pr), 0, std::sin(params.beta + params.eps_pr)}};
+    for (const Eigen::Vector3d& n : sensor.normals()) edges.push_back(n);
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      for (int k = 0; k < 3; ++k) rows[3 * (4000 + e) + static_cast<std::size_t>(k)] = edges[e][k];
+    }
+    // The normals' layout MeasureCurrentsRows writes its dots for.
+    const double cb = sensor.cos_beta(), sb = sensor.sin_beta();
+    EXPECT_EQ(sensor.normals()[0], Eigen::Vector3d(cb, 0, sb));
+    EXPECT_EQ(sensor.normals()[1], Eigen::Vector3d(cb, 0, -sb));
+    EXPECT_EQ(sensor.normals()[2], Eigen::Vector3d(cb, sb, 0));
+    EXPECT_EQ(sensor.normals()[3], Eigen::Vector3d(cb, -sb, 0));
     std::vector<double> expected;
     ASSERT_TRUE(RowByRow(sensor, rows, &expected));
     std::vector<double> got(expected.size(), -1.0);
@@ -275,17 +298,17 @@ TEST(PyramidSensorTest, RowsAreMeasureCurrentsBitForBit) {
 TEST(PyramidSensorTest, RowsNameTheFirstRowThatIsNoDirection) {
   const PyramidSensor sensor(DefaultPyramidSensorParams());
   for (const Eigen::Vector3d& bad : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, kNaN, 0),
-                                    Eigen::Vector3d(kInf, 0, 0), Eigen::Vector3d(0, 0, -kInf)}) {
+                                     Eigen::Vector3d(kInf, 0, 0), Eigen::Vector3d(0, 0, -kInf)}) {
     for (const long at : {0L, 255L, 256L, 700L}) {
       std::vector<double> rows(3 * 1000, 0.5), currents(4 * 1000);
       for (int k = 0; k < 3; ++k) rows[static_cast<std::size_t>(3 * at + k)] = bad[k];
       rows[3 * 900] = 0.0, rows[3 * 900 + 1] = 0.0, rows[3 * 900 + 2] = 0.0;  // a later one
+      rows[3 * 100] = 1e-200;  // off the fast path, in a block before the bad row's
       EXPECT_EQ(MeasureCurrentsRows(sensor, rows, currents), at) << bad.transpose();
       // The rows before it are measured.
-      const Currents first = MeasureCurrents(sensor, Eigen::Vector3d(1, 1, 1).normalized());
-      if (at > 0) {
-        EXPECT_EQ(currents[0], first[0]);
-      }
+      std::vector<double> before(rows.begin(), rows.begin() + 3 * at), expected;
+      ASSERT_TRUE(RowByRow(sensor, before, &expected));
+      EXPECT_EQ(std::memcmp(currents.data(), expected.data(), expected.size() * sizeof(double)), 0);
     }
   }
   std::vector<double> none;
