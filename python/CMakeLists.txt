@@ -12,8 +12,13 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-# A shared module links the static libraries: they must be position independent.
+# A shared module links the static libraries: they must be position independent. Their
+# functions are not to be interposed by another library's, so the compiler may inline them
+# in the module as it does in the CLI (as python3 itself is built). The campaign measured the
+# same with and without it (docs/performance.md, "From Python").
 set_target_properties(heliotrope heliotrope_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(heliotrope PRIVATE -fno-semantic-interposition)
+target_compile_options(heliotrope_io PRIVATE -fno-semantic-interposition)
 pybind11_add_module(heliotrope_python module.cc)
 set_target_properties(heliotrope_python PROPERTIES OUTPUT_NAME heliotrope
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
