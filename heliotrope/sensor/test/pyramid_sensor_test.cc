@@ -308,7 +308,9 @@ TEST(PyramidSensorTest, RowsNameTheFirstRowThatIsNoDirection) {
       // The rows before it are measured.
       std::vector<double> before(rows.begin(), rows.begin() + 3 * at), expected;
       ASSERT_TRUE(RowByRow(sensor, before, &expected));
-      EXPECT_EQ(std::memcmp(currents.data(), expected.data(), expected.size() * sizeof(double)), 0);
+      EXPECT_TRUE(expected.empty() ||
+                  std::memcmp(currents.data(), expected.data(),
+                              expected.size() * sizeof(double)) == 0);
     }
   }
   std::vector<double> none;
