@@ -128,7 +128,7 @@ std::optional<long> MeasureCurrentsRows(const PyramidSensor& sensor,
       const double cos_eps[4] = {along + uz[i] * sb, along + uz[i] * -sb, along + uy[i] * sb,
                                  along + uy[i] * -sb};
       for (int f = 0; f < 4; ++f) {
-        currents[4 * i + f] = lit & (cos_eps[f] > cos_eps_pr) ? scale * cos_eps[f] : 0.0;
+        currents[4 * i + f] = (lit & (cos_eps[f] > cos_eps_pr)) ? scale * cos_eps[f] : 0.0;
       }
     }
     if (fast == end - begin) continue;
