@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -135,6 +136,34 @@ int Threads(long threads) {
 // Rows per task when the rows of one call are shared among the cores.
 constexpr long kRowsPerTask = 1L << 15;
 
+// Calls work(begin, end) for the rows [0, n) in tasks of kRowsPerTask, on all cores.
+template <typename Fn>
+void ForRowTasks(long n, const Fn& work) {
+  ParallelFor((n + kRowsPerTask - 1) / kRowsPerTask, Threads(0), [&](long task) {
+    const long begin = task * kRowsPerTask;
+    work(begin, std::min(n, begin + kRowsPerTask));
+  });
+}
+
+// A seed argument, checked as --seed is: 0..kMaxSeed.
+void CheckSeed(std::uint64_t seed) {
+  if (seed > static_cast<std::uint64_t>(io::kMaxSeed)) {
+    throw py::value_error(fmt::format("seed = {} is not allowed: 0..{}", seed, io::kMaxSeed));
+  }
+}
+
+// The library's errors for what the caller gave, as ValueError.
+template <typename Fn>
+auto Checked(const Fn& fn) {
+  try {
+    return fn();
+  } catch (const ParameterError& error) {
+    throw py::value_error(error.what());
+  } catch (const io::ConfigError& error) {
+    throw py::value_error(error.what());
+  }
+}
+
 // An (N, columns) C-ordered float64 array's shape, checked; `name` for the message.
 py::ssize_t Rows(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                  py::ssize_t columns, const char* name, const char* what) {
@@ -161,10 +190,8 @@ py::array_t<double> Currents(const Input& sun_s, const std::optional<std::string
   std::atomic<long> first_bad{n};
   {
     const py::gil_scoped_release release;
-    const long tasks = (n + kRowsPerTask - 1) / kRowsPerTask;
-    ParallelFor(tasks, Threads(0), [&](long task) {
-      const long begin = task * kRowsPerTask;
-      const long rows = std::min<long>(kRowsPerTask, n - begin);
+    ForRowTasks(n, [&](long begin, long end) {
+      const long rows = end - begin;
       const std::optional<long> bad =
           sensor::MeasureCurrentsRows(sensor, {in + 3 * begin, static_cast<std::size_t>(3 * rows)},
                                       {currents + 4 * begin, static_cast<std::size_t>(4 * rows)});
@@ -214,12 +241,7 @@ py::object StatusNames() {
 py::dict Recover(const Input& currents, const std::optional<std::string>& estimator,
                  const std::optional<std::string>& config, const py::object& set) {
   const Loaded loaded = Load(config, set, estimator);
-  std::optional<io::Recoverer> recoverer;
-  try {
-    recoverer.emplace(loaded.config);
-  } catch (const ParameterError& error) {
-    throw py::value_error(error.what());
-  }
+  const io::Recoverer recoverer = Checked([&] { return io::Recoverer(loaded.config); });
   const py::ssize_t n = Rows(currents, 4, "currents", "readings i1..i4 [I_max]");
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   py::array_t<double> sun_s({n, py::ssize_t{3}});
@@ -236,12 +258,10 @@ py::dict Recover(const Input& currents, const std::optional<std::string>& estima
   bool* unique_out = unique.mutable_data();
   {
     const py::gil_scoped_release release;
-    const long tasks = (n + kRowsPerTask - 1) / kRowsPerTask;
-    ParallelFor(tasks, Threads(0), [&](long task) {
-      const long end = std::min<long>(n, (task + 1) * kRowsPerTask);
-      for (long i = task * kRowsPerTask; i < end; ++i) {
+    ForRowTasks(n, [&](long begin, long end) {
+      for (long i = begin; i < end; ++i) {
         const sensor::Currents c{in[4 * i], in[4 * i + 1], in[4 * i + 2], in[4 * i + 3]};
-        const io::Recovery r = recoverer->Recover(c);
+        const io::Recovery r = recoverer.Recover(c);
         const estimation::SunEstimate& e = r.estimate;
         const bool ok = e.ok();
         for (int k = 0; k < 3; ++k) s[3 * i + k] = ok ? e.sun_S[k] : kNaN;
@@ -274,43 +294,36 @@ py::dict Recover(const Input& currents, const std::optional<std::string>& estima
 template <typename Row>
 py::dict Table(std::span<const io::Column<Row>> columns, const std::vector<Row>& rows) {
   const auto n = static_cast<py::ssize_t>(rows.size());
+  // The column's cells as an array of T, each read by get.
+  const auto array = [&]<typename T>(const io::Column<Row>& column, T (*get)(const io::Cell&)) {
+    py::array_t<T> a(n);
+    T* out = a.mutable_data();
+    for (const Row& row : rows) *out++ = get(column.value(row));
+    return a;
+  };
   py::dict out;
   for (const io::Column<Row>& column : columns) {
     const std::string name(column.name);
     switch (column.kind) {
-      case io::CellKind::kInteger: {
-        py::array_t<std::int64_t> a(n);
-        for (py::ssize_t i = 0; i < n; ++i)
-          a.mutable_at(i) = std::get<long>(column.value(rows[static_cast<std::size_t>(i)]));
-        out[name.c_str()] = a;
+      case io::CellKind::kInteger:
+        out[name.c_str()] = array(
+            column, +[](const io::Cell& c) -> std::int64_t { return std::get<long>(c); });
         break;
-      }
-      case io::CellKind::kSeed: {
-        py::array_t<std::uint64_t> a(n);
-        for (py::ssize_t i = 0; i < n; ++i)
-          a.mutable_at(i) =
-              std::get<std::uint64_t>(column.value(rows[static_cast<std::size_t>(i)]));
-        out[name.c_str()] = a;
+      case io::CellKind::kSeed:
+        out[name.c_str()] = array(
+            column, +[](const io::Cell& c) { return std::get<std::uint64_t>(c); });
         break;
-      }
-      case io::CellKind::kFlag: {
-        py::array_t<bool> a(n);
-        for (py::ssize_t i = 0; i < n; ++i)
-          a.mutable_at(i) = std::get<bool>(column.value(rows[static_cast<std::size_t>(i)]));
-        out[name.c_str()] = a;
+      case io::CellKind::kFlag:
+        out[name.c_str()] = array(
+            column, +[](const io::Cell& c) { return std::get<bool>(c); });
         break;
-      }
-      case io::CellKind::kReal: {
-        py::array_t<double> a(n);
-        for (py::ssize_t i = 0; i < n; ++i) {
-          const io::Cell cell = column.value(rows[static_cast<std::size_t>(i)]);
-          a.mutable_at(i) = std::holds_alternative<double>(cell)
-                                ? std::get<double>(cell)
-                                : std::numeric_limits<double>::quiet_NaN();
-        }
-        out[name.c_str()] = a;
+      case io::CellKind::kReal:
+        out[name.c_str()] = array(
+            column, +[](const io::Cell& c) {
+              return std::holds_alternative<double>(c) ? std::get<double>(c)
+                                                       : std::numeric_limits<double>::quiet_NaN();
+            });
         break;
-      }
       case io::CellKind::kText: {
         py::list texts;
         for (const Row& row : rows) texts.append(std::get<std::string>(column.value(row)));
@@ -322,18 +335,6 @@ py::dict Table(std::span<const io::Column<Row>> columns, const std::vector<Row>&
   return out;
 }
 
-// The library's errors for what the caller gave, as ValueError.
-template <typename Fn>
-auto Checked(const Fn& fn) {
-  try {
-    return fn();
-  } catch (const ParameterError& error) {
-    throw py::value_error(error.what());
-  } catch (const io::ConfigError& error) {
-    throw py::value_error(error.what());
-  }
-}
-
 // One run, as `simulate --json` (and --case K [--seed S]); with `trace`, trace.csv's columns.
 py::dict Simulate(const std::optional<std::string>& config, const py::object& set, bool trace,
                   const std::optional<long>& case_index, const std::optional<std::uint64_t>& seed) {
@@ -343,9 +344,7 @@ py::dict Simulate(const std::optional<std::string>& config, const py::object& se
   if (case_index && *case_index < 0) {
     throw py::value_error(fmt::format("case = {} is not allowed: a case number >= 0", *case_index));
   }
-  if (seed && *seed > static_cast<std::uint64_t>(io::kMaxSeed)) {
-    throw py::value_error(fmt::format("seed = {} is not allowed: 0..{}", *seed, io::kMaxSeed));
-  }
+  if (seed) CheckSeed(*seed);
   const sim::Scenario scenario = Checked([&] {
     sim::Scenario s = case_index ? campaign::MakeCase(c.scenario, c.dispersion,
                                                       seed.value_or(c.campaign_seed), *case_index)
@@ -378,16 +377,11 @@ py::dict Campaign(const std::optional<long>& cases_arg,
     throw py::value_error(fmt::format("cases = {} is not allowed: 1..{}", cases, io::kMaxCases));
   }
   const std::uint64_t seed = seed_arg.value_or(c.campaign_seed);
-  if (seed > static_cast<std::uint64_t>(io::kMaxSeed)) {
-    throw py::value_error(fmt::format("seed = {} is not allowed: 0..{}", seed, io::kMaxSeed));
-  }
+  CheckSeed(seed);
   const int threads = Threads(threads_arg);
-  Checked([&] {
-    sim::ValidateScenario(c.scenario);
-    return 0;
-  });
+  Checked([&] { sim::ValidateScenario(c.scenario); });
   std::vector<long> todo(static_cast<std::size_t>(cases));
-  for (long k = 0; k < cases; ++k) todo[static_cast<std::size_t>(k)] = k;
+  std::iota(todo.begin(), todo.end(), 0L);
   std::vector<campaign::CaseRecord> records(static_cast<std::size_t>(cases));
   double simulated_s = 0.0;
   // Polled between cases: a pending Ctrl-C, looked for on the calling thread when it is

@@ -186,6 +186,10 @@ std::string PaperFiguresTable(const std::vector<PaperFigureRow>& rows) {
   return out;
 }
 
+std::string SummaryJson(const campaign::CampaignSummary& s, const CampaignRun& run) {
+  return io::WriteJson(io::CampaignSummaryJson(s, run)) + "\n";
+}
+
 std::string SummaryTable(const campaign::CampaignSummary& s, const CampaignRun& run) {
   std::string out = fmt::format(
       "campaign: {} cases, seed {}; this run: {} cases on {} thread{} in {:.2f} s wall ({:.0f} "

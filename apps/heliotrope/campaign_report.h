@@ -1,6 +1,6 @@
 #pragma once
-// The campaign summary as the table the command prints (summary.json is io/campaign_json.h); the
-// report's table of the paper's figures beside this run's (docs/report.md).
+// The campaign summary as summary.json (io/campaign_json.h) and as the table the command prints;
+// the report's table of the paper's figures beside this run's (docs/report.md).
 
 #include <cstdint>
 #include <optional>
@@ -20,6 +20,8 @@ namespace heliotrope::cli {
 using io::CampaignRun;
 using io::RerunCommand;
 
+/// summary.json's text (io::CampaignSummaryJson) and its newline.
+std::string SummaryJson(const campaign::CampaignSummary& summary, const CampaignRun& run);
 std::string SummaryTable(const campaign::CampaignSummary& summary, const CampaignRun& run);
 
 /// One figure the paper prints (study/paper_figures.h) beside the one this run measured.

@@ -47,8 +47,7 @@ void RunAll(const CampaignOptions& o, const io::Config& config, std::uint64_t se
 void Finish(const CampaignOptions& o, const io::CampaignStore& store, const CampaignRun& run,
             int ranks) {
   const campaign::CampaignSummary summary = campaign::Summarize(store.records());
-  WriteFileAtomically(store.summary_json(),
-                      io::WriteJson(io::CampaignSummaryJson(summary, run)) + "\n");
+  WriteFileAtomically(store.summary_json(), SummaryJson(summary, run));
   fmt::print("{}", SummaryTable(summary, run));
   if (ranks > 1) fmt::print("({} MPI ranks of {} threads each)\n", ranks, o.threads);
   if (summary.internal_failures > 0) {

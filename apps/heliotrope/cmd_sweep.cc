@@ -158,8 +158,7 @@ std::optional<campaign::CampaignSummary> RunPoint(const SweepOptions& o, const P
   campaign::CampaignSummary summary = campaign::Summarize(store.records());
   std::error_code error;  // a point finished earlier keeps its summary.json (and its timing)
   if (!todo.empty() || !std::filesystem::exists(store.summary_json(), error))
-    WriteFileAtomically(store.summary_json(),
-                        io::WriteJson(io::CampaignSummaryJson(summary, run)) + "\n");
+    WriteFileAtomically(store.summary_json(), SummaryJson(summary, run));
   return summary;
 }
 
