@@ -431,6 +431,7 @@ AlbedoView MakeAlbedoView(const Eigen::Vector3d& body_S, const Eigen::Vector3d& 
 
 sensor::Currents PointBodyCurrents(const sensor::PyramidSensor& sensor, const AlbedoView& view,
                                    double albedo) {
+  if (NothingLitInView(view)) return {0.0, 0.0, 0.0, 0.0};  // not the phase law's trace near g = π
   const double cos_g = std::clamp(-view.sun_S.dot(view.body_S), -1.0, 1.0), g = std::acos(cos_g);
   const double k = view.sin_angular_radius;
   const double flux = 2.0 / 3.0 * albedo * k * k * (std::sin(g) + (kPi - g) * cos_g) / kPi;
@@ -443,12 +444,12 @@ sensor::Currents ReflectedCurrents(const sensor::PyramidSensor& sensor, const Al
                                    double albedo, const AlbedoQuadrature& quadrature) {
   // Checked first, whatever the geometry (IntegrateDisc checks it again).
   GaussRule(quadrature.ring_points, "ring_points"), GaussRule(quadrature.arc_points, "arc_points");
-  if (NothingLitInView(view)) return {0.0, 0.0, 0.0, 0.0};  // a point body's phase law too
   if (albedo * view.sin_angular_radius * view.sin_angular_radius <= kPointBodyMax &&
       quadrature.ring_points == AlbedoQuadrature{}.ring_points &&
       quadrature.arc_points == AlbedoQuadrature{}.arc_points) {
-    return PointBodyCurrents(sensor, view, albedo);
+    return PointBodyCurrents(sensor, view, albedo);  // 0 where NothingLitInView
   }
+  if (NothingLitInView(view)) return {0.0, 0.0, 0.0, 0.0};
   sensor::Currents currents{0.0, 0.0, 0.0, 0.0};
   const Eigen::Vector3d u = -view.body_S;
   // (The Sun more than 90° + γ_m from the zenith, lighting no visible point, is NothingLitInView.)

@@ -93,7 +93,7 @@ inline constexpr double kPointBodyMax = 2e-4;
 
 /// [I_max] A far body as a point at its centre's direction, the flux of Lambert's sphere at the
 /// phase angle g (cos g = −sun·body), (2/3) ρ (R/d)² (sin g + (π − g) cos g) / π, times the
-/// cell's answer to the Sun there.
+/// cell's answer to the Sun there; exactly 0 where NothingLitInView.
 sensor::Currents PointBodyCurrents(const sensor::PyramidSensor& sensor, const AlbedoView& view,
                                    double albedo);
 
@@ -247,8 +247,8 @@ class ReflectedLightCache {
   long integrations_ = 0, lookups_ = 0, unlit_ = 0, calls_ = 0;
 };
 
-/// No lit point of the body is in the sensor's view, so that ReflectedCurrents is exactly 0 (a
-/// point body's too, whose phase law would otherwise leave a trace of light at g near π): the
+/// No lit point of the body is in the sensor's view, so that ReflectedCurrents is exactly 0
+/// (PointBodyCurrents too, whose phase law would otherwise leave a trace of light at g near π): the
 /// Sun is behind the body's disc (sun · body ≥ √(1 − k²), k = R/d: the Sun lights no point the
 /// spacecraft sees), or the whole disc is behind the sensor (body · X ≤ −k).
 bool NothingLitInView(const AlbedoView& view);
