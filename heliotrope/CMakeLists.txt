@@ -45,6 +45,8 @@ add_library(heliotrope
   environment/environment.cc
   fault/fault.cc
   fault/fdir.cc
+  hil/packets.cc
+  hil/split.cc
 )
 add_library(heliotrope::heliotrope ALIAS heliotrope)
 target_include_directories(heliotrope PUBLIC $<BUILD_INTERFACE:${HELIOTROPE_INCLUDE_DIR}>

@@ -69,3 +69,37 @@ failures = open(failures_path, "rb").read() if os.path.exists(failures_path) els
 write("cases_csv", "campaign", cases + b"\0" + failures)
 write("cases_csv", "cut", cases[: len(cases) * 2 // 3])
 write("cases_csv", "header_only", cases.split(b"\n")[0] + b"\n")
+
+# hil_packets: CCSDS packets built here with the layout of docs/hil.md (big-endian, a
+# CRC-16/CCITT-FALSE last, which binascii.crc_hqx with 0xFFFF computes), and damaged ones.
+import binascii
+
+
+def packet(command, apid, sequence, payload):
+    header = struct.pack(">HHH", (0x1000 if command else 0) | apid, 0xC000 | sequence,
+                         len(payload) + 2 - 1)
+    body = header + payload
+    return body + struct.pack(">H", binascii.crc_hqx(body, 0xFFFF))
+
+
+telemetry = packet(False, 0x0A0, 7, struct.pack(">Iq4d4I3dHBB", 1234, 123_400_000_000,
+                                                0.31, 0.0, 0.25, 1.0, 1269, 0, 1024, 4095,
+                                                1e-3, -2e-3, 0.0, 1, 12, 0))
+def command_payload(thrusters, on_times, detections=()):
+    """cycle, thrusters, mode, commanded, status, lit, excluded face, testing, detections,
+    FDIR flags, closed valves, 24 on-times, the estimate, 8 detections."""
+    head = struct.pack(">IBBBBBbbBHI", 1234, thrusters, 2, 1, 0, 3, -1, -1, len(detections), 0, 0)
+    times = struct.pack(">24d", *on_times, *([0.0] * (24 - len(on_times))))
+    sun = struct.pack(">3d", 0.6, 0.8, 0.0)
+    events = b"".join(struct.pack(">BBBBd", *d, ) for d in detections)
+    events += bytes(12 * (8 - len(detections)))
+    return head + times + sun + events
+
+
+command = packet(True, 0x0A1, 7, command_payload(12, [0.1, 0, 0, 0, 0, 0.0375],
+                                                 [(0, 2, 1, 0, 35.3)]))
+write("hil_packets", "telemetry", telemetry)
+write("hil_packets", "command", command)
+write("hil_packets", "telemetry_bad_crc", telemetry[:-1] + bytes([telemetry[-1] ^ 1]))
+write("hil_packets", "command_short", command[:100])
+write("hil_packets", "command_nan", packet(True, 0x0A1, 0, command_payload(1, [float("nan")])))

@@ -75,11 +75,14 @@ class CycleStage {
 };
 
 /// The stages of docs/control.md: the true Sun and the sensors; the estimator and the guard;
-/// the controller and its pulses; the body carried through the cycle (which ends the run as
-/// a failure when it diverges).
+/// the controller, its pulses and the thruster monitor; the thrusters' injected faults and
+/// closed valves acting on the pulses; the body carried through the cycle (which ends the
+/// run as a failure when it diverges). Estimate and command are the flight software's, the
+/// others the plant's (docs/hil.md splits them across a socket).
 const CycleStage& SenseStage();
 const CycleStage& EstimateStage();
 const CycleStage& CommandStage();
+const CycleStage& ActuateStage();
 const CycleStage& PropagateStage();
 
 /// Sees every cycle after the command stage, before propagation; at the end writes what it

@@ -29,7 +29,7 @@ RunState::RunState(const SpacecraftModel& model)
       albedo(AlbedoCaches(model)) {}
 
 std::vector<const CycleStage*> SimulationRun::DefaultStages() {
-  return {&SenseStage(), &EstimateStage(), &CommandStage()};
+  return {&SenseStage(), &EstimateStage(), &CommandStage(), &ActuateStage()};
 }
 
 SimulationRun::SimulationRun(std::shared_ptr<const SpacecraftModel> model,

@@ -3,9 +3,9 @@
 /// composed"). The model is immutable and shared; the run owns all that changes: RunState
 /// (time, attitude and rates, the gyro's held sample, the estimator's and the controller's
 /// state, the random generator, the thruster tally, the pulse buffer). Each cycle is a short
-/// sequence of stages — sense, estimate, command — that fill in a Cycle, then the observers
-/// (error statistics, mode log, success monitor, trace) see it, then propagate carries the
-/// body to the next cycle. After set-up nothing in a cycle allocates.
+/// sequence of stages — sense, estimate, command, actuate — that fill in a Cycle, then the
+/// observers (error statistics, mode log, success monitor, trace) see it, then propagate carries
+/// the body to the next cycle. After set-up nothing in a cycle allocates.
 
 #include <functional>
 #include <memory>
@@ -23,7 +23,7 @@ namespace heliotrope::sim {
 /// Only set-up and Result allocate.
 class SimulationRun {
  public:
-  /// The default sequence: sense, estimate, command (propagate always comes last).
+  /// The default sequence: sense, estimate, command, actuate (propagate always comes last).
   static std::vector<const CycleStage*> DefaultStages();
 
   /// `trace` (optional) receives every cycle's row.

@@ -182,9 +182,7 @@ class Estimate final : public CycleStage {
 // The control law and its thruster pulses (around the valves the FDIR has closed and with
 // the groups' effectiveness it believes); with control off, no pulses. A coasting estimate
 // (the tracking estimator through an eclipse) is steered by like an estimate. The FDIR's
-// thruster monitor sees the commands; then the thrusters' injected faults act, whether or
-// not the controller ran (a stuck-on thruster fires regardless), and a closed valve stops
-// its thruster, stuck on or not.
+// thruster monitor sees the commands.
 class Command final : public CycleStage {
  public:
   void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
@@ -195,19 +193,7 @@ class Command final : public CycleStage {
     // The monitor sees the pulses as commanded, before the plant's faults and closed valves.
     fault::MonitorThrusters(
         model.fdir, cycle->t_s, state->gyro_sampled, state->w_meas_B,
-        std::span(state->pulses.data(), static_cast<std::size_t>(state->n_pulses)),
-        &state->fdir);
-    if (model.faults.thrusters) [[unlikely]] {
-      fault::ApplyThrusterFaults(model.scenario.faults, cycle->t_s, model.scenario.control.period_s,
-                                 state->pulses, &state->n_pulses);
-    }
-    if (state->fdir.closed != 0) [[unlikely]] {
-      const std::uint32_t closed = state->fdir.closed;
-      const auto end = std::remove_if(
-          state->pulses.begin(), state->pulses.begin() + state->n_pulses,
-          [closed](const dynamics::Pulse& p) { return (closed >> p.thruster & 1U) != 0; });
-      state->n_pulses = static_cast<int>(end - state->pulses.begin());
-    }
+        std::span(state->pulses.data(), static_cast<std::size_t>(state->n_pulses)), &state->fdir);
   }
 
  private:
@@ -224,6 +210,26 @@ class Command final : public CycleStage {
         &state->controller);
     cycle->mode = out.mode;
     state->n_pulses = model.controller.Pulses(out, state->pulses);
+  }
+};
+
+// The thrusters as commanded, then the injected faults, which act whether or not the
+// controller ran (a stuck-on thruster fires regardless); a closed valve stops its thruster,
+// stuck on or not.
+class Actuate final : public CycleStage {
+ public:
+  void Run(const SpacecraftModel& model, RunState* state, Cycle* cycle) const override {
+    if (model.faults.thrusters) [[unlikely]] {
+      fault::ApplyThrusterFaults(model.scenario.faults, cycle->t_s, model.scenario.control.period_s,
+                                 state->pulses, &state->n_pulses);
+    }
+    if (state->fdir.closed != 0) [[unlikely]] {
+      const std::uint32_t closed = state->fdir.closed;
+      const auto end = std::remove_if(
+          state->pulses.begin(), state->pulses.begin() + state->n_pulses,
+          [closed](const dynamics::Pulse& p) { return (closed >> p.thruster & 1U) != 0; });
+      state->n_pulses = static_cast<int>(end - state->pulses.begin());
+    }
   }
 };
 
@@ -274,6 +280,10 @@ const CycleStage& EstimateStage() {
 }
 const CycleStage& CommandStage() {
   static const Command stage;
+  return stage;
+}
+const CycleStage& ActuateStage() {
+  static const Actuate stage;
   return stage;
 }
 const CycleStage& PropagateStage() {
