@@ -20,6 +20,8 @@ add_executable(heliotrope_cli
   cmd_environment.cc
   cmd_albedo.cc
   campaign_report.cc
+  hil_link.cc
+  cmd_hil.cc
 )
 set_target_properties(heliotrope_cli PROPERTIES OUTPUT_NAME heliotrope
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

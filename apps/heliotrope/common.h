@@ -177,5 +177,7 @@ void AddEphemerisCommand(CLI::App& app);
 void AddEnvironmentCommand(CLI::App& app);
 void AddAlbedoCommand(CLI::App& app);
 void AddAlbedoOrbitCommand(CLI::App& app);
+void AddPlantCommand(CLI::App& app);
+void AddFswCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

@@ -65,6 +65,8 @@ void AddCommands(CLI::App& app) {
   AddEnvironmentCommand(app);
   AddAlbedoCommand(app);
   AddAlbedoOrbitCommand(app);
+  AddPlantCommand(app);
+  AddFswCommand(app);
 }
 
 // CLI11 would call an unknown command a missing one; say what was typed instead.

@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <string>
+
+#include "heliotrope/control/controller.h"
+#include "heliotrope/fault/fault.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/study/paper_figures.h"
 
@@ -85,6 +90,48 @@ std::string ReadingsText(const std::vector<study::ReadingResult>& readings, doub
       fmt::format("{:g} / {:g}", study::kPaperBandAlphaErrDeg, study::kPaperBandPhiErrDeg), "lower",
       "in the band", "yes");
   return out;
+}
+
+void PrintRun(const io::Config& config, const sim::RunResult& result, double wall_s) {
+  fmt::print("{} after {} s simulated ({:.3f} s wall, {:.3g} simulated s per wall s)\n",
+             result.success ? "SUCCESS" : "FAILURE", result.sim_time_s, wall_s,
+             result.sim_time_s / wall_s);
+  if (!result.failure.empty()) fmt::print("internal failure: {}\n", result.failure);
+  if (result.acquisition_time_s)
+    fmt::print("acquisition (start of the success window): {} s\n", *result.acquisition_time_s);
+  fmt::print(
+      "fuel {:.6f} kg in {} thruster pulses; final pointing error {:.4f} deg, largest rate {:.5f} "
+      "deg/s\n",
+      result.fuel_kg, result.pulses, RadToDeg(result.final_pointing_err_rad),
+      RadToDeg(result.final_rate_rad_s));
+  fmt::print(
+      "largest recovery errors: alpha {:.3f} deg, phi {:.3f} deg (phi counted where alpha >= {} "
+      "deg)\n",
+      RadToDeg(result.max_alpha_err_rad), RadToDeg(result.max_phi_err_rad),
+      RadToDeg(config.scenario.phi_err_min_alpha_rad));
+  if (result.inconsistent_readings > 0) {
+    fmt::print(
+        "{} control cycle{} with an inconsistent reading (no Sun direction fits it; not "
+        "steered by)\n",
+        result.inconsistent_readings, result.inconsistent_readings == 1 ? "" : "s");
+  }
+  if (result.max_albedo_current > 0.0) {
+    fmt::print("largest current of light reflected by the Moon or the Earth: {:.4g} I_max on a "
+               "cell (trace.csv, albedo_1..4)\n",
+               result.max_albedo_current);
+  }
+  for (const fault::FdirEvent& e : result.fdir_events) {
+    fmt::print("fault management: {}{} suspected at {} s{}\n", fault::ComponentName(e.component),
+               e.index > 0 ? fmt::format(" {}", e.index) : std::string(), e.detected_s,
+               e.isolated ? ", isolated" : ", not isolated");
+  }
+  constexpr std::size_t kShown = 12;
+  fmt::print("{} mode change{}:", result.modes.size(), result.modes.size() == 1 ? "" : "s");
+  for (std::size_t k = 0; k < std::min(kShown, result.modes.size()); ++k) {
+    fmt::print(" {} s {};", result.modes[k].t_s, control::ModeName(result.modes[k].mode));
+  }
+  if (result.modes.size() > kShown) fmt::print(" ... (all in trace.csv, column mode)");
+  fmt::print("\n");
 }
 
 }  // namespace heliotrope::cli

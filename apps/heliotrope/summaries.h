@@ -1,10 +1,13 @@
 #pragma once
-// The plain-text summaries of the two studies, shared by their commands and `studies`.
+// The plain-text summaries of the two studies, shared by their commands and `studies`, and
+// of one run, shared by `simulate` and `plant`.
 
 #include <string>
 #include <vector>
 
+#include "heliotrope/io/config.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
+#include "heliotrope/sim/simulation.h"
 #include "heliotrope/study/characteristic.h"
 #include "heliotrope/study/error_map.h"
 #include "heliotrope/study/paper_readings.h"
@@ -22,5 +25,9 @@ std::string ErrorMapSummaryText(const sensor::PyramidSensor& sensor,
 /// whole map peaks, whether both peaks lie in the band), in degrees, then the paper's row.
 /// `alpha_m_deg` is the sensor's α_M, which places the band.
 std::string ReadingsText(const std::vector<study::ReadingResult>& readings, double alpha_m_deg);
+
+/// Prints the run in words: the outcome, fuel, errors, the fault management's decisions and
+/// the first mode changes.
+void PrintRun(const io::Config& config, const sim::RunResult& result, double wall_s);
 
 }  // namespace heliotrope::cli

@@ -1,0 +1,333 @@
+// `heliotrope plant` and `heliotrope fsw`: the simulation split across a socket for a bench
+// (docs/hil.md). The plant runs the spacecraft, its environment, sensors and thrusters and
+// listens; the flight software (ours here, or a team's own) connects and answers each
+// cycle's telemetry with the cycle's command.
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "apps/heliotrope/common.h"
+#include "apps/heliotrope/hil_link.h"
+#include "apps/heliotrope/process.h"
+#include "apps/heliotrope/summaries.h"
+#include "heliotrope/io/json.h"
+#include "heliotrope/io/run_json.h"
+#include "heliotrope/io/trace_csv.h"
+#include "heliotrope/sim/run.h"
+
+namespace heliotrope::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// [bytes] The trace is written in pieces of about this size.
+constexpr std::size_t kTraceChunkBytes = 1 << 18;
+
+// The largest --speed and --timeout.
+constexpr double kMaxSpeed = 1e4;
+constexpr double kMaxTimeoutS = 86400.0;
+
+struct PlantOptions {
+  ConfigOptions config;
+  std::string listen;
+  std::string mode = "lockstep";
+  double speed = 1.0;
+  double timeout_s = 10.0;
+  std::optional<double> deadline_ms;
+  std::optional<std::string> out;
+  bool json = false;
+};
+
+struct FswOptions {
+  ConfigOptions config;
+  std::string connect;
+  double timeout_s = 10.0;
+  bool json = false;
+};
+
+CLI::Validator PositiveUpTo(double most) {
+  return CLI::Validator(
+      [most](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value = 0.0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || !(value > 0.0 && value <= most))
+          return fmt::format("'{}' is not allowed: a number > 0 and <= {}", text, most);
+        return "";
+      },
+      fmt::format("(0, {}]", most));
+}
+
+void AddTimeoutOption(CLI::App& command, double& timeout_s, std::string_view what) {
+  command.add_option("--timeout", timeout_s, fmt::format("[s] {} (default 10)", what))
+      ->check(PositiveUpTo(kMaxTimeoutS));
+}
+
+// The trace as the run goes, in constant memory; Commit writes what was flown, also when
+// the link stopped the run.
+class TraceFile {
+ public:
+  explicit TraceFile(const std::string& path) : file_(path) {
+    chunk_ = std::string(io::kTraceHeader) + "\n";
+    chunk_.reserve(kTraceChunkBytes + 4096);
+  }
+  void Add(const sim::TraceRow& row) {
+    io::AppendTraceRow(row, &chunk_);
+    if (chunk_.size() >= kTraceChunkBytes) {
+      file_.Write(chunk_);
+      chunk_.clear();
+    }
+  }
+  void Commit() {
+    file_.Write(chunk_);
+    file_.Commit();
+  }
+
+ private:
+  AtomicFile file_;
+  std::string chunk_;
+};
+
+void RunPlant(const PlantOptions& options) {
+  const io::Config config = Load(options.config);
+  const sockaddr_in listen = EndpointOption("--listen", options.listen);
+  PlantLinkOptions link_options;
+  link_options.mode = options.mode == "realtime" ? PlantMode::kRealtime : PlantMode::kLockstep;
+  link_options.speed = options.speed;
+  link_options.timeout_s = options.timeout_s;
+  const double period_s = config.scenario.control.period_s;
+  // By default a command is due within half the cycle, as the wall clock runs it.
+  link_options.deadline_s =
+      options.deadline_ms ? *options.deadline_ms / 1e3 : 0.5 * period_s / options.speed;
+  if (options.deadline_ms && link_options.mode != PlantMode::kRealtime)
+    throw UsageError("--deadline-ms goes with --mode realtime");
+  const auto model = sim::BuildSpacecraftModel(config.scenario);
+  if (options.out) EnsureFolder(*options.out);
+  std::optional<TraceFile> trace;
+  if (options.out) trace.emplace(*options.out + "/trace.csv");
+
+  const WatchInterrupts watch;
+  UdpPlantLink link(model, listen, link_options);
+  Note(fmt::format("plant: listening on {} ({}{}); waiting for the flight software\n",
+                   EndpointText(link.local()), options.mode,
+                   link_options.mode == PlantMode::kRealtime
+                       ? fmt::format(", speed {}, deadline {} ms", options.speed,
+                                     link_options.deadline_s * 1e3)
+                       : std::string()));
+  const hil::FlightLinkStage stage(&link);
+  std::function<void(const sim::TraceRow&)> on_row;
+  if (trace) on_row = [&trace](const sim::TraceRow& row) { trace->Add(row); };
+  sim::SimulationRun run(model, on_row, hil::PlantStages(stage));
+  std::string stopped;
+  bool interrupted = false;
+  Clock::time_point start = Clock::now();
+  try {
+    link.AwaitFlightSoftware();
+    start = Clock::now();  // the figures count from the first cycle
+    while (run.Step()) {
+      if (Interrupted()) throw LinkStopped("interrupted", true);
+    }
+  } catch (const LinkStopped& e) {
+    stopped = e.what();
+    interrupted = e.interrupted();
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::int64_t end_ns = run.state().t_ns;
+  link.Finish(static_cast<std::uint32_t>(end_ns / model->period_ns) + 1, end_ns);
+  if (trace) trace->Commit();
+  const sim::RunResult result = run.Result();
+  const long cycles = end_ns / model->period_ns + 1;
+  io::Json report = link.Report();
+  report["completed"] = stopped.empty();
+  report["stopped"] = stopped.empty() ? io::Json(nullptr) : io::Json(stopped);
+  report["wall_s"] = wall_s;
+  report["cycles_per_s"] = static_cast<double>(cycles) / wall_s;
+  if (options.json) {
+    io::Json summary = io::RunSummaryJson(config.scenario, result);
+    summary["link"] = report;
+    fmt::print("{}\n", io::WriteJson(summary));
+  } else {
+    PrintRun(config, result, wall_s);
+    fmt::print("link: {} commands applied, {} missed at the deadline, {} packets rejected\n",
+               report["commands_applied"].get<long>(), report["deadline_misses"].get<long>(),
+               link.rejected_total());
+    if (options.out) fmt::print("wrote {}/trace.csv\n", *options.out);
+  }
+  if (!stopped.empty()) {
+    Note(fmt::format("heliotrope plant: stopped at t = {} s: {}{}\n",
+                     static_cast<double>(end_ns) / 1e9, stopped,
+                     options.out ? fmt::format("; {}/trace.csv holds the cycles flown", *options.out)
+                                 : std::string()));
+    throw ExitRequest{interrupted ? 130 : 1};
+  }
+}
+
+// The flight software's end: the hello until the plant's first telemetry, then one command
+// per telemetry, until the plant's last packet. Its figures, as JSON.
+io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
+                           std::shared_ptr<const sim::SpacecraftModel> model) {
+  hil::FlightSoftware software(std::move(model));
+  UdpSocket socket;
+  socket.Connect(plant);
+  hil::Command hello;
+  hello.cycle = kHelloCycle;
+  const auto hello_packet = hil::EncodeCommand(hello, 0);
+  std::uint16_t sequence = 1;
+  SequenceCheck sequences;
+  RejectCounts rejected;
+  long answered = 0;
+  std::optional<std::uint32_t> last_cycle;
+  std::vector<std::uint8_t> buffer;
+  std::string stopped;
+  bool interrupted = false, finished = false;
+  const auto timeout = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(options.timeout_s));
+  const auto hello_every = std::chrono::milliseconds(200);
+  const Clock::time_point start = Clock::now();
+  Clock::time_point heard = start;  // the last packet from the plant (the start: none yet)
+  bool connected = false;
+  try {
+    socket.Send(hello_packet.data(), hello_packet.size());
+    while (!finished) {
+      const Clock::time_point now = Clock::now();
+      if (now - heard > timeout) {
+        throw LinkStopped(
+            connected ? fmt::format("no telemetry from the plant at {} within {} s (--timeout): "
+                                    "it stopped or the link is lost",
+                                    EndpointText(plant), options.timeout_s)
+                      : fmt::format("no plant answered at {} within {} s (--timeout): start "
+                                    "`heliotrope plant --listen {}` first",
+                                    EndpointText(plant), options.timeout_s, EndpointText(plant)),
+            false);
+      }
+      sockaddr_in from{};
+      if (!socket.Receive(connected ? heard + timeout : std::min(heard + timeout, now + hello_every),
+                          &buffer, &from)) {
+        if (!connected) socket.Send(hello_packet.data(), hello_packet.size());
+        continue;
+      }
+      const hil::Decoded<hil::Telemetry> got = hil::DecodeTelemetry(buffer);
+      if (got.fault != hil::PacketFault::kNone) {
+        ++rejected.fault[static_cast<std::size_t>(got.fault)];
+        continue;
+      }
+      switch (sequences.See(got.sequence)) {
+        case SequenceCheck::Verdict::kNext:
+          break;
+        case SequenceCheck::Verdict::kGap:
+          ++rejected.gap;
+          continue;
+        case SequenceCheck::Verdict::kDuplicate:
+          ++rejected.duplicate;
+          continue;
+        case SequenceCheck::Verdict::kOld:
+          ++rejected.old;
+          continue;
+      }
+      connected = true;
+      heard = Clock::now();
+      if ((got.payload.status & hil::kStatusLast) != 0) {
+        finished = true;
+      } else if (last_cycle && got.payload.cycle <= *last_cycle) {
+        ++rejected.old;
+      } else {
+        const auto packet = hil::EncodeCommand(software.Step(got.payload), sequence);
+        sequence = static_cast<std::uint16_t>((sequence + 1) % hil::kSequenceModulus);
+        socket.Send(packet.data(), packet.size());
+        last_cycle = got.payload.cycle;
+        ++answered;
+      }
+    }
+  } catch (const LinkStopped& e) {
+    stopped = e.what();
+    interrupted = e.interrupted();
+  }
+  return {{"plant", EndpointText(plant)},
+          {"commands_sent", answered},
+          {"rejected", rejected.ToJson()},
+          {"rejected_total", rejected.Total()},
+          {"completed", finished},
+          {"stopped", stopped.empty() ? io::Json(nullptr) : io::Json(stopped)},
+          {"interrupted", interrupted},
+          {"wall_s", std::chrono::duration<double>(Clock::now() - start).count()}};
+}
+
+void RunFsw(const FswOptions& options) {
+  const io::Config config = Load(options.config);
+  const sockaddr_in plant = EndpointOption("--connect", options.connect);
+  if (plant.sin_port == 0) throw UsageError("--connect needs the plant's port (not 0)");
+  const WatchInterrupts watch;
+  const io::Json report =
+      FlyFlightSoftware(options, plant, sim::BuildSpacecraftModel(config.scenario));
+  if (options.json) {
+    fmt::print("{}\n", io::WriteJson(report));
+  } else {
+    fmt::print("flight software: {} commands sent to the plant at {}, {} packets rejected; {}\n",
+               report["commands_sent"].get<long>(), EndpointText(plant),
+               report["rejected_total"].get<long>(),
+               report["completed"].get<bool>() ? "the run is over" : "stopped");
+  }
+  if (!report["completed"].get<bool>()) {
+    Note(fmt::format("heliotrope fsw: {}\n", report["stopped"].get<std::string>()));
+    throw ExitRequest{report["interrupted"].get<bool>() ? 130 : 1};
+  }
+}
+
+}  // namespace
+
+void AddPlantCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "plant",
+      "The spacecraft, its environment, sensors and thrusters for a bench: sends each cycle's "
+      "telemetry to a flight software over UDP and applies its command (docs/hil.md)");
+  auto options = std::make_shared<PlantOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--listen", options->listen, "HOST:PORT to listen on (port 0: any free one)")
+      ->required();
+  command
+      ->add_option("--mode", options->mode,
+                   "lockstep: wait for each command; realtime: pace the cycles at the wall "
+                   "clock and use the command that came by the deadline")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  command->add_option("--speed", options->speed,
+                      "realtime: simulated seconds per wall-clock second (default 1)")
+      ->check(PositiveUpTo(kMaxSpeed));
+  command->add_option("--deadline-ms", options->deadline_ms,
+                      "realtime: [ms] a command later than this after its telemetry is missed "
+                      "(default: half the cycle at --speed)")
+      ->check(PositiveUpTo(kMaxTimeoutS * 1e3));
+  AddTimeoutOption(*command, options->timeout_s,
+                   "the longest wait for the flight software to connect and, in lockstep, for "
+                   "each command");
+  command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");
+  command->add_flag("--json", options->json,
+                    "Print simulate --json's summary, with the link's figures under \"link\"");
+  AddEstimatorOption(*command, options->config);
+  command->callback([options] { RunPlant(*options); });
+}
+
+void AddFswCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "fsw",
+      "The estimator, guidance, controller and fault management as an external flight "
+      "software: connects to `heliotrope plant` over UDP and commands each cycle (docs/hil.md)");
+  auto options = std::make_shared<FswOptions>();
+  AddConfigOptions(*command, options->config);
+  command->add_option("--connect", options->connect, "The plant's HOST:PORT")->required();
+  AddTimeoutOption(*command, options->timeout_s,
+                   "the longest wait for the plant to answer and for each telemetry packet");
+  command->add_flag("--json", options->json, "Print the link's figures as one JSON object");
+  AddEstimatorOption(*command, options->config);
+  command->callback([options] { RunFsw(*options); });
+}
+
+}  // namespace heliotrope::cli
