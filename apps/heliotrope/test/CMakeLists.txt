@@ -52,3 +52,16 @@ heliotrope_test(cli_albedo_test cli_albedo_test.cc)
 target_compile_definitions(cli_albedo_test PRIVATE HELIOTROPE_CLI="$<TARGET_FILE:heliotrope_cli>")
 target_link_libraries(cli_albedo_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_albedo_test heliotrope_cli)
+# plant and fsw over the loopback, with a proxy that damages packets (Debian's python3 and
+# pytest; tools/hil/fsw_client.py's packets).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME cli_hil
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli_hil_test.py)
+  set_tests_properties(cli_hil PROPERTIES ENVIRONMENT "HELIOTROPE_CLI=$<TARGET_FILE:heliotrope_cli>"
+                       TIMEOUT 600)
+endif()
