@@ -4,11 +4,18 @@
 // UseRealTime()): the run is single-threaded, so on an idle core CPU and wall time agree, and on
 // a shared machine CPU time leaves out the time spent waiting for a core. Whole-process wall
 // times, and the comparison with NASA 42, are in docs/performance.md.
+//
+// BM_TestTurnTo3600sSplit flies the same run split as on a bench (heliotrope/hil/split.h): the
+// plant's stages and the flight software's, every cycle's telemetry and command encoded and
+// decoded, with no socket between them: what the packets cost.
 
 #include <benchmark/benchmark.h>
 
+#include "heliotrope/hil/split.h"
 #include "heliotrope/math/angles.h"
+#include "heliotrope/sim/run.h"
 #include "heliotrope/sim/simulation.h"
+#include "heliotrope/sim/spacecraft_model.h"
 
 namespace heliotrope {
 namespace {
@@ -36,6 +43,28 @@ void BM_TestTurnTo3600s(benchmark::State& state) {
   Run(state, s);
 }
 BENCHMARK(BM_TestTurnTo3600s)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+void BM_TestTurnTo3600sSplit(benchmark::State& state) {
+  sim::Scenario s = TestTurn();
+  s.stop_at_success = false;
+  const auto model = sim::BuildSpacecraftModel(s);
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    hil::InProcessLink link(model);
+    const hil::FlightLinkStage stage(&link);
+    sim::SimulationRun run(model, {}, hil::PlantStages(stage));
+    while (run.Step()) {
+    }
+    const sim::RunResult r = run.Result();
+    simulated_s += r.sim_time_s;
+    benchmark::DoNotOptimize(r.fuel_kg);
+  }
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TestTurnTo3600sSplit)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

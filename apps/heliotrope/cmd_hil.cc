@@ -117,12 +117,12 @@ void RunPlant(const PlantOptions& options) {
 
   const WatchInterrupts watch;
   UdpPlantLink link(model, listen, link_options);
-  Note(fmt::format("plant: listening on {} ({}{}); waiting for the flight software\n",
-                   EndpointText(link.local()), options.mode,
-                   link_options.mode == PlantMode::kRealtime
-                       ? fmt::format(", speed {}, deadline {} ms", options.speed,
-                                     link_options.deadline_s * 1e3)
-                       : std::string()));
+  Note(fmt::format(
+      "plant: listening on {} ({}{}); waiting for the flight software\n",
+      EndpointText(link.local()), options.mode,
+      link_options.mode == PlantMode::kRealtime
+          ? fmt::format(", speed {}, deadline {} ms", options.speed, link_options.deadline_s * 1e3)
+          : std::string()));
   const hil::FlightLinkStage stage(&link);
   std::function<void(const sim::TraceRow&)> on_row;
   if (trace) on_row = [&trace](const sim::TraceRow& row) { trace->Add(row); };
@@ -163,10 +163,10 @@ void RunPlant(const PlantOptions& options) {
     if (options.out) fmt::print("wrote {}/trace.csv\n", *options.out);
   }
   if (!stopped.empty()) {
-    Note(fmt::format("heliotrope plant: stopped at t = {} s: {}{}\n",
-                     static_cast<double>(end_ns) / 1e9, stopped,
-                     options.out ? fmt::format("; {}/trace.csv holds the cycles flown", *options.out)
-                                 : std::string()));
+    Note(fmt::format(
+        "heliotrope plant: stopped at t = {} s: {}{}\n", static_cast<double>(end_ns) / 1e9, stopped,
+        options.out ? fmt::format("; {}/trace.csv holds the cycles flown", *options.out)
+                    : std::string()));
     throw ExitRequest{interrupted ? 130 : 1};
   }
 }
@@ -189,8 +189,8 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
   std::vector<std::uint8_t> buffer;
   std::string stopped;
   bool interrupted = false, finished = false;
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(options.timeout_s));
+  const auto timeout =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.timeout_s));
   const auto hello_every = std::chrono::milliseconds(200);
   const Clock::time_point start = Clock::now();
   Clock::time_point heard = start;  // the last packet from the plant (the start: none yet)
@@ -210,8 +210,9 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
             false);
       }
       sockaddr_in from{};
-      if (!socket.Receive(connected ? heard + timeout : std::min(heard + timeout, now + hello_every),
-                          &buffer, &from)) {
+      if (!socket.Receive(
+              connected ? heard + timeout : std::min(heard + timeout, now + hello_every), &buffer,
+              &from)) {
         if (!connected) socket.Send(hello_packet.data(), hello_packet.size());
         continue;
       }
@@ -298,12 +299,14 @@ void AddPlantCommand(CLI::App& app) {
                    "lockstep: wait for each command; realtime: pace the cycles at the wall "
                    "clock and use the command that came by the deadline")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  command->add_option("--speed", options->speed,
-                      "realtime: simulated seconds per wall-clock second (default 1)")
+  command
+      ->add_option("--speed", options->speed,
+                   "realtime: simulated seconds per wall-clock second (default 1)")
       ->check(PositiveUpTo(kMaxSpeed));
-  command->add_option("--deadline-ms", options->deadline_ms,
-                      "realtime: [ms] a command later than this after its telemetry is missed "
-                      "(default: half the cycle at --speed)")
+  command
+      ->add_option("--deadline-ms", options->deadline_ms,
+                   "realtime: [ms] a command later than this after its telemetry is missed "
+                   "(default: half the cycle at --speed)")
       ->check(PositiveUpTo(kMaxTimeoutS * 1e3));
   AddTimeoutOption(*command, options->timeout_s,
                    "the longest wait for the flight software to connect and, in lockstep, for "

@@ -57,8 +57,9 @@ sockaddr_in EndpointOption(const std::string& option, const std::string& text) {
   };
   if (colon == std::string::npos || colon == 0) throw bad("HOST:PORT, e.g. 127.0.0.1:5000");
   const std::string host = text.substr(0, colon), port = text.substr(colon + 1);
-  const bool digits = !port.empty() && port.size() <= 5 &&
-                      std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool digits =
+      !port.empty() && port.size() <= 5 &&
+      std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (!digits || std::stol(port) > 65535 || (port.size() > 1 && port[0] == '0'))
     throw bad("the port is a number 0..65535");
   addrinfo hints{};
@@ -200,11 +201,10 @@ void UdpPlantLink::AwaitFlightSoftware() {
       ++rejected_.unexpected;
     }
   }
-  throw LinkStopped(
-      fmt::format("no flight software connected to {} within {} s (--timeout); start "
-                  "`heliotrope fsw --connect {}` with the same configuration",
-                  EndpointText(local()), options_.timeout_s, EndpointText(local())),
-      false);
+  throw LinkStopped(fmt::format("no flight software connected to {} within {} s (--timeout); start "
+                                "`heliotrope fsw --connect {}` with the same configuration",
+                                EndpointText(local()), options_.timeout_s, EndpointText(local())),
+                    false);
 }
 
 bool UdpPlantLink::Collect(std::uint32_t cycle, Clock::time_point deadline, hil::Command* out) {
@@ -260,7 +260,8 @@ std::optional<hil::Command> UdpPlantLink::Exchange(const hil::Telemetry& telemet
     const Clock::time_point due =
         start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                      static_cast<double>(telemetry.t_ns) / 1e9 / options_.speed));
-    const auto due_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch());
+    const auto due_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch());
     const timespec at{static_cast<time_t>(due_ns.count() / 1'000'000'000),
                       static_cast<long>(due_ns.count() % 1'000'000'000)};
     while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
@@ -305,13 +306,14 @@ void UdpPlantLink::Finish(std::uint32_t cycle, std::int64_t t_ns) {
 }
 
 io::Json UdpPlantLink::Report() const {
-  io::Json out = {{"mode", options_.mode == PlantMode::kLockstep ? "lockstep" : "realtime"},
-                  {"flight_software", connected_ ? io::Json(EndpointText(peer_)) : io::Json(nullptr)},
-                  {"telemetry_sent", telemetry_sent_},
-                  {"commands_applied", commands_applied_},
-                  {"deadline_misses", missed_},
-                  {"rejected", rejected_.ToJson()},
-                  {"command_delay_ms", Percentiles(delay_ms_)}};
+  io::Json out = {
+      {"mode", options_.mode == PlantMode::kLockstep ? "lockstep" : "realtime"},
+      {"flight_software", connected_ ? io::Json(EndpointText(peer_)) : io::Json(nullptr)},
+      {"telemetry_sent", telemetry_sent_},
+      {"commands_applied", commands_applied_},
+      {"deadline_misses", missed_},
+      {"rejected", rejected_.ToJson()},
+      {"command_delay_ms", Percentiles(delay_ms_)}};
   if (options_.mode == PlantMode::kRealtime) {
     out["speed"] = options_.speed;
     out["deadline_ms"] = options_.deadline_s * 1e3;

@@ -47,13 +47,13 @@ inline constexpr std::uint32_t kHelloCycle = 0xFFFFFFFFU;
 struct RejectCounts {
   /// By the decoder's verdict (hil::PacketFault: size, header, APID, length, CRC, content).
   std::array<long, 7> fault{};
-  long misfit = 0;       ///< a command that does not fit the model (hil::CommandFits)
-  long foreign = 0;      ///< from another address than the peer's
-  long gap = 0;          ///< a sequence count that skips (the count resynchronises on it)
-  long duplicate = 0;    ///< the sequence count just seen again
-  long old = 0;          ///< a sequence count from before the last one
-  long late = 0;         ///< for a cycle already over (it came after its deadline)
-  long unexpected = 0;   ///< for a cycle not yet sent
+  long misfit = 0;      ///< a command that does not fit the model (hil::CommandFits)
+  long foreign = 0;     ///< from another address than the peer's
+  long gap = 0;         ///< a sequence count that skips (the count resynchronises on it)
+  long duplicate = 0;   ///< the sequence count just seen again
+  long old = 0;         ///< a sequence count from before the last one
+  long late = 0;        ///< for a cycle already over (it came after its deadline)
+  long unexpected = 0;  ///< for a cycle not yet sent
   long Total() const;
   io::Json ToJson() const;
 };
@@ -95,9 +95,11 @@ enum class PlantMode { kLockstep, kRealtime };
 
 struct PlantLinkOptions {
   PlantMode mode = PlantMode::kLockstep;
-  double speed = 1.0;      ///< realtime: simulated seconds per wall-clock second
-  double timeout_s = 10.0;  ///< [s] the longest wait for the flight software (lockstep, and to connect)
-  double deadline_s = 0.05;  ///< [s] realtime: a command later than this after its telemetry is missed
+  double speed = 1.0;  ///< realtime: simulated seconds per wall-clock second
+  double timeout_s =
+      10.0;  ///< [s] the longest wait for the flight software (lockstep, and to connect)
+  double deadline_s =
+      0.05;  ///< [s] realtime: a command later than this after its telemetry is missed
 };
 
 /// The plant's end: listens, waits for the flight software's hello, then sends each cycle's

@@ -116,9 +116,10 @@ void PrintRun(const io::Config& config, const sim::RunResult& result, double wal
         result.inconsistent_readings, result.inconsistent_readings == 1 ? "" : "s");
   }
   if (result.max_albedo_current > 0.0) {
-    fmt::print("largest current of light reflected by the Moon or the Earth: {:.4g} I_max on a "
-               "cell (trace.csv, albedo_1..4)\n",
-               result.max_albedo_current);
+    fmt::print(
+        "largest current of light reflected by the Moon or the Earth: {:.4g} I_max on a "
+        "cell (trace.csv, albedo_1..4)\n",
+        result.max_albedo_current);
   }
   for (const fault::FdirEvent& e : result.fdir_events) {
     fmt::print("fault management: {}{} suspected at {} s{}\n", fault::ComponentName(e.component),

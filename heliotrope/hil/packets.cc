@@ -18,6 +18,20 @@ constexpr std::uint8_t kMaxStatus =
     static_cast<std::uint8_t>(estimation::EstimateStatus::kCoasting);
 constexpr std::uint8_t kMaxComponent = static_cast<std::uint8_t>(fault::Component::kGyro);
 
+// CRC-16/CCITT-FALSE a byte at a time: entry b is the CRC register's change when its high
+// byte, after the next input byte is XORed in, is b (the bitwise loop, done once per value).
+constexpr std::array<std::uint16_t, 256> kCrcTable = [] {
+  std::array<std::uint16_t, 256> table{};
+  for (unsigned b = 0; b < 256; ++b) {
+    auto crc = static_cast<std::uint16_t>(b << 8);
+    for (int bit = 0; bit < 8; ++bit) {
+      crc = static_cast<std::uint16_t>((crc & 0x8000U) != 0 ? (crc << 1) ^ 0x1021U : crc << 1);
+    }
+    table[b] = crc;
+  }
+  return table;
+}();
+
 // Big-endian writes and reads at a cursor.
 class Writer {
  public:
@@ -129,10 +143,7 @@ std::string_view PacketFaultName(PacketFault fault) {
 std::uint16_t Crc16(std::span<const std::uint8_t> bytes) {
   std::uint16_t crc = 0xFFFF;
   for (const std::uint8_t byte : bytes) {
-    crc = static_cast<std::uint16_t>(crc ^ (byte << 8));
-    for (int bit = 0; bit < 8; ++bit) {
-      crc = static_cast<std::uint16_t>(crc & 0x8000U ? (crc << 1) ^ 0x1021U : crc << 1);
-    }
+    crc = static_cast<std::uint16_t>(crc << 8 ^ kCrcTable[(crc >> 8 ^ byte) & 0xFFU]);
   }
   return crc;
 }

@@ -65,3 +65,10 @@ if(Python3_FOUND)
   set_tests_properties(cli_hil PROPERTIES ENVIRONMENT "HELIOTROPE_CLI=$<TARGET_FILE:heliotrope_cli>"
                        TIMEOUT 600)
 endif()
+if(Python3_FOUND)
+  # The bench's benchmark script, small, so that it keeps working (its figures: docs/hil.md).
+  add_test(NAME hil_bench_runs
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/hil/bench.py
+                   --cli $<TARGET_FILE:heliotrope_cli> --cycles 200 --repeats 1
+                   --realtime-s 0.5 --speeds 10)
+endif()

@@ -80,6 +80,24 @@ TEST(PacketsTest, TheCrcIsCcittFalse) {
   EXPECT_EQ(Crc16({}), 0xFFFF);
 }
 
+// The CRC as its definition computes it, a bit at a time: the register shifts left, and
+// when a one leaves it the polynomial is XORed in.
+std::uint16_t BitwiseCrc(const std::vector<std::uint8_t>& bytes) {
+  std::uint16_t crc = 0xFFFF;
+  for (const std::uint8_t byte : bytes) {
+    crc = static_cast<std::uint16_t>(crc ^ (byte << 8));
+    for (int bit = 0; bit < 8; ++bit) {
+      crc = static_cast<std::uint16_t>((crc & 0x8000U) != 0 ? (crc << 1) ^ 0x1021U : crc << 1);
+    }
+  }
+  return crc;
+}
+
+RC_GTEST_PROP(PacketsProperty, TheCrcIsTheBitwiseDefinitions,
+              (const std::vector<std::uint8_t>& bytes)) {
+  RC_ASSERT(Crc16(bytes) == BitwiseCrc(bytes));
+}
+
 TEST(PacketsTest, TheHeadersAreCcsdsPrimaryHeaders) {
   // Version 0, type 0 (telemetry) or 1 (telecommand), no secondary header, the APID;
   // sequence flags 11 (unsegmented) and the count; the data length (bytes after the header

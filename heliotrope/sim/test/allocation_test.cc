@@ -17,10 +17,11 @@
 #include "heliotrope/control/controller.h"
 #include "heliotrope/environment/environment.h"
 #include "heliotrope/environment/ephemeris.h"
-#include "heliotrope/fault/fault.h"
 #include "heliotrope/environment/time_scales.h"
 #include "heliotrope/estimation/consistency.h"
 #include "heliotrope/estimation/registry.h"
+#include "heliotrope/fault/fault.h"
+#include "heliotrope/hil/split.h"
 #include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 #include "heliotrope/sim/run.h"
@@ -144,6 +145,25 @@ TEST_P(SimulationAllocationTest, NoCycleOfARealRunAllocates) {
     EXPECT_GT(r.pulses, 0);
     EXPECT_GT(r.modes.size(), 1U);
   }
+}
+
+// Split as on a bench (heliotrope/hil/split.h): the plant's stages, the packets both ways
+// and the flight software's stages, with faults for the fault management to act on.
+TEST(AllocationTest, NoCycleOfASplitRunAllocates) {
+  sim::Scenario s = NoisyTurn("tracking");
+  s.faults = EveryFault();
+  s.stop_at_success = false;
+  const auto model = sim::BuildSpacecraftModel(s);
+  hil::InProcessLink link(model);
+  const hil::FlightLinkStage stage(&link);
+  sim::SimulationRun run(model, {}, hil::PlantStages(stage));
+  long cycles = 0;
+  Arm();
+  while (run.Step()) ++cycles;
+  const long allocations = Disarm();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(cycles, 1000);
+  EXPECT_GT(run.Result().pulses, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryEstimator, SimulationAllocationTest,
