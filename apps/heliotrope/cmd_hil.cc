@@ -221,19 +221,7 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
         ++rejected.fault[static_cast<std::size_t>(got.fault)];
         continue;
       }
-      switch (sequences.See(got.sequence)) {
-        case SequenceCheck::Verdict::kNext:
-          break;
-        case SequenceCheck::Verdict::kGap:
-          ++rejected.gap;
-          continue;
-        case SequenceCheck::Verdict::kDuplicate:
-          ++rejected.duplicate;
-          continue;
-        case SequenceCheck::Verdict::kOld:
-          ++rejected.old;
-          continue;
-      }
+      if (!rejected.InSequence(sequences.See(got.sequence))) continue;
       connected = true;
       heard = Clock::now();
       if ((got.payload.status & hil::kStatusLast) != 0) {

@@ -80,6 +80,23 @@ std::string EndpointText(const sockaddr_in& address) {
   return fmt::format("{}:{}", host, ntohs(address.sin_port));
 }
 
+bool RejectCounts::InSequence(SequenceCheck::Verdict verdict) {
+  switch (verdict) {
+    case SequenceCheck::Verdict::kNext:
+      return true;
+    case SequenceCheck::Verdict::kGap:
+      ++gap;
+      return false;
+    case SequenceCheck::Verdict::kDuplicate:
+      ++duplicate;
+      return false;
+    case SequenceCheck::Verdict::kOld:
+      ++old;
+      return false;
+  }
+  return false;
+}
+
 long RejectCounts::Total() const {
   long total = misfit + foreign + gap + duplicate + old + late + unexpected;
   for (const long n : fault) total += n;
@@ -220,19 +237,7 @@ bool UdpPlantLink::Collect(std::uint32_t cycle, Clock::time_point deadline, hil:
       continue;
     }
     if (got.payload.cycle == kHelloCycle) continue;  // a hello repeated before it was answered
-    switch (sequences_.See(got.sequence)) {
-      case SequenceCheck::Verdict::kNext:
-        break;
-      case SequenceCheck::Verdict::kGap:
-        ++rejected_.gap;
-        continue;
-      case SequenceCheck::Verdict::kDuplicate:
-        ++rejected_.duplicate;
-        continue;
-      case SequenceCheck::Verdict::kOld:
-        ++rejected_.old;
-        continue;
-    }
+    if (!rejected_.InSequence(sequences_.See(got.sequence))) continue;
     if (got.payload.cycle < cycle) {
       ++rejected_.late;
     } else if (got.payload.cycle > cycle) {

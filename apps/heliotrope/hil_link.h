@@ -43,6 +43,17 @@ class LinkStopped : public std::runtime_error {
 /// plant answers with telemetry. Sequence count 0; no thrusters.
 inline constexpr std::uint32_t kHelloCycle = 0xFFFFFFFFU;
 
+/// The sequence counts of one direction: each packet's count against the last one seen.
+class SequenceCheck {
+ public:
+  enum class Verdict { kNext, kGap, kDuplicate, kOld };
+  /// The first count seen is kNext. A gap resynchronises: the count after it is kNext.
+  Verdict See(std::uint16_t sequence);
+
+ private:
+  std::optional<std::uint16_t> last_;
+};
+
 /// Why received packets were rejected (never applied).
 struct RejectCounts {
   /// By the decoder's verdict (hil::PacketFault: size, header, APID, length, CRC, content).
@@ -54,19 +65,10 @@ struct RejectCounts {
   long old = 0;         ///< a sequence count from before the last one
   long late = 0;        ///< for a cycle already over (it came after its deadline)
   long unexpected = 0;  ///< for a cycle not yet sent
+  /// True for a packet in sequence; counts the others (gap, duplicate, old).
+  bool InSequence(SequenceCheck::Verdict verdict);
   long Total() const;
   io::Json ToJson() const;
-};
-
-/// The sequence counts of one direction: each packet's count against the last one seen.
-class SequenceCheck {
- public:
-  enum class Verdict { kNext, kGap, kDuplicate, kOld };
-  /// The first count seen is kNext. A gap resynchronises: the count after it is kNext.
-  Verdict See(std::uint16_t sequence);
-
- private:
-  std::optional<std::uint16_t> last_;
 };
 
 /// A UDP socket (IPv4), closed on destruction.

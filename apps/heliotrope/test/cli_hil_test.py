@@ -201,8 +201,11 @@ def trace_rows(path):
 
 
 def test_a_command_missing_at_the_deadline_fires_nothing(tmp_path):
-    plant, port = start_plant("--mode", "realtime", "--speed", "10", "--json", "--out",
-                              str(tmp_path / "plant"), "--set", "sim.time_limit_s=4")
+    # 50 ms cycles with a 40 ms deadline: only the dropped commands miss it, also on a busy
+    # machine.
+    plant, port = start_plant("--mode", "realtime", "--speed", "2", "--deadline-ms", "40",
+                              "--json", "--out", str(tmp_path / "plant"), "--set",
+                              "sim.time_limit_s=4")
     proxy = Proxy(port, inject=False, drop=range(10, 15))
     proxy.start()
     software = fsw(proxy.port)
