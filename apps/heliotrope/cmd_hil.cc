@@ -34,7 +34,8 @@ constexpr double kMaxTimeoutS = 86400.0;
 
 struct PlantOptions {
   ConfigOptions config;
-  std::string listen;
+  CaseOptions run;
+  std::optional<std::string> listen;
   std::string mode = "lockstep";
   double speed = 1.0;
   double timeout_s = 10.0;
@@ -45,7 +46,8 @@ struct PlantOptions {
 
 struct FswOptions {
   ConfigOptions config;
-  std::string connect;
+  CaseOptions run;
+  std::optional<std::string> connect;
   double timeout_s = 10.0;
   bool json = false;
 };
@@ -99,24 +101,31 @@ class TraceFile {
 
 void RunPlant(const PlantOptions& options) {
   const io::Config config = Load(options.config);
-  const sockaddr_in listen = EndpointOption("--listen", options.listen);
+  const sim::Scenario scenario = ScenarioOf(config, options.run);
+  // (Checked after the configuration, so that its errors come first, as in every command.)
+  if (!options.listen) throw UsageError("--listen is required: HOST:PORT, e.g. 127.0.0.1:5000");
+  const sockaddr_in listen = EndpointOption("--listen", *options.listen);
   PlantLinkOptions link_options;
   link_options.mode = options.mode == "realtime" ? PlantMode::kRealtime : PlantMode::kLockstep;
   link_options.speed = options.speed;
   link_options.timeout_s = options.timeout_s;
-  const double period_s = config.scenario.control.period_s;
-  // By default a command is due within half the cycle, as the wall clock runs it.
-  link_options.deadline_s =
-      options.deadline_ms ? *options.deadline_ms / 1e3 : 0.5 * period_s / options.speed;
+  // [s] a cycle as the wall clock runs it; by default a command is due within half of it.
+  const double cycle_wall_s = scenario.control.period_s / options.speed;
+  link_options.deadline_s = options.deadline_ms ? *options.deadline_ms / 1e3 : 0.5 * cycle_wall_s;
   if (options.deadline_ms && link_options.mode != PlantMode::kRealtime)
     throw UsageError("--deadline-ms goes with --mode realtime");
-  const auto model = sim::BuildSpacecraftModel(config.scenario);
+  if (link_options.deadline_s > cycle_wall_s) {
+    throw UsageError(fmt::format(
+        "--deadline-ms {} is not allowed: at most the cycle's wall-clock time, {} ms (the "
+        "control period over --speed); a later deadline would delay every cycle after it",
+        *options.deadline_ms, cycle_wall_s * 1e3));
+  }
+  const auto model = sim::BuildSpacecraftModel(scenario);
+  const WatchInterrupts watch;
+  UdpPlantLink link(model, listen, link_options);  // before any output: a port in use stops here
   if (options.out) EnsureFolder(*options.out);
   std::optional<TraceFile> trace;
   if (options.out) trace.emplace(*options.out + "/trace.csv");
-
-  const WatchInterrupts watch;
-  UdpPlantLink link(model, listen, link_options);
   Note(fmt::format(
       "plant: listening on {} ({}{}); waiting for the flight software\n",
       EndpointText(link.local()), options.mode,
@@ -129,10 +138,8 @@ void RunPlant(const PlantOptions& options) {
   sim::SimulationRun run(model, on_row, hil::PlantStages(stage));
   std::string stopped;
   bool interrupted = false;
-  Clock::time_point start = Clock::now();
   try {
     link.AwaitFlightSoftware();
-    start = Clock::now();  // the figures count from the first cycle
     while (run.Step()) {
       if (Interrupted()) throw LinkStopped("interrupted", true);
     }
@@ -140,33 +147,29 @@ void RunPlant(const PlantOptions& options) {
     stopped = e.what();
     interrupted = e.interrupted();
   }
-  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  const std::int64_t end_ns = run.state().t_ns;
-  link.Finish(static_cast<std::uint32_t>(end_ns / model->period_ns) + 1, end_ns);
+  link.Finish(stopped.empty());
   if (trace) trace->Commit();
   const sim::RunResult result = run.Result();
-  const long cycles = end_ns / model->period_ns + 1;
   io::Json report = link.Report();
   report["completed"] = stopped.empty();
   report["stopped"] = stopped.empty() ? io::Json(nullptr) : io::Json(stopped);
-  report["wall_s"] = wall_s;
-  report["cycles_per_s"] = static_cast<double>(cycles) / wall_s;
   if (options.json) {
-    io::Json summary = io::RunSummaryJson(config.scenario, result);
+    io::Json summary = io::RunSummaryJson(scenario, result);
     summary["link"] = report;
     fmt::print("{}\n", io::WriteJson(summary));
   } else {
-    PrintRun(config, result, wall_s);
+    PrintRun(config, result, report["wall_s"].get<double>());
     fmt::print("link: {} commands applied, {} missed at the deadline, {} packets rejected\n",
                report["commands_applied"].get<long>(), report["deadline_misses"].get<long>(),
                link.rejected_total());
     if (options.out) fmt::print("wrote {}/trace.csv\n", *options.out);
   }
   if (!stopped.empty()) {
-    Note(fmt::format(
-        "heliotrope plant: stopped at t = {} s: {}{}\n", static_cast<double>(end_ns) / 1e9, stopped,
-        options.out ? fmt::format("; {}/trace.csv holds the cycles flown", *options.out)
-                    : std::string()));
+    Note(fmt::format("heliotrope plant: stopped at t = {} s: {}{}\n",
+                     static_cast<double>(run.state().t_ns) / 1e9, stopped,
+                     options.out
+                         ? fmt::format("; {}/trace.csv holds the cycles flown", *options.out)
+                         : std::string()));
     throw ExitRequest{interrupted ? 130 : 1};
   }
 }
@@ -188,7 +191,7 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
   std::optional<std::uint32_t> last_cycle;
   std::vector<std::uint8_t> buffer;
   std::string stopped;
-  bool interrupted = false, finished = false;
+  bool interrupted = false, finished = false, plant_stopped = false;
   const auto timeout =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.timeout_s));
   const auto hello_every = std::chrono::milliseconds(200);
@@ -204,8 +207,9 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
             connected ? fmt::format("no telemetry from the plant at {} within {} s (--timeout): "
                                     "it stopped or the link is lost",
                                     EndpointText(plant), options.timeout_s)
-                      : fmt::format("no plant answered at {} within {} s (--timeout): start "
-                                    "`heliotrope plant --listen {}` first",
+                      : fmt::format("no plant answered at {} within {} s (--timeout): none "
+                                    "listens there (start `heliotrope plant --listen {}` first), "
+                                    "or it serves another flight software",
                                     EndpointText(plant), options.timeout_s, EndpointText(plant)),
             false);
       }
@@ -226,6 +230,7 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
       heard = Clock::now();
       if ((got.payload.status & hil::kStatusLast) != 0) {
         finished = true;
+        plant_stopped = (got.payload.status & hil::kStatusStopped) != 0;
       } else if (last_cycle && got.payload.cycle <= *last_cycle) {
         ++rejected.old;
       } else {
@@ -244,7 +249,8 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
           {"commands_sent", answered},
           {"rejected", rejected.ToJson()},
           {"rejected_total", rejected.Total()},
-          {"completed", finished},
+          {"completed", finished && !plant_stopped},
+          {"plant_stopped", plant_stopped},
           {"stopped", stopped.empty() ? io::Json(nullptr) : io::Json(stopped)},
           {"interrupted", interrupted},
           {"wall_s", std::chrono::duration<double>(Clock::now() - start).count()}};
@@ -252,18 +258,25 @@ io::Json FlyFlightSoftware(const FswOptions& options, const sockaddr_in& plant,
 
 void RunFsw(const FswOptions& options) {
   const io::Config config = Load(options.config);
-  const sockaddr_in plant = EndpointOption("--connect", options.connect);
+  if (!options.connect) throw UsageError("--connect is required: the plant's HOST:PORT");
+  const sockaddr_in plant = EndpointOption("--connect", *options.connect);
   if (plant.sin_port == 0) throw UsageError("--connect needs the plant's port (not 0)");
   const WatchInterrupts watch;
   const io::Json report =
-      FlyFlightSoftware(options, plant, sim::BuildSpacecraftModel(config.scenario));
+      FlyFlightSoftware(options, plant, sim::BuildSpacecraftModel(ScenarioOf(config, options.run)));
   if (options.json) {
     fmt::print("{}\n", io::WriteJson(report));
   } else {
     fmt::print("flight software: {} commands sent to the plant at {}, {} packets rejected; {}\n",
                report["commands_sent"].get<long>(), EndpointText(plant),
                report["rejected_total"].get<long>(),
-               report["completed"].get<bool>() ? "the run is over" : "stopped");
+               report["completed"].get<bool>()       ? "the run is over"
+               : report["plant_stopped"].get<bool>() ? "the plant stopped the run"
+                                                     : "stopped");
+  }
+  if (report["plant_stopped"].get<bool>()) {
+    Note("heliotrope fsw: the plant stopped the run before its end (see its message)\n");
+    throw ExitRequest{1};
   }
   if (!report["completed"].get<bool>()) {
     Note(fmt::format("heliotrope fsw: {}\n", report["stopped"].get<std::string>()));
@@ -280,8 +293,8 @@ void AddPlantCommand(CLI::App& app) {
       "telemetry to a flight software over UDP and applies its command (docs/hil.md)");
   auto options = std::make_shared<PlantOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--listen", options->listen, "HOST:PORT to listen on (port 0: any free one)")
-      ->required();
+  command->add_option("--listen", options->listen,
+                      "HOST:PORT to listen on (port 0: any free one); required");
   command
       ->add_option("--mode", options->mode,
                    "lockstep: wait for each command; realtime: pace the cycles at the wall "
@@ -299,6 +312,8 @@ void AddPlantCommand(CLI::App& app) {
   AddTimeoutOption(*command, options->timeout_s,
                    "the longest wait for the flight software to connect and, in lockstep, for "
                    "each command");
+  AddCaseOptions(*command, options->run,
+                 "instead of the test turn (give the flight software the same)");
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");
   command->add_flag("--json", options->json,
                     "Print simulate --json's summary, with the link's figures under \"link\"");
@@ -313,9 +328,10 @@ void AddFswCommand(CLI::App& app) {
       "software: connects to `heliotrope plant` over UDP and commands each cycle (docs/hil.md)");
   auto options = std::make_shared<FswOptions>();
   AddConfigOptions(*command, options->config);
-  command->add_option("--connect", options->connect, "The plant's HOST:PORT")->required();
+  command->add_option("--connect", options->connect, "The plant's HOST:PORT; required");
   AddTimeoutOption(*command, options->timeout_s,
                    "the longest wait for the plant to answer and for each telemetry packet");
+  AddCaseOptions(*command, options->run, "as the plant flies it (the same --case and --seed)");
   command->add_flag("--json", options->json, "Print the link's figures as one JSON object");
   AddEstimatorOption(*command, options->config);
   command->callback([options] { RunFsw(*options); });

@@ -23,26 +23,16 @@ namespace {
 
 struct SimulateOptions {
   ConfigOptions config;
-  std::optional<long> case_index;
-  std::optional<std::uint64_t> seed;
+  CaseOptions run;
   std::optional<std::string> out;
   bool json = false;
 };
 
 void Run(const SimulateOptions& options) {
   const io::Config config = Load(options.config);
-  const std::uint64_t campaign_seed = options.seed.value_or(config.campaign_seed);
-  if (options.seed && !options.case_index)
-    throw UsageError("--seed goes with --case K (a campaign's case)");
-  if (options.case_index && *options.case_index < 0) {
-    throw UsageError(
-        fmt::format("--case {} is not allowed: a case number >= 0", *options.case_index));
-  }
-  const sim::Scenario scenario = options.case_index
-                                     ? campaign::MakeCase(config.scenario, config.dispersion,
-                                                          campaign_seed, *options.case_index)
-                                     : config.scenario;
-  sim::ValidateScenario(scenario);  // a scenario that cannot run makes no folder
+  const std::uint64_t campaign_seed = CampaignSeed(config, options.run);
+  const sim::Scenario scenario =
+      ScenarioOf(config, options.run);  // one that cannot run makes no folder
   if (options.out) EnsureFolder(*options.out);
   const auto start = std::chrono::steady_clock::now();
   const sim::RunResult result =
@@ -55,10 +45,10 @@ void Run(const SimulateOptions& options) {
   }
   PrintRun(config, result, wall_s);
   if (options.out) fmt::print("wrote {}/trace.csv\n", *options.out);
-  if (options.case_index) {
+  if (options.run.case_index) {
     fmt::print("cases.csv row:\n{}\n{}", io::kCasesHeader,
                io::FormatCaseRow(
-                   campaign::MakeRecord(scenario, result, campaign_seed, *options.case_index)));
+                   campaign::MakeRecord(scenario, result, campaign_seed, *options.run.case_index)));
   }
 }
 
@@ -74,15 +64,7 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option("--out", options->out, "Folder for trace.csv (one row per control cycle)");
   command->add_flag("--json", options->json, "Print the summary as one JSON object");
   AddEstimatorOption(*command, options->config);
-  command
-      ->add_option(
-          "--case", options->case_index,
-          "Run case K of a campaign (its attitude, rate and dispersions) instead of the test turn")
-      ->check(IntegerIn(0, std::numeric_limits<long>::max()));
-  command
-      ->add_option("--seed", options->seed,
-                   "The campaign's seed, with --case (default: campaign.seed)")
-      ->check(IntegerIn(0, io::kMaxSeed));
+  AddCaseOptions(*command, options->run, "instead of the test turn");
   command->callback([options] { Run(*options); });
 }
 

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -24,7 +25,7 @@
 extern char** environ;  // the program's environment, passed on to what it runs
 
 #include "apps/heliotrope/process.h"
-
+#include "heliotrope/campaign/runner.h"
 #include "heliotrope/core/parameter_error.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/format.h"
@@ -220,6 +221,32 @@ sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path)
     Note(fmt::format("interrupted: {} was not written\n", ShownPath(path)));
     throw ExitRequest{130, true};
   }
+}
+
+void AddCaseOptions(CLI::App& command, CaseOptions& options, const std::string& what) {
+  command
+      .add_option("--case", options.case_index,
+                  "Run case K of a campaign (its attitude, rate and dispersions) " + what)
+      ->check(IntegerIn(0, std::numeric_limits<long>::max()));
+  command
+      .add_option("--seed", options.seed,
+                  "The campaign's seed, with --case (default: campaign.seed)")
+      ->check(IntegerIn(0, io::kMaxSeed));
+}
+
+std::uint64_t CampaignSeed(const io::Config& config, const CaseOptions& options) {
+  return options.seed.value_or(config.campaign_seed);
+}
+
+sim::Scenario ScenarioOf(const io::Config& config, const CaseOptions& options) {
+  if (options.seed && !options.case_index)
+    throw UsageError("--seed goes with --case K (a campaign's case)");
+  const sim::Scenario scenario =
+      options.case_index ? campaign::MakeCase(config.scenario, config.dispersion,
+                                              CampaignSeed(config, options), *options.case_index)
+                         : config.scenario;
+  sim::ValidateScenario(scenario);
+  return scenario;
 }
 
 int RunProgram(const std::vector<std::string>& argv) {

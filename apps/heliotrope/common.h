@@ -131,6 +131,23 @@ void CheckOutputFile(const std::string& path);
 /// the command created are removed and the program ends with status 130.
 sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path);
 
+/// --case K and --seed S: a campaign's case K (its attitude, rate and dispersions) instead
+/// of the configuration's run, and the campaign's seed (default campaign.seed).
+struct CaseOptions {
+  std::optional<long> case_index;
+  std::optional<std::uint64_t> seed;
+};
+
+/// Adds --case and --seed to `command` (`what` ends --case's help: "instead of the test turn").
+void AddCaseOptions(CLI::App& command, CaseOptions& options, const std::string& what);
+
+/// The campaign's seed the options give (--seed, else campaign.seed).
+std::uint64_t CampaignSeed(const io::Config& config, const CaseOptions& options);
+
+/// The scenario to fly: the configuration's, or with --case its case of the campaign;
+/// validated (sim::ValidateScenario). UsageError for --seed without --case.
+sim::Scenario ScenarioOf(const io::Config& config, const CaseOptions& options);
+
 /// Runs the program argv[0] (searched in PATH when it holds no '/') with exactly the
 /// arguments `argv` — no shell sees them — and waits for it. Returns its exit status, or
 /// 128 + N if signal N ended it; throws UsageError if it cannot be started.

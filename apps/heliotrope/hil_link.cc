@@ -22,7 +22,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// [ms] The longest slice of a wait between looks at SIGINT.
+// [ms] The longest slice of a wait between looks at SIGINT (below a second: ppoll's
+// timespec holds it in nanoseconds alone).
 constexpr int kSliceMs = 50;
 
 // The largest datagram read (the packets are smaller; a larger one is a size fault).
@@ -46,6 +47,18 @@ io::Json Percentiles(std::vector<double> values) {
   return {{"p50", stats::Quantile(values, 0.5)},
           {"p99", stats::Quantile(values, 0.99)},
           {"max", values.back()}};
+}
+
+// The hello exactly: a command for no cycle, with sequence count 0 and no thrusters.
+bool IsHello(const hil::Decoded<hil::Command>& packet) {
+  return packet.fault == hil::PacketFault::kNone && packet.sequence == 0 &&
+         packet.payload.cycle == kHelloCycle && packet.payload.thrusters == 0;
+}
+
+// The address a peer on this machine reaches `local` at (127.0.0.1 for "any address").
+std::string ReachableText(sockaddr_in local) {
+  if (local.sin_addr.s_addr == htonl(INADDR_ANY)) local.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  return EndpointText(local);
 }
 
 }  // namespace
@@ -130,19 +143,24 @@ SequenceCheck::Verdict SequenceCheck::See(std::uint16_t sequence) {
 }
 
 UdpSocket::UdpSocket() : fd_(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0)) {
-  if (fd_ < 0) ThrowSocketError("cannot open a UDP socket");
+  if (fd_ < 0) throw UsageError(fmt::format("cannot open a UDP socket: {}", std::strerror(errno)));
 }
 
 UdpSocket::~UdpSocket() { ::close(fd_); }
 
 void UdpSocket::Bind(const sockaddr_in& address) {
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0)
-    ThrowSocketError(fmt::format("cannot listen on {}", EndpointText(address)));
+  // (An address in use, or not this machine's, is the user's to change: a usage error.)
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    throw UsageError(fmt::format("--listen {}: cannot listen there: {}", EndpointText(address),
+                                 std::strerror(errno)));
+  }
 }
 
 void UdpSocket::Connect(const sockaddr_in& address) {
-  if (::connect(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0)
-    ThrowSocketError(fmt::format("cannot connect to {}", EndpointText(address)));
+  if (::connect(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    throw UsageError(fmt::format("--connect {}: cannot send there: {}", EndpointText(address),
+                                 std::strerror(errno)));
+  }
 }
 
 void UdpSocket::Send(const std::uint8_t* data, std::size_t size) {
@@ -184,9 +202,12 @@ bool UdpSocket::Receive(Clock::time_point deadline, std::vector<std::uint8_t>* d
       ThrowSocketError("cannot receive");
     const Clock::time_point now = Clock::now();
     if (now >= deadline) return false;
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
+    const auto left =
+        std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(kSliceMs));
+    const timespec wait{
+        0, static_cast<long>(std::chrono::duration_cast<std::chrono::nanoseconds>(left).count())};
     pollfd p{fd_, POLLIN, 0};
-    ::poll(&p, 1, static_cast<int>(std::min<long>(kSliceMs, left.count() / 1000 + 1)));
+    ::ppoll(&p, 1, &wait, nullptr);
   }
 }
 
@@ -209,7 +230,7 @@ void UdpPlantLink::AwaitFlightSoftware() {
     const hil::Decoded<hil::Command> hello = hil::DecodeCommand(buffer_);
     if (hello.fault != hil::PacketFault::kNone) {
       ++rejected_.fault[static_cast<std::size_t>(hello.fault)];
-    } else if (hello.payload.cycle == kHelloCycle) {
+    } else if (IsHello(hello)) {
       peer_ = from;
       connected_ = true;
       sequences_.See(hello.sequence);
@@ -220,7 +241,7 @@ void UdpPlantLink::AwaitFlightSoftware() {
   }
   throw LinkStopped(fmt::format("no flight software connected to {} within {} s (--timeout); start "
                                 "`heliotrope fsw --connect {}` with the same configuration",
-                                EndpointText(local()), options_.timeout_s, EndpointText(local())),
+                                EndpointText(local()), options_.timeout_s, ReachableText(local())),
                     false);
 }
 
@@ -236,11 +257,12 @@ bool UdpPlantLink::Collect(std::uint32_t cycle, Clock::time_point deadline, hil:
       ++rejected_.fault[static_cast<std::size_t>(got.fault)];
       continue;
     }
-    if (got.payload.cycle == kHelloCycle) continue;  // a hello repeated before it was answered
+    if (IsHello(got)) continue;  // a hello repeated before the first telemetry reached it
     if (!rejected_.InSequence(sequences_.See(got.sequence))) continue;
-    if (got.payload.cycle < cycle) {
+    // (Read after the deadline: it came too late, or the plant was too late to look.)
+    if (got.payload.cycle < cycle || (out != nullptr && Clock::now() > deadline)) {
       ++rejected_.late;
-    } else if (got.payload.cycle > cycle) {
+    } else if (got.payload.cycle > cycle || out == nullptr) {
       ++rejected_.unexpected;
     } else if (!hil::CommandFits(*model_, got.payload)) {
       ++rejected_.misfit;
@@ -252,19 +274,33 @@ bool UdpPlantLink::Collect(std::uint32_t cycle, Clock::time_point deadline, hil:
   return false;
 }
 
+std::string UdpPlantLink::NoCommandMessage(const hil::Telemetry& telemetry,
+                                           long rejected_before) const {
+  std::string message = fmt::format(
+      "no command for cycle {} (t = {} s) from {} within {} s (--timeout)", telemetry.cycle,
+      static_cast<double>(telemetry.t_ns) / 1e9, EndpointText(peer_), options_.timeout_s);
+  const long rejected = rejected_.Total() - rejected_before;
+  if (rejected == 0) return message + ": the flight software stopped or the link is lost";
+  message += fmt::format(", {} packet{} rejected meanwhile (link.rejected so far: {})", rejected,
+                         rejected == 1 ? "" : "s", io::WriteJson(rejected_.ToJson()));
+  if (rejected_.misfit > 0) {
+    message +=
+        "; a command that does not fit this plant (another thruster count, an on-time "
+        "beyond the cycle): are both sides given the same configuration?";
+  }
+  return message;
+}
+
 std::optional<hil::Command> UdpPlantLink::Exchange(const hil::Telemetry& telemetry) {
-  const auto packet = hil::EncodeTelemetry(telemetry, sequence_);
-  sequence_ = static_cast<std::uint16_t>((sequence_ + 1) % hil::kSequenceModulus);
-  Clock::time_point deadline;
-  if (options_.mode == PlantMode::kRealtime) {
+  const auto seconds = [](double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
+  const bool realtime = options_.mode == PlantMode::kRealtime;
+  if (realtime) {
     // The cycle's wall-clock time: the first cycle's, plus the simulated time over the speed.
-    if (!started_) {
-      start_ = Clock::now();
-      started_ = true;
-    }
+    if (!last_cycle_sent_) start_ = Clock::now();
     const Clock::time_point due =
-        start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                     static_cast<double>(telemetry.t_ns) / 1e9 / options_.speed));
+        start_ + seconds(static_cast<double>(telemetry.t_ns) / 1e9 / options_.speed);
     const auto due_ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch());
     const timespec at{static_cast<time_t>(due_ns.count() / 1'000'000'000),
@@ -272,40 +308,41 @@ std::optional<hil::Command> UdpPlantLink::Exchange(const hil::Telemetry& telemet
     while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
       if (Interrupted()) throw LinkStopped("interrupted", true);
     }
-    sent_at_ = Clock::now();
-    lateness_ms_.push_back(Milliseconds(sent_at_ - due));
-    deadline = sent_at_ + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(options_.deadline_s));
-  } else {
-    sent_at_ = Clock::now();
-    deadline = sent_at_ + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(options_.timeout_s));
+    lateness_ms_.push_back(Milliseconds(Clock::now() - due));
   }
+  // What came before this cycle's telemetry leaves answers no cycle still open.
+  Collect(telemetry.cycle, Clock::now(), nullptr);
+  const auto packet = hil::EncodeTelemetry(telemetry, sequence_);
+  sent_at_ = Clock::now();
   socket_.SendTo(packet.data(), packet.size(), peer_);
+  sequence_ = static_cast<std::uint16_t>((sequence_ + 1) % hil::kSequenceModulus);
+  if (!last_cycle_sent_) first_sent_ = sent_at_;
+  last_cycle_sent_ = telemetry.cycle;
+  last_t_ns_sent_ = telemetry.t_ns;
   ++telemetry_sent_;
+  const Clock::time_point deadline =
+      sent_at_ + seconds(realtime ? options_.deadline_s : options_.timeout_s);
+  const long rejected_before = rejected_.Total();
   hil::Command command;
   if (Collect(telemetry.cycle, deadline, &command)) {
-    delay_ms_.push_back(Milliseconds(Clock::now() - sent_at_));
+    last_done_ = Clock::now();
+    delay_ms_.push_back(Milliseconds(last_done_ - sent_at_));
     ++commands_applied_;
     return command;
   }
-  if (options_.mode == PlantMode::kLockstep) {
-    throw LinkStopped(fmt::format("no command for cycle {} (t = {} s) from {} within {} s "
-                                  "(--timeout): the flight software stopped or the link is lost",
-                                  telemetry.cycle, static_cast<double>(telemetry.t_ns) / 1e9,
-                                  EndpointText(peer_), options_.timeout_s),
-                      false);
-  }
+  if (!realtime) throw LinkStopped(NoCommandMessage(telemetry, rejected_before), false);
+  last_done_ = deadline;
   ++missed_;
   return std::nullopt;
 }
 
-void UdpPlantLink::Finish(std::uint32_t cycle, std::int64_t t_ns) {
+void UdpPlantLink::Finish(bool completed) {
   if (!connected_) return;
   hil::Telemetry last;
-  last.cycle = cycle;
-  last.t_ns = t_ns;
-  last.status = hil::kStatusLast;
+  last.cycle = last_cycle_sent_ ? *last_cycle_sent_ + 1 : 0;
+  last.t_ns = last_cycle_sent_ ? last_t_ns_sent_ + model_->period_ns : 0;
+  last.status =
+      static_cast<std::uint16_t>(hil::kStatusLast | (completed ? 0 : hil::kStatusStopped));
   const auto packet = hil::EncodeTelemetry(last, sequence_);
   socket_.SendTo(packet.data(), packet.size(), peer_);
 }
@@ -319,6 +356,13 @@ io::Json UdpPlantLink::Report() const {
       {"deadline_misses", missed_},
       {"rejected", rejected_.ToJson()},
       {"command_delay_ms", Percentiles(delay_ms_)}};
+  // From the first telemetry to the last command (or deadline): not the waits around them.
+  const double wall_s =
+      telemetry_sent_ > 0 ? std::chrono::duration<double>(last_done_ - first_sent_).count() : 0.0;
+  out["wall_s"] = wall_s;
+  const long cycles = commands_applied_ + missed_;
+  out["cycles_per_s"] = cycles > 0 && wall_s > 0.0 ? io::Json(static_cast<double>(cycles) / wall_s)
+                                                   : io::Json(nullptr);
   if (options_.mode == PlantMode::kRealtime) {
     out["speed"] = options_.speed;
     out["deadline_ms"] = options_.deadline_s * 1e3;

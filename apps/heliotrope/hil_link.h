@@ -84,8 +84,9 @@ class UdpSocket {
   void Send(const std::uint8_t* data, std::size_t size);
   sockaddr_in LocalAddress() const;
   void SendTo(const std::uint8_t* data, std::size_t size, const sockaddr_in& to);
-  /// Waits until `deadline` (in slices, checking for SIGINT: LinkStopped) for one datagram;
-  /// false when none came. `from` receives the sender.
+  /// One datagram: one already queued, else the first to come until `deadline` (waiting in
+  /// slices, checking for SIGINT: LinkStopped); false when none came. `from` receives the
+  /// sender.
   bool Receive(std::chrono::steady_clock::time_point deadline, std::vector<std::uint8_t>* data,
                sockaddr_in* from);
 
@@ -116,16 +117,20 @@ class UdpPlantLink final : public hil::FlightLink {
   /// Waits (up to the timeout) for the flight software's hello: LinkStopped otherwise.
   void AwaitFlightSoftware();
   std::optional<hil::Command> Exchange(const hil::Telemetry& telemetry) override;
-  /// Tells the flight software the run is over: telemetry with kStatusLast for `cycle`.
-  void Finish(std::uint32_t cycle, std::int64_t t_ns);
+  /// Tells the flight software the run is over: telemetry with kStatusLast (and kStatusStopped
+  /// unless `completed`) for the cycle after the last one sent.
+  void Finish(bool completed);
   /// The counts and, in real time, the cycles' lateness and the commands' delays [ms].
   io::Json Report() const;
   long rejected_total() const { return rejected_.Total(); }
 
  private:
-  // Every datagram waiting until `deadline`; true once the command for `cycle` is in `out`.
+  // Every datagram until `deadline`; true once the command for `cycle` is in `out`. Without
+  // `out` (before the cycle's telemetry has left) a command for `cycle` is unexpected.
   bool Collect(std::uint32_t cycle, std::chrono::steady_clock::time_point deadline,
                hil::Command* out);
+  // The lockstep timeout's message, with what was rejected while waiting.
+  std::string NoCommandMessage(const hil::Telemetry& telemetry, long rejected_before) const;
 
   std::shared_ptr<const sim::SpacecraftModel> model_;
   PlantLinkOptions options_;
@@ -137,8 +142,11 @@ class UdpPlantLink final : public hil::FlightLink {
   RejectCounts rejected_;
   std::vector<std::uint8_t> buffer_;
   long telemetry_sent_ = 0, commands_applied_ = 0, missed_ = 0;
-  std::chrono::steady_clock::time_point start_{}, sent_at_{};
-  bool started_ = false;
+  std::optional<std::uint32_t> last_cycle_sent_;
+  std::int64_t last_t_ns_sent_ = 0;
+  // The first cycle's wall-clock time (real time), when the first and the last telemetry
+  // left, when the last command came (or the last deadline passed).
+  std::chrono::steady_clock::time_point start_{}, first_sent_{}, sent_at_{}, last_done_{};
   std::vector<double> lateness_ms_, delay_ms_;
 };
 

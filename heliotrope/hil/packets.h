@@ -30,7 +30,9 @@ inline constexpr std::size_t kCommandBytes = kPrimaryHeaderBytes + 332;
 /// Telemetry status word: which bits mean what.
 inline constexpr std::uint16_t kStatusGyroSampled = 1U << 0;  ///< a new gyro sample this cycle
 inline constexpr std::uint16_t kStatusLast = 1U << 1;  ///< the run has ended: no command is awaited
-inline constexpr std::uint16_t kStatusBits = kStatusGyroSampled | kStatusLast;
+/// With kStatusLast: the run was stopped before its end (a lost link, an interruption)
+inline constexpr std::uint16_t kStatusStopped = 1U << 2;
+inline constexpr std::uint16_t kStatusBits = kStatusGyroSampled | kStatusLast | kStatusStopped;
 
 /// The most ADC bits the counts carry (sensor::SensorErrors::adc_bits).
 inline constexpr std::uint8_t kMaxAdcBits = 24;

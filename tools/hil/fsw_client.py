@@ -34,6 +34,7 @@ SEQUENCE_MODULUS = 1 << 14
 HELLO_CYCLE = 0xFFFFFFFF
 STATUS_GYRO_SAMPLED = 1 << 0
 STATUS_LAST = 1 << 1
+STATUS_STOPPED = 1 << 2  # with STATUS_LAST: the plant stopped the run before its end
 MAX_THRUSTERS = 24
 MAX_DETECTIONS = 8
 
@@ -190,7 +191,8 @@ class SimpleLaw:
 
 def fly(host, port, timeout_s=10.0, law=None):
     """Connects to the plant and flies `law` until its last packet; returns the count of
-    commands sent. Raises TimeoutError when the plant stays silent for timeout_s."""
+    commands sent and whether the plant stopped the run before its end. Raises TimeoutError
+    when the plant stays silent for timeout_s."""
     law = law or SimpleLaw()
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sock.connect((host, port))
@@ -221,7 +223,7 @@ def fly(host, port, timeout_s=10.0, law=None):
             expected = (seq + 1) % SEQUENCE_MODULUS
             connected, heard = True, time.monotonic()
             if t["status"] & STATUS_LAST:
-                return sent
+                return sent, bool(t["status"] & STATUS_STOPPED)
             sock.send(encode_command(law.step(t), sequence))
             sequence = (sequence + 1) % SEQUENCE_MODULUS
             sent += 1
@@ -236,10 +238,14 @@ def main():
     args = parser.parse_args()
     host, _, port = args.connect.rpartition(":")
     try:
-        sent = fly(host, int(port), args.timeout)
+        sent, stopped = fly(host, int(port), args.timeout)
     except (TimeoutError, KeyboardInterrupt) as e:
         print(f"fsw_client: stopped: {e or 'interrupted'}", file=sys.stderr)
         return 130 if isinstance(e, KeyboardInterrupt) else 1
+    if stopped:
+        print(f"fsw_client: {sent} commands sent; the plant stopped the run before its end",
+              file=sys.stderr)
+        return 1
     print(f"fsw_client: {sent} commands sent; the plant's run is over")
     return 0
 

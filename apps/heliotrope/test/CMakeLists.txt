@@ -72,3 +72,9 @@ if(Python3_FOUND)
                    --cli $<TARGET_FILE:heliotrope_cli> --cycles 200 --repeats 1
                    --realtime-s 0.5 --speeds 10)
 endif()
+# The bench's link, from the CLI's sources.
+heliotrope_test(hil_link_test hil_link_test.cc)
+target_sources(hil_link_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/heliotrope/hil_link.cc
+               ${PROJECT_SOURCE_DIR}/apps/heliotrope/common.cc
+               ${PROJECT_SOURCE_DIR}/apps/heliotrope/process.cc)
+target_link_libraries(hil_link_test PRIVATE heliotrope_io CLI11::CLI11 fmt::fmt)

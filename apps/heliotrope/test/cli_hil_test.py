@@ -1,10 +1,12 @@
 """`heliotrope plant` and `heliotrope fsw` over the loopback (docs/hil.md).
 
-A lockstep run is `heliotrope simulate`'s, summary and trace, byte for byte; packets damaged,
-repeated, out of order, late or from a stranger are rejected and counted, never applied (the
-run stays the simulation's); a command missing at the deadline fires nothing; a silent peer
-times out with a message and the trace so far; SIGINT stops both sides with their outputs;
-and the standard-library client in tools/hil flies the test turn.
+A lockstep run is `heliotrope simulate`'s, summary and trace, byte for byte (the test turn, a
+lunar orbit, a campaign's case with its ADC); packets damaged, repeated, out of order, late,
+early or from a stranger are rejected and counted, never applied (the run stays the
+simulation's); a command missing at the deadline fires nothing; a silent peer times out with
+a message and the trace so far, and a flight software that does not fit the plant is told
+so; SIGINT stops both sides with their outputs, and the flight software learns at once that
+the plant stopped; the standard-library client in tools/hil flies the test turn.
 """
 
 import json
@@ -65,8 +67,9 @@ def expect_simulation(tmp_path, plant_out, *args):
     return link
 
 
-@pytest.mark.parametrize("args", [[], ["--config", LUNAR, "--set", "sim.time_limit_s=300"]],
-                         ids=["test_turn", "lunar_orbit"])
+@pytest.mark.parametrize("args", [[], ["--config", LUNAR, "--set", "sim.time_limit_s=300"],
+                                  ["--case", "3", "--seed", "7"]],
+                         ids=["test_turn", "lunar_orbit", "campaign_case"])
 def test_a_lockstep_run_is_the_simulation(tmp_path, args):
     plant, port = start_plant("--json", "--out", str(tmp_path / "plant"), *args)
     software = fsw(port, *args)
@@ -148,6 +151,8 @@ class Proxy(threading.Thread):
             self.send(self.previous)
         if self.inject and cycle == 9:  # for a cycle not yet sent
             self.send(patched(packet, 6, struct.pack(">I", 1_000_000)))
+        if self.inject and cycle == 10:  # for the next cycle, ahead of its telemetry
+            self.send(patched(packet, 6, struct.pack(">I", 11)))
         self.send(packet)
         if self.inject and cycle == 6:  # the same packet again
             self.down.send(reseq(packet, self.sequence - 1))
@@ -188,7 +193,7 @@ def test_bad_packets_are_rejected_counted_and_never_applied(tmp_path):
     link = expect_simulation(tmp_path, out)  # nothing bad was applied
     assert link["rejected"] == {"size": 1, "header": 1, "apid": 1, "length": 1, "crc": 1,
                                 "content": 1, "misfit": 1, "foreign": 1, "sequence_gap": 1,
-                                "duplicate": 1, "old": 1, "late": 1, "unexpected_cycle": 1}
+                                "duplicate": 1, "old": 1, "late": 1, "unexpected_cycle": 2}
     flown = json.loads(fsw_out)
     assert flown["rejected"]["crc"] == 1 and flown["rejected"]["duplicate"] == 1
     assert flown["rejected_total"] == 2
@@ -216,6 +221,7 @@ def test_a_command_missing_at_the_deadline_fires_nothing(tmp_path):
     assert link["deadline_misses"] == 5
     assert link["commands_applied"] == link["telemetry_sent"] - 5 == 36
     assert link["lateness_ms"]["max"] >= link["lateness_ms"]["p99"] >= link["lateness_ms"]["p50"] >= 0
+    assert link["command_delay_ms"]["max"] <= link["deadline_ms"]  # none applied after it
     rows = trace_rows(tmp_path / "plant" / "trace.csv")
     assert len(rows) == 41
     for k in range(10, 15):  # no estimate known; no fuel used (a row's is that before its cycle)
@@ -280,9 +286,78 @@ def test_sigint_stops_both_sides_with_their_outputs(tmp_path):
         len(rows) == summary["link"]["telemetry_sent"]
 
 
+def test_a_campaign_case_sends_its_adc_counts():
+    plant, port = start_plant("--case", "3", "--timeout", "1")
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.connect(("127.0.0.1", port))
+    sock.send(wire.hello())
+    _, t = wire.decode_telemetry(sock.recv(4096))
+    assert 10 <= t["adc_bits"] <= 14  # the default dispersion's ADC
+    steps = 2 ** t["adc_bits"] - 1
+    for current, count in zip(t["currents"], t["counts"]):  # I_max = 1 by default
+        assert count == round(current * steps) and abs(current * steps - count) < 1e-6
+    assert any(t["counts"])
+    assert finish(plant)[0] == 1  # no command came
+
+
+def test_only_an_exact_hello_opens_the_link():
+    plant, port = start_plant("--timeout", "1")
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.connect(("127.0.0.1", port))
+    sock.send(reseq(wire.hello(), 5))  # a hello's cycle, another count
+    sock.send(wire.encode_command({"cycle": wire.HELLO_CYCLE, "on_time_s": [0.0] * 12}, 0))
+    status, _, err = finish(plant)
+    assert status == 1 and "no flight software connected" in err
+
+
+def test_when_the_plant_stops_the_run_the_flight_software_says_so(tmp_path):
+    # The flight software believes in 14 thrusters, the plant has 12: every command misfits.
+    couples = [[[0.0, a, 0.0, 0.0, 0.0, b], [0.0, 0.0, a, b, 0.0, 0.0], [a, 0.0, 0.0, 0.0, b, 0.0]]
+               for a, b in ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0))]
+    custom = [t + [5.0, 0.02, 220.0] for group in zip(*couples) for t in group]
+    custom += custom[:2]
+    config = tmp_path / "fsw.toml"
+    config.write_text(f"[thrusters]\ncustom = {custom}\n")
+    plant, port = start_plant("--timeout", "1", "--json")
+    software = fsw(port, "--config", str(config))
+    status, out, err = finish(plant)
+    assert status == 1
+    assert "no command for cycle 0" in err and "are both sides given the same configuration" in err
+    assert json.loads(out)["link"]["rejected"]["misfit"] >= 1
+    fsw_status, fsw_out, fsw_err = finish(software)
+    assert fsw_status == 1 and "the plant stopped the run before its end" in fsw_err
+    assert json.loads(fsw_out)["plant_stopped"] is True
+
+
+def test_a_port_in_use_is_a_usage_error():
+    taken = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    taken.bind(("127.0.0.1", 0))
+    port = taken.getsockname()[1]
+    r = subprocess.run([CLI, "plant", "--listen", f"127.0.0.1:{port}"], capture_output=True,
+                       text=True, timeout=60)
+    taken.close()
+    assert r.returncode == 2 and f"--listen 127.0.0.1:{port}: cannot listen there" in r.stderr
+
+
+def test_sigint_to_the_plant_between_cycles_stops_the_flight_software_at_once():
+    plant, port = start_plant("--mode", "realtime", "--json")
+    software = fsw(port, "--timeout", "30")
+    time.sleep(1.55)  # mostly asleep between cycles
+    plant.send_signal(signal.SIGINT)
+    status, out, _ = finish(plant)
+    assert status == 130 and json.loads(out)["link"]["stopped"] == "interrupted"
+    start = time.monotonic()
+    fsw_status, fsw_out, fsw_err = finish(software)
+    assert time.monotonic() - start < 5  # the last packet, not the 30 s timeout
+    assert fsw_status == 1 and "the plant stopped the run before its end" in fsw_err
+    flown = json.loads(fsw_out)
+    assert flown["plant_stopped"] and flown["rejected_total"] == 0
+
+
 def test_the_python_client_flies_the_test_turn(tmp_path):
     plant, port = start_plant("--json")
-    sent = wire.fly("127.0.0.1", port, timeout_s=30)
+    sent, stopped = wire.fly("127.0.0.1", port, timeout_s=30)
+    assert not stopped
     status, out, err = finish(plant)
     assert status == 0, err
     summary = json.loads(out)
@@ -297,8 +372,12 @@ def test_the_python_client_flies_the_test_turn(tmp_path):
     (["plant", "--listen", "127.0.0.1:0", "--speed", "0"], "--speed"),
     (["plant", "--listen", "127.0.0.1:0", "--mode", "fast"], "--mode"),
     (["plant", "--listen", "127.0.0.1:0", "--deadline-ms", "5"], "goes with --mode realtime"),
+    (["plant", "--listen", "127.0.0.1:0", "--mode", "realtime", "--speed", "10", "--deadline-ms",
+      "11"], "at most the cycle's wall-clock time, 10 ms"),
+    (["plant", "--listen", "127.0.0.1:0", "--seed", "3"], "--seed goes with --case"),
     (["fsw", "--connect", "127.0.0.1:0"], "needs the plant's port"),
-    (["fsw"], "--connect is required"),
+    (["fsw"], "--connect is required: the plant's HOST:PORT"),
+    (["plant"], "--listen is required"),
 ])
 def test_usage_errors(args, message):
     r = subprocess.run([CLI, *args], capture_output=True, text=True, timeout=60)
