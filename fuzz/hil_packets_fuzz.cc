@@ -26,6 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const double i : p.currents) FUZZ_CHECK(std::isfinite(i), "a current %g", i);
     for (const double w : p.rate_B_rad_s) FUZZ_CHECK(std::isfinite(w), "a rate %g", w);
     FUZZ_CHECK(p.t_ns >= 0 && (p.status & ~hil::kStatusBits) == 0, "time or status");
+    FUZZ_CHECK((p.status & hil::kStatusStopped) == 0 || (p.status & hil::kStatusLast) != 0,
+               "stopped without last");
     const auto again = hil::EncodeTelemetry(p, t.sequence);
     FUZZ_CHECK(size == again.size() && std::equal(again.begin(), again.end(), data),
                "telemetry does not encode back to its bytes");

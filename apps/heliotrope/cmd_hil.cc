@@ -37,7 +37,7 @@ struct PlantOptions {
   CaseOptions run;
   std::optional<std::string> listen;
   std::string mode = "lockstep";
-  double speed = 1.0;
+  std::optional<double> speed;
   double timeout_s = 10.0;
   std::optional<double> deadline_ms;
   std::optional<std::string> out;
@@ -107,10 +107,12 @@ void RunPlant(const PlantOptions& options) {
   const sockaddr_in listen = EndpointOption("--listen", *options.listen);
   PlantLinkOptions link_options;
   link_options.mode = options.mode == "realtime" ? PlantMode::kRealtime : PlantMode::kLockstep;
-  link_options.speed = options.speed;
+  if (options.speed && link_options.mode != PlantMode::kRealtime)
+    throw UsageError("--speed goes with --mode realtime");
+  link_options.speed = options.speed.value_or(1.0);
   link_options.timeout_s = options.timeout_s;
   // [s] a cycle as the wall clock runs it; by default a command is due within half of it.
-  const double cycle_wall_s = scenario.control.period_s / options.speed;
+  const double cycle_wall_s = scenario.control.period_s / link_options.speed;
   link_options.deadline_s = options.deadline_ms ? *options.deadline_ms / 1e3 : 0.5 * cycle_wall_s;
   if (options.deadline_ms && link_options.mode != PlantMode::kRealtime)
     throw UsageError("--deadline-ms goes with --mode realtime");
@@ -126,12 +128,12 @@ void RunPlant(const PlantOptions& options) {
   if (options.out) EnsureFolder(*options.out);
   std::optional<TraceFile> trace;
   if (options.out) trace.emplace(*options.out + "/trace.csv");
-  Note(fmt::format(
-      "plant: listening on {} ({}{}); waiting for the flight software\n",
-      EndpointText(link.local()), options.mode,
-      link_options.mode == PlantMode::kRealtime
-          ? fmt::format(", speed {}, deadline {} ms", options.speed, link_options.deadline_s * 1e3)
-          : std::string()));
+  Note(fmt::format("plant: listening on {} ({}{}); waiting for the flight software\n",
+                   EndpointText(link.local()), options.mode,
+                   link_options.mode == PlantMode::kRealtime
+                       ? fmt::format(", speed {}, deadline {} ms", link_options.speed,
+                                     link_options.deadline_s * 1e3)
+                       : std::string()));
   const hil::FlightLinkStage stage(&link);
   std::function<void(const sim::TraceRow&)> on_row;
   if (trace) on_row = [&trace](const sim::TraceRow& row) { trace->Add(row); };

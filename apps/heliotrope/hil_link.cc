@@ -296,6 +296,7 @@ std::optional<hil::Command> UdpPlantLink::Exchange(const hil::Telemetry& telemet
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   };
   const bool realtime = options_.mode == PlantMode::kRealtime;
+  Clock::time_point next_due{};  // real time: when the next cycle is due
   if (realtime) {
     // The cycle's wall-clock time: the first cycle's, plus the simulated time over the speed.
     if (!last_cycle_sent_) start_ = Clock::now();
@@ -309,6 +310,7 @@ std::optional<hil::Command> UdpPlantLink::Exchange(const hil::Telemetry& telemet
       if (Interrupted()) throw LinkStopped("interrupted", true);
     }
     lateness_ms_.push_back(Milliseconds(Clock::now() - due));
+    next_due = due + seconds(static_cast<double>(model_->period_ns) / 1e9 / options_.speed);
   }
   // What came before this cycle's telemetry leaves answers no cycle still open.
   Collect(telemetry.cycle, Clock::now(), nullptr);
@@ -317,11 +319,15 @@ std::optional<hil::Command> UdpPlantLink::Exchange(const hil::Telemetry& telemet
   socket_.SendTo(packet.data(), packet.size(), peer_);
   sequence_ = static_cast<std::uint16_t>((sequence_ + 1) % hil::kSequenceModulus);
   if (!last_cycle_sent_) first_sent_ = sent_at_;
+  last_done_ = sent_at_;
   last_cycle_sent_ = telemetry.cycle;
   last_t_ns_sent_ = telemetry.t_ns;
   ++telemetry_sent_;
+  // In real time never past the next cycle's due time, which the time spent sending would
+  // otherwise push later and later.
   const Clock::time_point deadline =
-      sent_at_ + seconds(realtime ? options_.deadline_s : options_.timeout_s);
+      realtime ? std::min(sent_at_ + seconds(options_.deadline_s), next_due)
+               : sent_at_ + seconds(options_.timeout_s);
   const long rejected_before = rejected_.Total();
   hil::Command command;
   if (Collect(telemetry.cycle, deadline, &command)) {

@@ -212,8 +212,11 @@ Decoded<Telemetry> DecodeTelemetry(std::span<const std::uint8_t> bytes) {
   const std::uint64_t counts_end = std::uint64_t{1} << std::min<int>(t.adc_bits, kMaxAdcBits);
   bool counts_fit = true;
   for (const std::uint32_t n : t.counts) counts_fit &= t.adc_bits == 0 ? n == 0 : n < counts_end;
-  if (!finite || t.t_ns < 0 || (t.status & ~kStatusBits) != 0 || t.adc_bits > kMaxAdcBits ||
-      spare != 0 || !counts_fit) {
+  // (The stopped bit goes with the last one.)
+  const bool status_known = (t.status & ~kStatusBits) == 0 &&
+                            ((t.status & kStatusStopped) == 0 || (t.status & kStatusLast) != 0);
+  if (!finite || t.t_ns < 0 || !status_known || t.adc_bits > kMaxAdcBits || spare != 0 ||
+      !counts_fit) {
     out.fault = PacketFault::kContent;
     out.payload = {};
   }

@@ -375,6 +375,7 @@ def test_the_python_client_flies_the_test_turn(tmp_path):
     (["plant", "--listen", "127.0.0.1:0", "--mode", "realtime", "--speed", "10", "--deadline-ms",
       "11"], "at most the cycle's wall-clock time, 10 ms"),
     (["plant", "--listen", "127.0.0.1:0", "--seed", "3"], "--seed goes with --case"),
+    (["plant", "--listen", "127.0.0.1:0", "--speed", "3"], "--speed goes with --mode realtime"),
     (["fsw", "--connect", "127.0.0.1:0"], "needs the plant's port"),
     (["fsw"], "--connect is required: the plant's HOST:PORT"),
     (["plant"], "--listen is required"),

@@ -128,6 +128,21 @@ TEST(HilLinkTest, InLockstepTheCommandIsAppliedAndTheLastPacketFollowsTheLastCyc
   EXPECT_EQ(bench.link->Report()["commands_applied"], 3);
 }
 
+// A deadline of the whole cycle with a silent flight software: each wait ends when the next
+// cycle is due, not a cycle after the telemetry left (which would push every cycle later by
+// the time sending took, without bound).
+TEST(HilLinkTest, InRealTimeAWaitNeverDelaysTheNextCycle) {
+  Bench bench(PlantMode::kRealtime, 0.001);  // 1 ms cycles, the deadline all of it
+  for (std::uint32_t k = 0; k < 300; ++k) EXPECT_FALSE(bench.link->Exchange(bench.TelemetryOf(k)));
+  const io::Json report = bench.link->Report();
+  EXPECT_EQ(report["deadline_misses"], 300);
+  // Drifting by 50 µs a cycle it would reach 15 ms; on a busy machine a cycle may be late
+  // once in a while, never by a growing amount.
+  EXPECT_LT(report["lateness_ms"]["p50"].get<double>(), 1.0);
+  EXPECT_LT(report["wall_s"].get<double>(), 0.3 + 0.05);
+  EXPECT_GE(report["wall_s"].get<double>(), 0.299 - 0.001);
+}
+
 TEST(HilLinkTest, SequenceCountsWrapAndAGapResynchronises) {
   SequenceCheck check;
   EXPECT_EQ(check.See(hil::kSequenceModulus - 1), SequenceCheck::Verdict::kNext);

@@ -144,7 +144,9 @@ RC_GTEST_PROP(PacketsProperty, EveryTelemetryRoundTripsBitForBit, ()) {
     n = t.adc_bits == 0 ? 0U : *rc::gen::inRange<std::uint32_t>(0, std::uint32_t{1} << t.adc_bits);
   }
   for (double& w : t.rate_B_rad_s) w = *finite;
-  t.status = *rc::gen::inRange<std::uint16_t>(0, kStatusBits + 1);
+  t.status = *rc::gen::element<std::uint16_t>(0, kStatusGyroSampled, kStatusLast,
+                                              kStatusLast | kStatusStopped,
+                                              kStatusGyroSampled | kStatusLast | kStatusStopped);
   const std::uint16_t sequence = *rc::gen::inRange<std::uint16_t>(0, kSequenceModulus);
   const auto packet = EncodeTelemetry(t, sequence);
   const Decoded<Telemetry> d = DecodeTelemetry(packet);
@@ -246,6 +248,11 @@ TEST(PacketsTest, ValuesNoSenderGivesAreContentFaults) {
   t = SomeTelemetry();
   t.status = 1U << 9;
   EXPECT_EQ(DecodeTelemetry(EncodeTelemetry(t, 0)).fault, PacketFault::kContent);
+  t = SomeTelemetry();
+  t.status = kStatusStopped;  // without kStatusLast
+  EXPECT_EQ(DecodeTelemetry(EncodeTelemetry(t, 0)).fault, PacketFault::kContent);
+  t.status = kStatusStopped | kStatusLast;
+  EXPECT_EQ(DecodeTelemetry(EncodeTelemetry(t, 0)).fault, PacketFault::kNone);
   t = SomeTelemetry();
   t.t_ns = -1;
   EXPECT_EQ(DecodeTelemetry(EncodeTelemetry(t, 0)).fault, PacketFault::kContent);
