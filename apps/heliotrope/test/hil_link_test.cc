@@ -137,10 +137,12 @@ TEST(HilLinkTest, InRealTimeAWaitNeverDelaysTheNextCycle) {
   const io::Json report = bench.link->Report();
   EXPECT_EQ(report["deadline_misses"], 300);
   // Drifting by 50 µs a cycle it would reach 15 ms; on a busy machine a cycle may be late
-  // once in a while, never by a growing amount.
+  // once in a while, never by a growing amount. (The wall time runs from the first
+  // telemetry, which a busy machine may send late, to the last deadline, 300 ms after the
+  // first cycle was due.)
   EXPECT_LT(report["lateness_ms"]["p50"].get<double>(), 1.0);
   EXPECT_LT(report["wall_s"].get<double>(), 0.3 + 0.05);
-  EXPECT_GE(report["wall_s"].get<double>(), 0.299 - 0.001);
+  EXPECT_GT(report["wall_s"].get<double>(), 0.25);
 }
 
 TEST(HilLinkTest, SequenceCountsWrapAndAGapResynchronises) {
