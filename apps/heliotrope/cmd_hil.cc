@@ -17,16 +17,12 @@
 #include "apps/heliotrope/summaries.h"
 #include "heliotrope/io/json.h"
 #include "heliotrope/io/run_json.h"
-#include "heliotrope/io/trace_csv.h"
 #include "heliotrope/sim/run.h"
 
 namespace heliotrope::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// [bytes] The trace is written in pieces of about this size.
-constexpr std::size_t kTraceChunkBytes = 1 << 18;
 
 // The largest --speed and --timeout.
 constexpr double kMaxSpeed = 1e4;
@@ -73,31 +69,6 @@ void AddTimeoutOption(CLI::App& command, double& timeout_s, std::string_view wha
   command.add_option("--timeout", timeout_s, fmt::format("[s] {} (default 10)", what))
       ->check(PositiveUpTo(kMaxTimeoutS));
 }
-
-// The trace as the run goes, in constant memory; Commit writes what was flown, also when
-// the link stopped the run.
-class TraceFile {
- public:
-  explicit TraceFile(const std::string& path) : file_(path) {
-    chunk_ = std::string(io::kTraceHeader) + "\n";
-    chunk_.reserve(kTraceChunkBytes + 4096);
-  }
-  void Add(const sim::TraceRow& row) {
-    io::AppendTraceRow(row, &chunk_);
-    if (chunk_.size() >= kTraceChunkBytes) {
-      file_.Write(chunk_);
-      chunk_.clear();
-    }
-  }
-  void Commit() {
-    file_.Write(chunk_);
-    file_.Commit();
-  }
-
- private:
-  AtomicFile file_;
-  std::string chunk_;
-};
 
 void RunPlant(const PlantOptions& options) {
   const io::Config config = Load(options.config);

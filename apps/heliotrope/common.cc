@@ -177,6 +177,24 @@ void AtomicFile::Commit() {
   if (!existed && g_count_new_files) NoteCreated(path_);
 }
 
+TraceFile::TraceFile(const std::string& path)
+    : file_(path), chunk_(std::string(io::kTraceHeader) + "\n") {
+  chunk_.reserve(kTraceChunkBytes + 4096);
+}
+
+void TraceFile::Add(const sim::TraceRow& row) {
+  io::AppendTraceRow(row, &chunk_);
+  if (chunk_.size() >= kTraceChunkBytes) {
+    file_.Write(chunk_);
+    chunk_.clear();
+  }
+}
+
+void TraceFile::Commit() {
+  file_.Write(chunk_);
+  file_.Commit();
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& text) {
   AtomicFile file(path);
   file.Write(text);
@@ -202,19 +220,12 @@ void KeepCreatedOutputs() {
 sim::RunResult RunTraced(const sim::Scenario& scenario, const std::string& path) {
   const WatchInterrupts watch;  // before the file exists: an interruption then removes it
   try {
-    AtomicFile file(path);
-    std::string chunk = std::string(io::kTraceHeader) + "\n";
-    chunk.reserve(kTraceChunkBytes + 4096);
+    TraceFile file(path);
     const sim::RunResult result = sim::RunSimulation(scenario, [&](const sim::TraceRow& row) {
       if (Interrupted()) throw Stopped{};
-      io::AppendTraceRow(row, &chunk);
-      if (chunk.size() >= kTraceChunkBytes) {
-        file.Write(chunk);
-        chunk.clear();
-      }
+      file.Add(row);
     });
     if (Interrupted()) throw Stopped{};
-    file.Write(chunk);
     file.Commit();
     return result;
   } catch (const Stopped&) {

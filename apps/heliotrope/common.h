@@ -93,6 +93,19 @@ class AtomicFile {
   int fd_ = -1;
 };
 
+/// A trace.csv written as a run goes, in constant memory (in pieces, through an AtomicFile):
+/// Add each row, then Commit what was written (also a run that stopped early).
+class TraceFile {
+ public:
+  explicit TraceFile(const std::string& path);
+  void Add(const sim::TraceRow& row);
+  void Commit();
+
+ private:
+  AtomicFile file_;
+  std::string chunk_;
+};
+
 /// Writes `text` to `path` through an AtomicFile.
 void WriteFileAtomically(const std::string& path, const std::string& text);
 
