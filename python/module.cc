@@ -492,7 +492,10 @@ PYBIND11_MODULE(heliotrope, m) {
         "With trace=True also \"trace\": a dict of 1-D arrays named as trace.csv's columns, one "
         "element per control cycle (t_s [s], alpha/phi true and estimated [deg] (NaN without an "
         "estimate), sun_b_* (the Sun in B), w_*_deg_s [deg/s], q_* (q_NB, scalar first), mode "
-        "(str), lit, fuel_kg [kg] used so far, sun_fraction, fdir (str), albedo_1..4 [I_max]).");
+        "(str), lit, fuel_kg [kg] used so far, sun_fraction, fdir (str), albedo_1..4 [I_max], "
+        "i_1..4 [I_max] what the cells read, thrusters (str: those firing, '3+9' or 'none'), "
+        "moon_b_* and earth_b_* (their directions in B) and moon_radius_deg, earth_radius_deg "
+        "(NaN without an orbit)).");
   m.def("campaign", &Campaign, py::arg("cases") = py::none(), py::arg("seed") = py::none(),
         py::arg("threads") = 0, py::arg("config") = py::none(), py::arg("set") = py::none(),
         "campaign(cases=None, seed=None, threads=0, config=None, set=None) -> dict\n\n"

@@ -17,7 +17,9 @@
 #include "apps/heliotrope/campaign_report.h"
 #include "apps/heliotrope/common.h"
 #include "apps/heliotrope/folder_lock.h"
+#include "apps/heliotrope/replay.h"
 #include "heliotrope/campaign/dispersion.h"
+#include "heliotrope/campaign/summary.h"
 #include "heliotrope/estimation/registry.h"
 #include "heliotrope/io/campaign_store.h"
 #include "heliotrope/io/cases_csv.h"
@@ -142,6 +144,8 @@ class Report {
       EnsureFolder(folder);
       const sim::RunResult result = RunTraced(s, folder + "/trace.csv");
       if (name == kPaper) paper_turn_ = result;  // for the paper's figures
+      Replay(s, fmt::format("turn_{}", name), fmt::format("the test turn, the {} estimator", name),
+             fmt::format("heliotrope simulate --estimator {} --out turn_{}", name, name), "");
     }
     const std::string turns = fmt::format(
         "heliotrope simulate --estimator E --out turn_E for E = {}", fmt::join(turns_, ", "));
@@ -171,20 +175,58 @@ class Report {
     campaign_command_ = campaign + args_;
   }
 
+  // The campaign's cases as it recorded them (cases.csv and failures.csv).
+  std::vector<campaign::CaseRecord> CampaignRecords(long cases) const {
+    const std::string folder = o_.out + "/campaign";
+    const std::string failures = folder + "/failures.csv";
+    std::error_code error;
+    return io::ReadFinishedCases(
+               io::ReadRegularFile(folder + "/cases.csv"),
+               fs::exists(failures, error) ? io::ReadRegularFile(failures) : std::string(),
+               config_.campaign_seed, cases)
+        .records;
+  }
+
   // With an orbit, the orbit's pages (docs/report.md): each case's place in its orbit at the
   // start (campaign_phase.csv) and one turn through an eclipse. Without one, nothing.
   void WriteOrbitPages(long cases) {
     if (!orbit_) return;
-    const std::string folder = o_.out + "/campaign";
-    const std::string failures = folder + "/failures.csv";
-    std::error_code error;
-    const io::FinishedCases finished = io::ReadFinishedCases(
-        io::ReadRegularFile(folder + "/cases.csv"),
-        fs::exists(failures, error) ? io::ReadRegularFile(failures) : std::string(),
-        config_.campaign_seed, cases);
-    WritePhases(finished.records);
-    WriteEclipseTurn(finished.records);
+    const std::vector<campaign::CaseRecord> records = CampaignRecords(cases);
+    WritePhases(records);
+    WriteEclipseTurn(records);
     WriteAlbedoOrbit();
+  }
+
+  // The campaign's worst case (campaign::Summarize's first that can be flown again: a case
+  // whose scenario could not be made has no run to show), rerun alone with its trace and
+  // its replay, in DIR/worst_case.
+  void WriteWorstCase(long cases) {
+    const campaign::CampaignSummary summary = campaign::Summarize(CampaignRecords(cases));
+    for (const campaign::CaseRecord& worst : summary.worst) {
+      sim::Scenario s;
+      try {
+        s = campaign::MakeCase(config_.scenario, config_.dispersion, config_.campaign_seed,
+                               worst.case_index);
+        sim::ValidateScenario(s);
+      } catch (const std::exception&) {
+        continue;  // recorded as failed with why; nothing to fly
+      }
+      const long k = worst.case_index;
+      fmt::print("report: the campaign's worst case, case {}\n", k);
+      EnsureFolder(o_.out + "/worst_case");
+      RunTraced(s, o_.out + "/worst_case/trace.csv");
+      Replay(s, "worst_case", fmt::format("the campaign's worst case, case {}", k),
+             fmt::format("heliotrope simulate --case {} --seed {} --out worst_case", k,
+                         config_.campaign_seed),
+             fmt::format(" --case {} --seed {}", k, config_.campaign_seed));
+      worst_case_ = {{"case", k},
+                     {"seed", config_.campaign_seed},
+                     {"success", worst.success},
+                     {"final_pointing_err_deg", worst.final_pointing_err_deg},
+                     {"acquisition_time_s", io::ValueOrNull(worst.acquisition_time_s)}};
+      return;
+    }
+    worst_case_ = nullptr;
   }
 
   // With albedo on a circular orbit, the central body's reflected light over one orbit
@@ -236,6 +278,10 @@ class Report {
     const sim::RunResult rerun = RunTraced(s, o_.out + "/turn_eclipse/trace.csv");
     Figure("turn_eclipse", fmt::format("heliotrope simulate --case {} --seed {} --out turn_eclipse",
                                        k, config_.campaign_seed));
+    Replay(s, "turn_eclipse", fmt::format("a turn through an eclipse, case {}", k),
+           fmt::format("heliotrope simulate --case {} --seed {} --out turn_eclipse", k,
+                       config_.campaign_seed),
+           fmt::format(" --case {} --seed {}", k, config_.campaign_seed));
     eclipse_turn_ = {{"case", k},
                      {"seed", config_.campaign_seed},
                      {"chosen",
@@ -302,10 +348,30 @@ class Report {
         {"paper_figures", PaperFiguresJson(paper_figures_)}};
     if (orbit_) manifest["eclipse_turn"] = eclipse_turn_;  // the default report's stays as it was
     if (!envelopes_.empty()) manifest["envelopes"] = envelopes_;  // only with --sweep
+    manifest["replays"] = replays_;
+    manifest["worst_case"] = worst_case_;
     WriteFileAtomically(o_.out + "/manifest.json", io::WriteJson(manifest) + "\n");
   }
 
  private:
+  // The replay page of the run in DIR/`folder` (its trace.csv), `simulate` the command that
+  // made that trace and `case_args` the --case and --seed it was flown with.
+  void Replay(const sim::Scenario& s, const std::string& folder, const std::string& what,
+              const std::string& simulate, const std::string& case_args) {
+    const std::string command =
+        fmt::format("{0}{2} && heliotrope replay --trace {1}/trace.csv --out {1}/replay.html{3}{2}",
+                    simulate, folder, args_, case_args);
+    const std::size_t bytes =
+        WriteReplay(s, fmt::format("{}/{}/trace.csv", o_.out, folder),
+                    fmt::format("{}/{}/replay.html", o_.out, folder),
+                    {.title = fmt::format("heliotrope replay: {}", what), .command = command});
+    replays_.push_back({{"name", folder},
+                        {"what", what},
+                        {"page", folder + "/replay.html"},
+                        {"bytes", bytes},
+                        {"command", command}});
+  }
+
   void Figure(const std::string& name, const std::string& command) {
     figures_[name] = command + args_;
   }
@@ -325,6 +391,8 @@ class Report {
   std::vector<PaperFigureRow> paper_figures_;
   io::Json eclipse_turn_ = nullptr;         // manifest.json's "eclipse_turn", with an orbit
   io::Json envelopes_ = io::Json::array();  // manifest.json's "envelopes", with --sweep
+  io::Json replays_ = io::Json::array();    // manifest.json's "replays": each run's page
+  io::Json worst_case_ = nullptr;           // manifest.json's "worst_case"
 };
 
 // Before any work: each --sweep folder holds a finished sweep.
@@ -362,6 +430,7 @@ void Run(const ReportOptions& o) {
   report.WriteTurns();
   report.RunReportCampaign(cases);
   report.WriteOrbitPages(cases);
+  report.WriteWorstCase(cases);
   report.WriteEnvelopes();
   report.ComparePaperFigures();
   report.WriteManifest(cases);

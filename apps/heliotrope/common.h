@@ -209,5 +209,6 @@ void AddAlbedoCommand(CLI::App& app);
 void AddAlbedoOrbitCommand(CLI::App& app);
 void AddPlantCommand(CLI::App& app);
 void AddFswCommand(CLI::App& app);
+void AddReplayCommand(CLI::App& app);
 
 }  // namespace heliotrope::cli

@@ -67,6 +67,7 @@ void AddCommands(CLI::App& app) {
   AddAlbedoOrbitCommand(app);
   AddPlantCommand(app);
   AddFswCommand(app);
+  AddReplayCommand(app);
 }
 
 // CLI11 would call an unknown command a missing one; say what was typed instead.

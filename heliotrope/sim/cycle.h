@@ -56,6 +56,9 @@ struct Cycle {
   Eigen::Vector3d sun_S = Eigen::Vector3d::Zero();     ///< [-] the true Sun in the nominal S
   estimation::Reading reading;                         ///< sense: the currents (estimate: the rate)
   sensor::Currents albedo{0.0, 0.0, 0.0, 0.0};  ///< [current unit] sense: the reflected light in them
+  /// [current unit] sense: the currents as the cells give them (the estimate stage may rescale
+  /// reading.currents for the flight software)
+  sensor::Currents sensed{0.0, 0.0, 0.0, 0.0};
   estimation::SunEstimate estimate;                    ///< estimate
   /// [rad/s] estimate: the rate the flight software uses, in B: the gyro's, or once the FDIR
   /// has replaced it, the rate from the Sun fixes

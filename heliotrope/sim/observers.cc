@@ -118,10 +118,35 @@ void SuccessMonitor::Report(RunResult* result) {
   }
 }
 
+namespace {
+
+// [-] The body at `r_km` from the spacecraft, in B, and [rad] its disc's angular radius;
+// zero for an unknown body (r_km zero) or one the spacecraft is inside.
+void BodyInView(const Eigen::Quaterniond& q_NB, const Eigen::Vector3d& r_km, double radius_km,
+                Eigen::Vector3d* in_B, double* radius_rad) {
+  const double d_km = r_km.norm();
+  if (!(d_km > radius_km)) return;
+  *in_B = q_NB.conjugate() * (r_km / d_km);
+  *radius_rad = std::asin(radius_km / d_km);
+}
+
+}  // namespace
+
 bool TraceRecorder::Observe(const SpacecraftModel& model, const RunState& state,
                             const Cycle& cycle) {
   const double i_max = model.sensor.params().i_max;
   const estimation::SunEstimate& estimate = cycle.estimate;
+  std::uint32_t thrusters_on = 0;
+  for (int k = 0; k < state.n_pulses; ++k)
+    thrusters_on |= 1U << state.pulses[static_cast<std::size_t>(k)].thruster;
+  Eigen::Vector3d moon_B = Eigen::Vector3d::Zero(), earth_B = Eigen::Vector3d::Zero();
+  double moon_radius_rad = 0.0, earth_radius_rad = 0.0;
+  if (model.environment) {
+    BodyInView(state.x.q_NB, cycle.sun.moon_km, environment::kMoonRadiusKm, &moon_B,
+               &moon_radius_rad);
+    BodyInView(state.x.q_NB, cycle.sun.earth_km, environment::kEarthRadiusKm, &earth_B,
+               &earth_radius_rad);
+  }
   trace_({.t_s = cycle.t_s,
           .alpha_true_rad = OffBoresightAngle(cycle.sun_S),
           .phi_true_rad = Azimuth(cycle.sun_S),
@@ -142,7 +167,14 @@ bool TraceRecorder::Observe(const SpacecraftModel& model, const RunState& state,
                               ? state.fdir.candidates[static_cast<std::size_t>(state.fdir.testing)]
                               : -1,
           .albedo = {cycle.albedo[0] / i_max, cycle.albedo[1] / i_max, cycle.albedo[2] / i_max,
-                     cycle.albedo[3] / i_max}});
+                     cycle.albedo[3] / i_max},
+          .currents = {cycle.sensed[0] / i_max, cycle.sensed[1] / i_max, cycle.sensed[2] / i_max,
+                       cycle.sensed[3] / i_max},
+          .thrusters_on = thrusters_on,
+          .moon_B = moon_B,
+          .earth_B = earth_B,
+          .moon_radius_rad = moon_radius_rad,
+          .earth_radius_rad = earth_radius_rad});
   return false;
 }
 

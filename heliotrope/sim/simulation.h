@@ -144,6 +144,16 @@ struct TraceRow {
   /// [× I_max] the currents of sunlight reflected by the Moon and the Earth, included in what
   /// the cells read (0 without an orbit or with albedo.enabled false)
   std::array<double, 4> albedo{0.0, 0.0, 0.0, 0.0};
+  /// [× I_max] what cells 1..4 read (before the flight software rescales them)
+  std::array<double, 4> currents{0.0, 0.0, 0.0, 0.0};
+  /// The thrusters that fire in this cycle: bit k for thruster k (after the injected faults
+  /// and the closed valves)
+  std::uint32_t thrusters_on = 0;
+  /// [-] unit: the Moon's and the Earth's centres seen from the spacecraft, in B, and
+  /// [rad] their discs' angular radii; zero where the environment does not know the body
+  /// (no orbit, or a scripted one)
+  Eigen::Vector3d moon_B = Eigen::Vector3d::Zero(), earth_B = Eigen::Vector3d::Zero();
+  double moon_radius_rad = 0.0, earth_radius_rad = 0.0;
 };
 
 struct ModeChange {

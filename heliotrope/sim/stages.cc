@@ -101,6 +101,7 @@ void SenseCells(const SpacecraftModel& model, RunState* state, Cycle* cycle) {
   if (model.faults.cells) [[unlikely]] {
     fault::ApplyCellFaultsAtOutput(s.faults, cycle->t_s, model.sensor.params().i_max, &currents);
   }
+  cycle->sensed = currents;
 }
 
 // The gyro's sample when one is due, with its injected faults. Draws gyro noise, then a noisy

@@ -562,6 +562,26 @@ def figures(out, manifest):
     return "".join(parts)
 
 
+def replays(manifest):
+    """The runs' 3-D replays (manifest.json's "replays"): a link to each page, its size and command."""
+    pages = manifest.get("replays", [])
+    if not pages:
+        return ""
+    parts = ["<h2>Replays — watch the turns in 3-D</h2>"
+             "<p class='note'>Each page opens offline from this folder (three.js and the run are inlined): "
+             "the body with its sensor and thrusters, the Sun and the target, a time slider and plots in "
+             "step. docs/report.md explains the view.</p><table><colgroup><col style='width:30%'>"
+             "<col style='width:10%'><col style='width:60%'></colgroup>"
+             "<tr><th>run</th><th class='n'>size</th><th>the commands that make it</th></tr>"]
+    for r in pages:
+        page = html.escape(r["page"])
+        size = html.escape(f"{r['bytes'] / 1e6:.2f} MB")
+        parts.append(f"<tr><td><a href='{page}'>{html.escape(r['what'])}</a></td><td class='n'>{size}</td>"
+                     f"<td><code>{html.escape(r['command'])}</code></td></tr>")
+    parts.append("</table>")
+    return "".join(parts)
+
+
 def report(out, summary):
     manifest = json.load(open(os.path.join(out, "manifest.json")))
     parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>"
@@ -576,6 +596,7 @@ def report(out, summary):
              "<h3>Worst cases</h3><p class='note'>Failures first, by final pointing error; then the slowest "
              "acquisitions.</p>", worst_table(summary),
              "<h2>The paper's figures beside this run's</h2>", paper_figures_table(manifest),
+             replays(manifest),
              figures(out, manifest),
              envelopes(out, manifest),
              "<h2>Parameters</h2>", parameters_table(manifest),

@@ -66,6 +66,14 @@ if(Python3_FOUND)
                        TIMEOUT 600)
 endif()
 if(Python3_FOUND)
+  # The replay page in headless Chromium (Debian's chromium, which tools/deps.sh installs).
+  add_test(NAME cli_replay
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli_replay_test.py)
+  set_tests_properties(cli_replay PROPERTIES ENVIRONMENT
+                       "HELIOTROPE_CLI=$<TARGET_FILE:heliotrope_cli>" TIMEOUT 900)
+endif()
+if(Python3_FOUND)
   # The bench's benchmark script, small, so that it keeps working (its figures: docs/hil.md).
   add_test(NAME hil_bench_runs
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/hil/bench.py

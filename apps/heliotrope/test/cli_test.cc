@@ -246,7 +246,8 @@ TEST(CliTest, SimulateSummaryAndTraceHaveTheDocumentedShapes) {
   EXPECT_EQ(trace.substr(0, trace.find('\n')),
             "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
             "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir,"
-            "albedo_1,albedo_2,albedo_3,albedo_4");
+            "albedo_1,albedo_2,albedo_3,albedo_4,i_1,i_2,i_3,i_4,thrusters,moon_b_x,moon_b_y,"
+            "moon_b_z,moon_radius_deg,earth_b_x,earth_b_y,earth_b_z,earth_radius_deg");
   EXPECT_EQ(trace, Slurp(b / "trace.csv")) << "the same configuration gives the same trace";
   EXPECT_GT(Lines(trace), 1000);
 
@@ -567,6 +568,26 @@ TEST(CliTest, AReportFolderMayHaveAnyNameAndNoShellSeesIt) {
   EXPECT_FALSE(manifest.at("figures").contains("campaign_time_vs_phase"));
   EXPECT_FALSE(manifest.at("figures").contains("turn_eclipse"));
   EXPECT_FALSE(fs::exists(dir / "turn_eclipse"));
+  // A replay of each test turn and of the campaign's worst case, rerun alone: that case is
+  // the summary's first worst one, and its trace is the one `simulate --case` writes.
+  std::vector<std::string> replays;
+  for (const auto& replay : manifest.at("replays")) {
+    replays.push_back(replay.at("name").get<std::string>());
+    const fs::path page = dir / replay.at("page").get<std::string>();
+    EXPECT_TRUE(fs::is_regular_file(page)) << page;
+    EXPECT_EQ(replay.at("bytes").get<std::size_t>(), fs::file_size(page));
+    EXPECT_NE(replay.at("command").get<std::string>().find(" && heliotrope replay --trace "),
+              std::string::npos);
+  }
+  EXPECT_EQ(replays, (std::vector<std::string>{"turn_paper", "turn_tracking", "worst_case"}));
+  const auto worst =
+      nlohmann::json::parse(Slurp(dir / "campaign" / "summary.json")).at("worst").at(0);
+  const long k = manifest.at("worst_case").at("case").get<long>();
+  EXPECT_EQ(k, worst.at("case").get<long>());
+  const fs::path alone = TempDir() / "names_worst";
+  ASSERT_EQ(RunCliArgs({"simulate", "--case", std::to_string(k), "--out", alone.string()}).status,
+            0);
+  EXPECT_EQ(Slurp(dir / "worst_case" / "trace.csv"), Slurp(alone / "trace.csv"));
   for (const auto& entry : fs::recursive_directory_iterator(TempDir())) {
     const std::string file = entry.path().filename();
     EXPECT_TRUE(file != "PWNED" && file != "PWNED2") << entry.path();
@@ -766,6 +787,13 @@ TEST(CliTest, ALunarReportDrawsTheOrbitsFiguresAndATurnThroughAnEclipse) {
   // of those (the earlier of the middle two), and the rerun is that case exactly.
   const auto& turn = manifest.at("eclipse_turn");
   const long k = turn.at("case").get<long>();
+  // Its replay, with the Moon's disc in the scene.
+  std::vector<std::string> replays;
+  for (const auto& replay : manifest.at("replays"))
+    replays.push_back(replay.at("name").get<std::string>());
+  EXPECT_EQ(replays, (std::vector<std::string>{"turn_paper", "turn_tracking", "turn_eclipse",
+                                               "worst_case"}));
+  EXPECT_NE(Slurp(dir / "turn_eclipse" / "replay.html").find("\"moon\":["), std::string::npos);
   EXPECT_EQ(figures.at("turn_eclipse").get<std::string>(),
             "heliotrope simulate --case " + std::to_string(k) + " --seed " +
                 std::to_string(turn.at("seed").get<std::uint64_t>()) +

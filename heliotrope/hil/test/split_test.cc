@@ -86,6 +86,14 @@ void ExpectSameRow(const sim::TraceRow& a, const sim::TraceRow& b) {
   EXPECT_EQ(a.fdir_closed, b.fdir_closed);
   EXPECT_EQ(a.fdir_testing, b.fdir_testing);
   EXPECT_TRUE(SameBits(a.albedo, b.albedo));
+  EXPECT_TRUE(SameBits(a.currents, b.currents));
+  EXPECT_EQ(a.thrusters_on, b.thrusters_on);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(SameBits(a.moon_B[k], b.moon_B[k]));
+    EXPECT_TRUE(SameBits(a.earth_B[k], b.earth_B[k]));
+  }
+  EXPECT_TRUE(SameBits(a.moon_radius_rad, b.moon_radius_rad));
+  EXPECT_TRUE(SameBits(a.earth_radius_rad, b.earth_radius_rad));
 }
 
 void ExpectSameRun(const sim::Scenario& s) {

@@ -95,7 +95,24 @@ TEST(TableTest, TraceRowsAreWrittenAsBefore) {
   row.albedo = {0.0, 0.0, 0.0, 0.25};
   std::string out;
   AppendTraceRow(row, &out);
-  EXPECT_EQ(out, "0.1,0,0,,,1,0,0,0,0,0,0.5,-0.5,0.5,0.5,turn,2,0.5,1,ok,0,0,0,0.25\n");
+  EXPECT_EQ(out,
+            "0.1,0,0,,,1,0,0,0,0,0,0.5,-0.5,0.5,0.5,turn,2,0.5,1,ok,0,0,0,0.25,0,0,0,0,none,,,,,,,"
+            ",\n");
+  // The cells' currents, the firing thrusters (numbered from 1) and the bodies in view.
+  row.currents = {0.5, 0.0, 0.25, 1.0};
+  row.thrusters_on = (1U << 0) | (1U << 8) | (1U << 11);
+  row.moon_B = Eigen::Vector3d(0, 0, -1);
+  row.moon_radius_rad = DegToRad(30.0);
+  out.clear();
+  AppendTraceRow(row, &out);
+  const std::string moon = ",0.25,0.5,0,0.25,1,1+9+12,0,0,-1,";
+  const std::size_t at = out.find(moon);
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_NEAR(std::stod(out.substr(at + moon.size())), 30.0, 1e-12) << out;
+  EXPECT_TRUE(out.ends_with(",,,,\n")) << out;
+  row.thrusters_on = 0;
+  row.currents = {};
+  row.moon_B = Eigen::Vector3d::Zero();
   row.estimate_valid = true;
   row.fdir_flags = 1;
   out.clear();

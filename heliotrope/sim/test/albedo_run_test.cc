@@ -129,6 +129,40 @@ TEST(AlbedoRunTest, TheCellsReadTheDirectPlusTheMoonsReflectedLight) {
   EXPECT_LT(largest, 0.12);
 }
 
+// The trace's view of the cycle (what the replay draws): the currents the cells read (with
+// this run's flight software they are what the estimator gets), the Moon's and the Earth's
+// directions in B from the environment's positions and the attitude, the Moon's disc from
+// 100 km (asin(R / (R + 100 km)), 71.0°), and in the shadow the Sun behind that disc; a
+// thruster fires in a cycle exactly when the fuel used grows over it.
+TEST(AlbedoRunTest, TheTraceHoldsTheCurrentsTheBodiesInViewAndTheFiringThrusters) {
+  const Flown flown = Fly(LunarTurn());
+  ASSERT_EQ(flown.rows.size(), flown.sensed.size());
+  int dark = 0, fired = 0;
+  for (std::size_t i = 0; i < flown.rows.size(); ++i) {
+    const TraceRow& row = flown.rows[i];
+    const Sensed& c = flown.sensed[i];
+    for (int n = 0; n < 4; ++n) ASSERT_EQ(row.currents[n], c.read[n]) << "t = " << c.t_s;
+    const Eigen::Vector3d moon_B = c.q_NB.conjugate() * c.sun.moon_km.normalized();
+    const Eigen::Vector3d earth_B = c.q_NB.conjugate() * c.sun.earth_km.normalized();
+    ASSERT_LT((row.moon_B - moon_B).norm(), 1e-12) << "t = " << c.t_s;
+    ASSERT_LT((row.earth_B - earth_B).norm(), 1e-12) << "t = " << c.t_s;
+    ASSERT_NEAR(RadToDeg(row.moon_radius_rad), 71.0, 0.05);
+    ASSERT_NEAR(std::sin(row.earth_radius_rad) * c.sun.earth_km.norm(), environment::kEarthRadiusKm,
+                1e-6);
+    if (row.sun_fraction == 0.0) {
+      ++dark;
+      EXPECT_LT(std::acos(row.sun_B.dot(row.moon_B)), row.moon_radius_rad) << "t = " << c.t_s;
+    }
+    if (i + 1 < flown.rows.size()) {
+      const bool used = flown.rows[i + 1].fuel_kg > row.fuel_kg;
+      ASSERT_EQ(row.thrusters_on != 0, used) << "t = " << c.t_s;
+      fired += used ? 1 : 0;
+    }
+  }
+  EXPECT_GT(dark, 100);
+  EXPECT_GT(fired, 10);
+}
+
 // The Earth adds its light only where it is above the Moon's limb; the difference it makes
 // is at most ρ_E (R_E / d)² (6e-5 I_max from the Moon), and it is there on some cycle.
 TEST(AlbedoRunTest, TheEarthAddsLittleAndOnlyAboveTheLimb) {

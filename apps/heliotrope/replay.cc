@@ -1,0 +1,482 @@
+#include "apps/heliotrope/replay.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "apps/heliotrope/common.h"
+#include "apps/heliotrope/replay_assets.h"
+#include "heliotrope/io/files.h"
+#include "heliotrope/io/format.h"
+#include "heliotrope/io/json.h"
+#include "heliotrope/sensor/pyramid_sensor.h"
+
+namespace heliotrope::cli {
+namespace {
+
+// The columns the page reads, by name (trace.csv has more).
+enum Col {
+  kT,
+  kAlphaTrue,
+  kAlphaEst,
+  kSunX,
+  kSunY,
+  kSunZ,
+  kWx,
+  kWy,
+  kWz,
+  kQw,
+  kQx,
+  kQy,
+  kQz,
+  kMode,
+  kLit,
+  kFuel,
+  kFraction,
+  kFdir,
+  kI1,
+  kI2,
+  kI3,
+  kI4,
+  kThrusters,
+  kMoonX,
+  kMoonY,
+  kMoonZ,
+  kMoonR,
+  kEarthX,
+  kEarthY,
+  kEarthZ,
+  kEarthR,
+  kColumns
+};
+constexpr std::array<const char*, kColumns> kNames = {"t_s",
+                                                      "alpha_true_deg",
+                                                      "alpha_est_deg",
+                                                      "sun_b_x",
+                                                      "sun_b_y",
+                                                      "sun_b_z",
+                                                      "w_x_deg_s",
+                                                      "w_y_deg_s",
+                                                      "w_z_deg_s",
+                                                      "q_w",
+                                                      "q_x",
+                                                      "q_y",
+                                                      "q_z",
+                                                      "mode",
+                                                      "lit",
+                                                      "fuel_kg",
+                                                      "sun_fraction",
+                                                      "fdir",
+                                                      "i_1",
+                                                      "i_2",
+                                                      "i_3",
+                                                      "i_4",
+                                                      "thrusters",
+                                                      "moon_b_x",
+                                                      "moon_b_y",
+                                                      "moon_b_z",
+                                                      "moon_radius_deg",
+                                                      "earth_b_x",
+                                                      "earth_b_y",
+                                                      "earth_b_z",
+                                                      "earth_radius_deg"};
+
+// Splits `line` at commas into `fields` (views into it).
+void SplitFields(std::string_view line, std::vector<std::string_view>* fields) {
+  fields->clear();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    fields->push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
+    if (comma == std::string_view::npos) return;
+    start = comma + 1;
+  }
+}
+
+// One trace, read: where each column is, and the errors that name the place.
+class TraceReader {
+ public:
+  TraceReader(std::string_view csv, std::string_view name) : csv_(csv), name_(name) {
+    const std::size_t end = csv_.find('\n');
+    if (end == std::string_view::npos) Fail(1, "has no header line and no rows");
+    std::vector<std::string_view> header;
+    SplitFields(Line(0, end), &header);
+    for (std::size_t c = 0; c < kColumns; ++c) {
+      const auto at = std::find(header.begin(), header.end(), kNames[c]);
+      if (at == header.end()) {
+        throw UsageError(
+            fmt::format("--trace {}: no column {} in its header: give a trace.csv that `heliotrope "
+                        "simulate --out` (or `plant --out`) wrote",
+                        ShownPath(std::string(name_)), kNames[c]));
+      }
+      index_[c] = static_cast<std::size_t>(at - header.begin());
+    }
+    width_ = header.size();
+    next_ = end + 1;
+  }
+
+  // The next row's fields, false at the end.
+  bool Next() {
+    if (next_ >= csv_.size()) return false;
+    std::size_t end = csv_.find('\n', next_);
+    if (end == std::string_view::npos) end = csv_.size();
+    SplitFields(Line(next_, end), &fields_);
+    next_ = end + 1;
+    ++line_;
+    if (fields_.size() != width_) {
+      Fail(line_, fmt::format("has {} fields, the header {}", fields_.size(), width_));
+    }
+    return true;
+  }
+
+  std::string_view Text(Col c) const { return fields_[index_[c]]; }
+
+  // A finite number; nothing for an empty field where `optional`.
+  std::optional<double> Number(Col c, bool optional = false) const {
+    const std::string_view text = Text(c);
+    if (text.empty() && optional) return std::nullopt;
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+      Fail(line_, fmt::format("{} = '{}' is not a finite number", kNames[c], io::Shorten(text)));
+    }
+    return value;
+  }
+
+  [[noreturn]] void Fail(long line, const std::string& why) const {
+    throw UsageError(
+        fmt::format("--trace {}: line {} {}", ShownPath(std::string(name_)), line, why));
+  }
+  long line() const { return line_; }
+
+ private:
+  std::string_view Line(std::size_t begin, std::size_t end) const {
+    std::string_view line = csv_.substr(begin, end - begin);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    return line;
+  }
+
+  std::string_view csv_, name_;
+  std::array<std::size_t, kColumns> index_{};
+  std::size_t width_ = 0, next_ = 0;
+  long line_ = 1;
+  std::vector<std::string_view> fields_;
+};
+
+// `value` rounded to `decimals` decimals (the page's numbers: short, and still exact to
+// far below what the eye sees).
+double Round(double value, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(value * scale) / scale;
+}
+
+io::Json Point(const Eigen::Vector3d& v) {
+  return io::Json::array({Round(v.x(), 5), Round(v.y(), 5), Round(v.z(), 5)});
+}
+
+// The index of `text` in `names`, adding it when new.
+int IndexOf(std::vector<std::string>* names, std::string_view text) {
+  const auto at = std::find(names->begin(), names->end(), text);
+  if (at != names->end()) return static_cast<int>(at - names->begin());
+  names->emplace_back(text);
+  return static_cast<int>(names->size() - 1);
+}
+
+// The firing thrusters' mask from "none" or "3+9" (numbered from 1, at most `count`).
+std::uint32_t ThrusterMask(const TraceReader& reader, int count) {
+  const std::string_view text = reader.Text(kThrusters);
+  if (text == "none") return 0;
+  std::uint32_t mask = 0;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t plus = std::min(text.find('+', start), text.size());
+    const std::string_view item = text.substr(start, plus - start);
+    int k = 0;
+    const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), k);
+    if (error != std::errc() || end != item.data() + item.size() || k < 1 || k > 32) {
+      reader.Fail(reader.line(), fmt::format("thrusters = '{}' is not 'none' or thruster numbers "
+                                             "joined by '+'",
+                                             io::Shorten(text)));
+    }
+    if (k > count) {
+      reader.Fail(reader.line(),
+                  fmt::format("fires thruster {}, but the configuration has {}: give the run's "
+                              "own --config and --set",
+                              k, count));
+    }
+    mask |= 1U << (k - 1);
+    start = plus + 1;
+  }
+  return mask;
+}
+
+// The body's half-sizes [m]: the thrusters' farthest positions along each axis (an axis
+// with none: half the largest).
+Eigen::Vector3d BodyHalfSizes(const sim::Scenario& s) {
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+  for (const dynamics::Thruster& t : s.thrusters) half = half.cwiseMax(t.position_B.cwiseAbs());
+  const double largest = std::max(half.maxCoeff(), 0.5);
+  for (int k = 0; k < 3; ++k) half[k] = std::max(half[k], 0.5 * largest);
+  return half;
+}
+
+// The sensor's pyramid in B, scaled to the scene (the body's largest half-size 1): for each
+// face, its apex and the two base corners it shares with its neighbours. The faces are the
+// planes through the apex with the sensor's normals; the base lies where they cross the
+// base plane, turned into B by the mount and set where the boresight (+X in S, α's axis)
+// leaves the body.
+io::Json Pyramid(const sim::Scenario& s, const Eigen::Vector3d& half_scene) {
+  const sensor::PyramidSensor sensor(s.sensor);
+  const std::array<Eigen::Vector3d, 4>& n = sensor.normals();
+  std::array<int, 4> order = {0, 1, 2, 3};  // the faces by their normals' azimuth about X
+  std::sort(order.begin(), order.end(), [&n](int a, int b) {
+    return std::atan2(n[a].z(), n[a].y()) < std::atan2(n[b].z(), n[b].y());
+  });
+  // Corner between faces a and b (apex at x = 1): n·p = n_x on x = 0 for both.
+  std::array<Eigen::Vector2d, 4> corner;  // (y, z); corner[j]: after order[j], before order[j+1]
+  double reach = 0.0;
+  for (std::size_t j = 0; j < 4; ++j) {
+    const Eigen::Vector3d& a = n[order[j]];
+    const Eigen::Vector3d& b = n[order[(j + 1) % 4]];
+    Eigen::Matrix2d m;
+    m << a.y(), a.z(), b.y(), b.z();
+    corner[j] = m.fullPivLu().solve(Eigen::Vector2d(a.x(), b.x()));
+    reach = std::max(reach, corner[j].norm());
+  }
+  const double size = 0.3 / std::max(reach, 1e-9);  // the base's half-diagonal: 0.3
+  const Eigen::Vector3d boresight_B = s.sensor_mount.R_BS * Eigen::Vector3d::UnitX();
+  double to_surface = 1e9;  // where the boresight's ray from the centre leaves the box
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(boresight_B[k]) > 1e-12) {
+      to_surface = std::min(to_surface, half_scene[k] / std::abs(boresight_B[k]));
+    }
+  }
+  const Eigen::Vector3d base_B = boresight_B * to_surface;
+  const auto in_B = [&](const Eigen::Vector3d& p_S) -> Eigen::Vector3d {
+    return base_B + s.sensor_mount.R_BS * (p_S * size);
+  };
+  io::Json faces = io::Json::array();
+  for (int face = 0; face < 4; ++face) faces.push_back(nullptr);
+  for (std::size_t j = 0; j < 4; ++j) {
+    const Eigen::Vector2d& before = corner[(j + 3) % 4];
+    const Eigen::Vector2d& after = corner[j];
+    faces[static_cast<std::size_t>(order[j])] = {Point(in_B(Eigen::Vector3d::UnitX())),
+                                                 Point(in_B({0.0, before.x(), before.y()})),
+                                                 Point(in_B({0.0, after.x(), after.y()}))};
+  }
+  return {{"faces", faces}, {"boresight", Point(boresight_B)}, {"base", Point(base_B)}};
+}
+
+io::Json Geometry(const sim::Scenario& s) {
+  const Eigen::Vector3d half_m = BodyHalfSizes(s);
+  const double scale = 1.0 / half_m.maxCoeff();  // scene units per metre
+  const Eigen::Vector3d half_scene = half_m * scale;
+  io::Json thrusters = io::Json::array();
+  for (const dynamics::Thruster& t : s.thrusters) {
+    thrusters.push_back({Point(t.position_B * scale), Point(t.direction_B)});
+  }
+  return {{"half_size", Point(half_scene)},
+          {"metres_per_unit", Round(1.0 / scale, 6)},
+          {"sensor", Pyramid(s, half_scene)},
+          {"target", Point(s.control.e_target_B.normalized())},
+          {"thrusters", thrusters}};
+}
+
+// Each decimal place the page keeps.
+constexpr int kAngleDecimals = 4;  // [deg]
+constexpr int kRateDecimals = 6;   // [deg/s]
+constexpr int kFuelDecimals = 7;   // [kg]
+constexpr int kUnitDecimals = 6;   // quaternions, directions, currents, fractions
+constexpr int kTimeDecimals = 6;   // [s]
+
+}  // namespace
+
+std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv,
+                       std::string_view trace_name, const ReplayText& text, long frames) {
+  if (frames < kReplayMinFrames || frames > kReplayMaxFrames) {
+    throw UsageError(fmt::format("--frames {} is not allowed: {}..{}", frames, kReplayMinFrames,
+                                 kReplayMaxFrames));
+  }
+  TraceReader reader(trace_csv, trace_name);
+  const int thruster_count = static_cast<int>(scenario.thrusters.size());
+  // Every row, for the plots and the scene.
+  struct Row {
+    double t_s;
+    std::array<double, 4> q;
+    Eigen::Vector3d sun_B;
+    double fraction;
+    std::array<double, 4> currents;
+    std::uint32_t thrusters;
+    int mode, fdir, lit;
+    std::array<double, 4> moon, earth;  // direction in B and radius [deg]; radius 0 unknown
+  };
+  std::vector<Row> rows;
+  io::Json t = io::Json::array(), alpha_true = io::Json::array(), alpha_est = io::Json::array(),
+           wx = io::Json::array(), wy = io::Json::array(), wz = io::Json::array(),
+           fuel = io::Json::array();
+  std::vector<std::string> modes, fdir_states;
+  bool any_moon = false, any_earth = false;
+  while (reader.Next()) {
+    Row r{};
+    r.t_s = *reader.Number(kT);
+    if (!rows.empty() && r.t_s < rows.back().t_s) {
+      reader.Fail(reader.line(),
+                  fmt::format("goes back in time: t_s = {} after {}", r.t_s, rows.back().t_s));
+    }
+    Eigen::Quaterniond q(*reader.Number(kQw), *reader.Number(kQx), *reader.Number(kQy),
+                         *reader.Number(kQz));
+    if (!(q.norm() > 0.5)) reader.Fail(reader.line(), "has no attitude: |q| is not near 1");
+    q.normalize();
+    r.q = {q.w(), q.x(), q.y(), q.z()};
+    r.sun_B = {*reader.Number(kSunX), *reader.Number(kSunY), *reader.Number(kSunZ)};
+    r.fraction = *reader.Number(kFraction);
+    for (int k = 0; k < 4; ++k) r.currents[k] = *reader.Number(static_cast<Col>(kI1 + k));
+    r.thrusters = ThrusterMask(reader, thruster_count);
+    r.mode = IndexOf(&modes, reader.Text(kMode));
+    r.fdir = IndexOf(&fdir_states, reader.Text(kFdir));
+    r.lit = static_cast<int>(*reader.Number(kLit));
+    const auto body = [&reader](int first, bool* any) {
+      std::array<double, 4> v{0.0, 0.0, 0.0, 0.0};
+      const std::optional<double> radius = reader.Number(static_cast<Col>(first + 3), true);
+      if (!radius) return v;
+      for (int k = 0; k < 3; ++k) v[k] = *reader.Number(static_cast<Col>(first + k));
+      v[3] = *radius;
+      *any = true;
+      return v;
+    };
+    r.moon = body(kMoonX, &any_moon);
+    r.earth = body(kEarthX, &any_earth);
+    rows.push_back(r);
+    t.push_back(Round(r.t_s, kTimeDecimals));
+    alpha_true.push_back(Round(*reader.Number(kAlphaTrue), kAngleDecimals));
+    const std::optional<double> est = reader.Number(kAlphaEst, true);
+    alpha_est.push_back(est ? io::Json(Round(*est, kAngleDecimals)) : io::Json(nullptr));
+    wx.push_back(Round(*reader.Number(kWx), kRateDecimals));
+    wy.push_back(Round(*reader.Number(kWy), kRateDecimals));
+    wz.push_back(Round(*reader.Number(kWz), kRateDecimals));
+    fuel.push_back(Round(*reader.Number(kFuel), kFuelDecimals));
+  }
+  if (rows.empty()) reader.Fail(2, "is missing: the trace has a header and no rows");
+
+  // The scene's frames: evenly spaced rows, the last always; each with every thruster that
+  // fired since the frame before.
+  const std::size_t n = rows.size();
+  const std::size_t count = std::min(n, static_cast<std::size_t>(frames));
+  io::Json f_row = io::Json::array(), f_q = io::Json::array(), f_sun = io::Json::array(),
+           f_fraction = io::Json::array(), f_i = io::Json::array(), f_thr = io::Json::array(),
+           f_mode = io::Json::array(), f_fdir = io::Json::array(), f_lit = io::Json::array(),
+           f_moon = io::Json::array(), f_earth = io::Json::array();
+  std::size_t covered = 0;  // rows before this one are in an earlier frame
+  for (std::size_t j = 0; j < count; ++j) {
+    const std::size_t i = count == 1 ? n - 1
+                                     : static_cast<std::size_t>(std::llround(
+                                           static_cast<double>(j) * static_cast<double>(n - 1) /
+                                           static_cast<double>(count - 1)));
+    std::uint32_t fired = 0;
+    for (std::size_t k = covered; k <= i; ++k) fired |= rows[k].thrusters;
+    covered = i + 1;
+    const Row& r = rows[i];
+    f_row.push_back(i);
+    for (double v : r.q) f_q.push_back(Round(v, kUnitDecimals));
+    for (int k = 0; k < 3; ++k) f_sun.push_back(Round(r.sun_B[k], kUnitDecimals));
+    f_fraction.push_back(Round(r.fraction, kUnitDecimals));
+    for (double v : r.currents) f_i.push_back(Round(v, kUnitDecimals));
+    f_thr.push_back(fired);
+    f_mode.push_back(r.mode);
+    f_fdir.push_back(r.fdir);
+    f_lit.push_back(r.lit);
+    for (int k = 0; k < 4; ++k) {
+      if (any_moon) f_moon.push_back(Round(r.moon[k], k < 3 ? kUnitDecimals : kAngleDecimals));
+      if (any_earth) f_earth.push_back(Round(r.earth[k], k < 3 ? kUnitDecimals : kAngleDecimals));
+    }
+  }
+  io::Json scene = {{"row", f_row},           {"q", f_q},       {"sun", f_sun},
+                    {"fraction", f_fraction}, {"i", f_i},       {"thrusters", f_thr},
+                    {"mode", f_mode},         {"fdir", f_fdir}, {"lit", f_lit}};
+  if (any_moon) scene["moon"] = f_moon;
+  if (any_earth) scene["earth"] = f_earth;
+  const io::Json data = {{"title", text.title},
+                         {"command", text.command},
+                         {"i_max", scenario.sensor.i_max},
+                         {"modes", modes},
+                         {"fdir_states", fdir_states},
+                         {"geometry", Geometry(scenario)},
+                         {"plots",
+                          {{"t", t},
+                           {"alpha_true_deg", alpha_true},
+                           {"alpha_est_deg", alpha_est},
+                           {"w_deg_s", {wx, wy, wz}},
+                           {"fuel_kg", fuel}}},
+                         {"frames", scene}};
+  // Inlined in a <script> element: no '<' may close it (JSON has '<' only in strings).
+  std::string json = data.dump();
+  std::string safe;
+  safe.reserve(json.size());
+  for (char c : json) {
+    if (c == '<') {
+      safe += "\\u003c";
+    } else {
+      safe += c;
+    }
+  }
+  std::string title;  // HTML-escaped
+  for (char c : text.title) {
+    if (c == '<') {
+      title += "&lt;";
+    } else if (c == '&') {
+      title += "&amp;";
+    } else if (c == '>') {
+      title += "&gt;";
+    } else {
+      title += c;
+    }
+  }
+  // The template's fields {{NAME}}, filled in one pass (no value is searched for a field).
+  const std::string_view page_template = replay_assets::kPage;
+  std::string page;
+  page.reserve(page_template.size() + replay_assets::kThree.size() + safe.size() + title.size());
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t open = page_template.find("{{", at);
+    if (open == std::string_view::npos) break;
+    const std::size_t close = page_template.find("}}", open);
+    const std::string_view field = page_template.substr(open + 2, close - open - 2);
+    page += page_template.substr(at, open - at);
+    if (field == "TITLE") {
+      page += title;
+    } else if (field == "THREE") {
+      page += replay_assets::kThree;
+    } else if (field == "CONTROLS") {
+      page += replay_assets::kControls;
+    } else if (field == "DATA") {
+      page += safe;
+    } else if (field == "APP") {
+      page += replay_assets::kApp;
+    } else {
+      throw std::logic_error("replay.html: an unknown field");
+    }
+    at = close + 2;
+  }
+  page += page_template.substr(at);
+  return page;
+}
+
+std::size_t WriteReplay(const sim::Scenario& scenario, const std::string& trace_path,
+                        const std::string& out_path, const ReplayText& text, long frames) {
+  std::string csv;
+  try {
+    csv = io::ReadRegularFile(trace_path);
+  } catch (const io::FileError& e) {
+    throw UsageError(fmt::format("--trace {}: {}", ShownPath(trace_path), e.what()));
+  }
+  const std::string page = ReplayPage(scenario, csv, trace_path, text, frames);
+  WriteFileAtomically(out_path, page);
+  return page.size();
+}
+
+}  // namespace heliotrope::cli
