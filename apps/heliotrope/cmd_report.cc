@@ -213,12 +213,7 @@ class Report {
       }
       const long k = worst.case_index;
       fmt::print("report: the campaign's worst case, case {}\n", k);
-      EnsureFolder(o_.out + "/worst_case");
-      RunTraced(s, o_.out + "/worst_case/trace.csv");
-      Replay(s, "worst_case", fmt::format("the campaign's worst case, case {}", k),
-             fmt::format("heliotrope simulate --case {} --seed {} --out worst_case", k,
-                         config_.campaign_seed),
-             fmt::format(" --case {} --seed {}", k, config_.campaign_seed));
+      RerunCase(s, k, "worst_case", fmt::format("the campaign's worst case, case {}", k));
       worst_case_ = {{"case", k},
                      {"seed", config_.campaign_seed},
                      {"success", worst.success},
@@ -274,14 +269,9 @@ class Report {
     fmt::print("report: a turn through an eclipse, case {}\n", k);
     const sim::Scenario s =
         campaign::MakeCase(config_.scenario, config_.dispersion, config_.campaign_seed, k);
-    EnsureFolder(o_.out + "/turn_eclipse");
-    const sim::RunResult rerun = RunTraced(s, o_.out + "/turn_eclipse/trace.csv");
-    Figure("turn_eclipse", fmt::format("heliotrope simulate --case {} --seed {} --out turn_eclipse",
-                                       k, config_.campaign_seed));
-    Replay(s, "turn_eclipse", fmt::format("a turn through an eclipse, case {}", k),
-           fmt::format("heliotrope simulate --case {} --seed {} --out turn_eclipse", k,
-                       config_.campaign_seed),
-           fmt::format(" --case {} --seed {}", k, config_.campaign_seed));
+    const sim::RunResult rerun =
+        RerunCase(s, k, "turn_eclipse", fmt::format("a turn through an eclipse, case {}", k));
+    Figure("turn_eclipse", CaseCommand(k, "turn_eclipse"));
     eclipse_turn_ = {{"case", k},
                      {"seed", config_.campaign_seed},
                      {"chosen",
@@ -354,6 +344,23 @@ class Report {
   }
 
  private:
+  // The command that reruns the campaign's case k alone into `folder`.
+  std::string CaseCommand(long k, const std::string& folder) const {
+    return fmt::format("heliotrope simulate --case {} --seed {} --out {}", k, config_.campaign_seed,
+                       folder);
+  }
+
+  // The campaign's case k (its scenario `s`) rerun alone into DIR/`folder`, with its trace
+  // and its replay.
+  sim::RunResult RerunCase(const sim::Scenario& s, long k, const std::string& folder,
+                           const std::string& what) {
+    EnsureFolder(o_.out + "/" + folder);
+    const sim::RunResult result = RunTraced(s, o_.out + "/" + folder + "/trace.csv");
+    Replay(s, folder, what, CaseCommand(k, folder),
+           fmt::format(" --case {} --seed {}", k, config_.campaign_seed));
+    return result;
+  }
+
   // The replay page of the run in DIR/`folder` (its trace.csv), `simulate` the command that
   // made that trace and `case_args` the --case and --seed it was flown with.
   void Replay(const sim::Scenario& s, const std::string& folder, const std::string& what,
