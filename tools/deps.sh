@@ -4,13 +4,14 @@
 # OpenMPI is optional for the build (`mpirun -np K heliotrope campaign`); the tests use it.
 # clang-14 and libclang-rt-14-dev build the libFuzzer targets (the fuzz preset).
 # python3-dev, pybind11-dev, python3-numpy and python3-pytest build and test the Python module.
-# libjs-three is inlined into the replay pages; chromium runs their browser test headless.
+# libjs-three is inlined into the replay pages; chromium (headless) and firefox-esr (in a
+# virtual X display: xvfb, xauth) run their browser tests.
 set -eu
 packages="cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev libfmt-dev \
 nlohmann-json3-dev liberfa-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev libopenmpi-dev openmpi-bin python3-matplotlib \
 python3-dev pybind11-dev python3-numpy python3-pytest \
 clang-14 libclang-rt-14-dev \
-libjs-three chromium"
+libjs-three chromium firefox-esr xvfb xauth"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

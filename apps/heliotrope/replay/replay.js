@@ -10,13 +10,20 @@ const SKY = 3.4;  // [scene units] where the Sun, the target and the discs are d
 
 // --- The scene --------------------------------------------------------------------------
 const view = document.getElementById('view');
-let renderer;
+let renderer, webgl = true;
 try {
   renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
 } catch (error) {
-  document.getElementById('hud').textContent =
-      'This browser gives no WebGL context: the scene cannot be drawn (' + error.message + ')';
-  throw error;
+  // Without WebGL the scene is not drawn; the status line, the plots and the time controls
+  // still work.
+  webgl = false;
+  renderer = {
+    domElement: document.createElement('canvas'),
+    setPixelRatio() {},
+    setClearColor() {},
+    setSize() {},
+    render() {},
+  };
 }
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 renderer.setClearColor(0x10141c);
@@ -201,7 +208,8 @@ function show(j) {
       'ω ' + [0, 1, 2].map((a) => plots.w_deg_s[a][row].toFixed(3)).join(', ') + ' °/s · fuel ' +
       (1000 * plots.fuel_kg[row]).toFixed(2) + ' g · firing ' +
       (fired.length ? fired.join(', ') : 'none') + (fdir !== 'ok' ? ' · FDIR ' + fdir : '') +
-      '<br>view: ' + (inertial ? 'inertial frame N' : 'body axes B fixed on screen');
+      '<br>view: ' + (inertial ? 'inertial frame N' : 'body axes B fixed on screen') +
+      (webgl ? '' : '<br>This browser gives no WebGL context: the 3-D scene is not drawn.');
   slider.value = String(frame);
   drawPlots(plots.t[row]);
 }
@@ -463,7 +471,7 @@ function drawnPixels() {
   return drawn / (pixels.length / 4);
 }
 if (window.location.hash === '#selftest') {
-  const result = {three: THREE.REVISION, frames: frameCount, rows: plots.t.length};
+  const result = {three: THREE.REVISION, webgl: webgl, frames: frameCount, rows: plots.t.length};
   slider.value = '0';
   slider.dispatchEvent(new Event('input'));
   result.start = measure();
@@ -477,5 +485,7 @@ if (window.location.hash === '#selftest') {
   result.errors = window.replayProblems.errors;
   result.warnings = window.replayProblems.warnings;
   document.getElementById('selftest').textContent = JSON.stringify(result);
+  // Also on the console, for a browser that cannot print the page's document (Firefox).
+  console.log('heliotrope-selftest ' + encodeURIComponent(JSON.stringify(result)));
 }
 })();

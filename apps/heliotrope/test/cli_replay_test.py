@@ -1,6 +1,7 @@
 """`heliotrope replay` (docs/report.md, "The replay"), and its page in headless Chromium.
 
-The page is opened from disk with no server: it loads with no console error or warning, the
+The page is opened from disk with no server, in Chromium and in Firefox: it loads with no
+console error or warning, the
 scene is drawn (the canvas and a screenshot are far from blank), and the slider moved to the
 end shows the run's final state: the Sun marker on the target marker within a few pixels, at
 the angle the trace's last row gives; at the start, the trace's first angle. With an orbit the
@@ -13,9 +14,13 @@ import json
 import math
 import os
 import re
+import select
 import shutil
+import signal
 import subprocess
 import tempfile
+import time
+import urllib.parse
 
 import pytest
 
@@ -23,6 +28,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 CLI = os.environ["HELIOTROPE_CLI"]
 LUNAR = os.path.join(ROOT, "scenarios", "lunar_orbit.toml")
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+FIREFOX = shutil.which("firefox-esr") or shutil.which("firefox") or "/usr/bin/firefox-esr"
+XVFB_RUN = shutil.which("xvfb-run") or "/usr/bin/xvfb-run"
 
 
 def run(*args, check=True):
@@ -51,13 +58,47 @@ def chromium(tmp_path, url, *args):
     return r
 
 
-def self_test(tmp_path, page):
+def self_test(tmp_path, page, *args):
     """The page's own account of itself (replay.html#selftest), and Chromium's log."""
-    r = chromium(tmp_path, "file://" + str(page) + "#selftest", "--dump-dom")
+    r = chromium(tmp_path, "file://" + str(page) + "#selftest", "--dump-dom", *args)
     match = re.search(r'<pre id="selftest">(.*?)</pre>', r.stdout, re.S)
     assert match and match.group(1), f"no self-test result; stderr:\n{r.stderr[-3000:]}"
     text = match.group(1).replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&")
     return json.loads(text), r.stderr
+
+
+def firefox_self_test(tmp_path, page, timeout_s=150):
+    """The page's self-test in Firefox, in a virtual X display (Firefox's headless mode has no
+    WebGL there): the result the page logs to the console, and Firefox's stderr."""
+    for program, package in ((FIREFOX, "firefox-esr"), (XVFB_RUN, "xvfb")):
+        assert os.path.exists(program), f"Debian's {package} is needed: tools/deps.sh installs it"
+    profile = tempfile.mkdtemp(dir=tmp_path)
+    with open(os.path.join(profile, "user.js"), "w") as f:
+        f.write('user_pref("devtools.console.stdout.content", true);\n'
+                'user_pref("browser.shell.checkDefaultBrowser", false);\n'
+                'user_pref("datareporting.policy.dataSubmissionEnabled", false);\n'
+                'user_pref("browser.aboutwelcome.enabled", false);\n')
+    p = subprocess.Popen(
+        [XVFB_RUN, "-a", "-s", "-screen 0 1280x900x24", FIREFOX, "--no-remote", "--profile",
+         profile, "--width", "1200", "--height", "800", "file://" + str(page) + "#selftest"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    found, out, deadline = None, b"", time.monotonic() + timeout_s
+    try:
+        while found is None and time.monotonic() < deadline:
+            ready, _, _ = select.select([p.stdout], [], [], 1.0)
+            if ready:
+                chunk = os.read(p.stdout.fileno(), 65536)
+                if not chunk:
+                    break
+                out += chunk
+                match = re.search(rb"heliotrope-selftest ([A-Za-z0-9%_.!~*'()-]+)", out)
+                if match:
+                    found = json.loads(urllib.parse.unquote(match.group(1).decode()))
+    finally:
+        os.killpg(p.pid, signal.SIGTERM)
+        _, err = p.communicate(timeout=60)
+    assert found is not None, f"no self-test result from Firefox; stderr:\n{err.decode()[-3000:]}"
+    return found, err.decode(errors="replace")
 
 
 def angle_to_target_deg(row):
@@ -75,7 +116,8 @@ def page_data(page):
 def console_errors(log):
     """Chromium's console lines that report an error."""
     return [line for line in log.splitlines()
-            if "CONSOLE" in line and re.search(r"error|uncaught", line, re.I)]
+            if "CONSOLE" in line and "heliotrope-selftest" not in line
+            and re.search(r"error|uncaught", line, re.I)]
 
 
 @pytest.fixture(scope="module")
@@ -94,7 +136,7 @@ def test_the_test_turn_page_loads_renders_and_ends_with_the_sun_on_the_target(te
     result, log = self_test(tmp_path, page)
     assert result["errors"] == [] and result["warnings"] == [], result
     assert console_errors(log) == []
-    assert result["three"] == "111"
+    assert result["three"] == "111" and result["webgl"]
     assert result["rows"] == len(rows)
     assert result["frames"] == min(len(rows), 2000)
     # Drawn: far more than the background colour.
@@ -116,6 +158,18 @@ def test_the_test_turn_page_loads_renders_and_ends_with_the_sun_on_the_target(te
     assert not start["moon_visible"] and not end["moon_visible"]
 
 
+def test_the_page_works_in_firefox(test_turn, tmp_path):
+    d, _ = test_turn
+    rows = rows_of(d / "trace.csv")
+    result, log = firefox_self_test(tmp_path, d / "replay.html")
+    assert result["errors"] == [] and result["warnings"] == [], result
+    assert not [line for line in log.splitlines() if "replay.html" in line and "error" in line.lower()]
+    assert result["webgl"] and result["drawn_fraction"] > 0.03, result
+    assert result["end"]["sun_target_deg"] == pytest.approx(angle_to_target_deg(rows[-1]), abs=0.01)
+    assert result["end"]["sun_target_px"] < 4.0
+    assert result["start"]["sun_target_deg"] == pytest.approx(angle_to_target_deg(rows[0]), abs=0.01)
+
+
 def test_a_screenshot_of_the_page_is_not_blank(test_turn, tmp_path):
     import matplotlib.image as mpimg  # Debian's python3-matplotlib
     d, _ = test_turn
@@ -134,6 +188,17 @@ def test_a_screenshot_of_the_page_is_not_blank(test_turn, tmp_path):
     # And the side panel's plots are drawn too.
     side = image[:, width - 330:]
     assert (abs(side - background).sum(axis=2) > 0.1).mean() > 0.05
+
+
+def test_without_webgl_the_plots_and_the_controls_still_work(test_turn, tmp_path):
+    d, _ = test_turn
+    rows = rows_of(d / "trace.csv")
+    result, _ = self_test(tmp_path, d / "replay.html", "--disable-webgl")
+    assert not result["webgl"]
+    assert any("WebGL" in e for e in result["errors"]), result["errors"]  # three.js says so
+    assert "no WebGL context" in result["end"]["hud"]
+    assert result["end"]["t_s"] == pytest.approx(float(rows[-1]["t_s"]))  # the slider works
+    assert rows[-1]["mode"] in result["end"]["hud"]
 
 
 def test_the_page_holds_everything_and_stays_modest(test_turn):
