@@ -18,6 +18,7 @@
 #include <thread>
 #include <utility>
 
+#include "heliotrope/io/files.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/trace_csv.h"
 #include "heliotrope/math/angles.h"
@@ -313,10 +314,18 @@ void EnsureFolder(const std::string& path) {
 }
 
 void CheckOutputFile(const std::string& path) {
+  if (path.empty()) throw UsageError("--out '': an empty path; a file path is needed");
   std::error_code error;
   if (fs::is_directory(path, error)) {
     throw UsageError(fmt::format(
         "--out {}: is a folder; a file path in an existing folder is needed", ShownPath(path)));
+  }
+  // The file is renamed into place at the end: a device, a FIFO or a socket there would be
+  // replaced, not written.
+  const std::string kind = io::DescribeNonRegular(path);
+  if (!kind.empty() && kind != "missing") {
+    throw UsageError(fmt::format("--out {}: is {}, not a regular file; a file path is needed",
+                                 ShownPath(path), kind));
   }
   // A file made and removed at once: what the write at the end would meet (a missing
   // folder, a name too long, a folder where nobody may write).

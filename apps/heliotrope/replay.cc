@@ -6,6 +6,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <vector>
 
@@ -14,10 +16,13 @@
 #include "heliotrope/io/files.h"
 #include "heliotrope/io/format.h"
 #include "heliotrope/io/json.h"
+#include "heliotrope/math/angles.h"
 #include "heliotrope/sensor/pyramid_sensor.h"
 
 namespace heliotrope::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 // The columns the page reads, by name (trace.csv has more).
 enum Col {
@@ -86,6 +91,13 @@ constexpr std::array<const char*, kColumns> kNames = {"t_s",
                                                       "earth_b_z",
                                                       "earth_radius_deg"};
 
+// The largest magnitude a trace's number may have: none that a run writes comes near it
+// (a rate that large has ended the run as diverged).
+constexpr double kLargest = 1e15;
+// How far from 1 the length of a trace's unit vector or quaternion may be (they are written
+// in shortest round-trip form: 1e-15 is what they show).
+constexpr double kUnitTolerance = 1e-6;
+
 // Splits `line` at commas into `fields` (views into it).
 void SplitFields(std::string_view line, std::vector<std::string_view>* fields) {
   fields->clear();
@@ -102,6 +114,7 @@ void SplitFields(std::string_view line, std::vector<std::string_view>* fields) {
 class TraceReader {
  public:
   TraceReader(std::string_view csv, std::string_view name) : csv_(csv), name_(name) {
+    if (csv_.starts_with("\xEF\xBB\xBF")) csv_.remove_prefix(3);  // a UTF-8 byte-order mark
     const std::size_t end = csv_.find('\n');
     if (end == std::string_view::npos) Fail(1, "has no header line and no rows");
     std::vector<std::string_view> header;
@@ -120,14 +133,18 @@ class TraceReader {
     next_ = end + 1;
   }
 
-  // The next row's fields, false at the end.
+  // The next row's fields, false at the end (blank lines at the end are no rows).
   bool Next() {
-    if (next_ >= csv_.size()) return false;
+    if (csv_.find_first_not_of("\r\n", std::min(next_, csv_.size())) == std::string_view::npos) {
+      return false;
+    }
     std::size_t end = csv_.find('\n', next_);
     if (end == std::string_view::npos) end = csv_.size();
-    SplitFields(Line(next_, end), &fields_);
+    const std::string_view line = Line(next_, end);
     next_ = end + 1;
     ++line_;
+    if (line.empty()) Fail(line_, "is empty");
+    SplitFields(line, &fields_);
     if (fields_.size() != width_) {
       Fail(line_, fmt::format("has {} fields, the header {}", fields_.size(), width_));
     }
@@ -136,7 +153,7 @@ class TraceReader {
 
   std::string_view Text(Col c) const { return fields_[index_[c]]; }
 
-  // A finite number; nothing for an empty field where `optional`.
+  // A finite number of at most kLargest; nothing for an empty field where `optional`.
   std::optional<double> Number(Col c, bool optional = false) const {
     const std::string_view text = Text(c);
     if (text.empty() && optional) return std::nullopt;
@@ -145,7 +162,31 @@ class TraceReader {
     if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
       Fail(line_, fmt::format("{} = '{}' is not a finite number", kNames[c], io::Shorten(text)));
     }
+    if (std::abs(value) > kLargest) {
+      Fail(line_,
+           fmt::format("{} = {} is beyond ±{:g}, which no run writes", kNames[c], value, kLargest));
+    }
     return value;
+  }
+
+  // A number lo..hi.
+  double NumberIn(Col c, double lo, double hi) const {
+    const double value = *Number(c);
+    if (value < lo || value > hi) {
+      Fail(line_, fmt::format("{} = {} is not allowed: {}..{}", kNames[c], value, lo, hi));
+    }
+    return value;
+  }
+
+  // The unit vector of the columns first..first + 2 (to kUnitTolerance).
+  Eigen::Vector3d Unit(Col first) const {
+    const Eigen::Vector3d v(*Number(first), *Number(static_cast<Col>(first + 1)),
+                            *Number(static_cast<Col>(first + 2)));
+    if (!(std::abs(v.norm() - 1.0) <= kUnitTolerance)) {
+      Fail(line_, fmt::format("{}..{} is not a unit vector: its length is {}", kNames[first],
+                              kNames[first + 2], v.norm()));
+    }
+    return v.normalized();
   }
 
   [[noreturn]] void Fail(long line, const std::string& why) const {
@@ -172,11 +213,40 @@ class TraceReader {
 // far below what the eye sees).
 double Round(double value, int decimals) {
   const double scale = std::pow(10.0, decimals);
-  return std::round(value * scale) / scale;
+  const double scaled = value * scale;
+  return std::abs(scaled) < 1e300 ? std::round(scaled) / scale : value;
 }
 
 io::Json Point(const Eigen::Vector3d& v) {
   return io::Json::array({Round(v.x(), 5), Round(v.y(), 5), Round(v.z(), 5)});
+}
+
+// The row's mode: one of the controller's.
+std::string_view Mode(const TraceReader& reader) {
+  const std::string_view text = reader.Text(kMode);
+  for (control::Mode mode : {control::Mode::kRateDamping, control::Mode::kSearch,
+                             control::Mode::kTurn, control::Mode::kHold, control::Mode::kWait}) {
+    if (text == control::ModeName(mode)) return text;
+  }
+  reader.Fail(reader.line(), fmt::format("mode = '{}' is not one of rate_damping, search, turn, "
+                                         "hold, wait",
+                                         io::Shorten(text)));
+}
+
+// The row's fault-management state: "ok" or its findings, lower-case letters, digits, '_'
+// and '+' (fault::FdirStateText).
+std::string_view FdirState(const TraceReader& reader) {
+  const std::string_view text = reader.Text(kFdir);
+  const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '+';
+  });
+  if (!plain) {
+    reader.Fail(reader.line(),
+                fmt::format("fdir = '{}' is not a fault-management state (lower-case "
+                            "letters, digits, '_' and '+')",
+                            io::Shorten(text)));
+  }
+  return text;
 }
 
 // The index of `text` in `names`, adding it when new.
@@ -193,16 +263,19 @@ std::uint32_t ThrusterMask(const TraceReader& reader, int count) {
   if (text == "none") return 0;
   std::uint32_t mask = 0;
   std::size_t start = 0;
+  int last = 0;
   while (start <= text.size()) {
     const std::size_t plus = std::min(text.find('+', start), text.size());
     const std::string_view item = text.substr(start, plus - start);
     int k = 0;
     const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), k);
-    if (error != std::errc() || end != item.data() + item.size() || k < 1 || k > 32) {
+    if (error != std::errc() || end != item.data() + item.size() || item.starts_with('0') ||
+        k < 1 || k > 32 || k <= last) {
       reader.Fail(reader.line(), fmt::format("thrusters = '{}' is not 'none' or thruster numbers "
-                                             "joined by '+'",
+                                             "from 1, increasing, joined by '+'",
                                              io::Shorten(text)));
     }
+    last = k;
     if (k > count) {
       reader.Fail(reader.line(),
                   fmt::format("fires thruster {}, but the configuration has {}: give the run's "
@@ -297,7 +370,8 @@ constexpr int kTimeDecimals = 6;   // [s]
 }  // namespace
 
 std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv,
-                       std::string_view trace_name, const ReplayText& text, long frames) {
+                       std::string_view trace_name, const ReplayText& text, long frames,
+                       std::string* warning) {
   if (frames < kReplayMinFrames || frames > kReplayMaxFrames) {
     throw UsageError(fmt::format("--frames {} is not allowed: {}..{}", frames, kReplayMinFrames,
                                  kReplayMaxFrames));
@@ -321,6 +395,8 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
            fuel = io::Json::array();
   std::vector<std::string> modes, fdir_states;
   bool any_moon = false, any_earth = false;
+  Eigen::Quaterniond first_q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d first_w = Eigen::Vector3d::Zero();  // [deg/s]
   while (reader.Next()) {
     Row r{};
     r.t_s = *reader.Number(kT);
@@ -330,22 +406,36 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
     }
     Eigen::Quaterniond q(*reader.Number(kQw), *reader.Number(kQx), *reader.Number(kQy),
                          *reader.Number(kQz));
-    if (!(q.norm() > 0.5)) reader.Fail(reader.line(), "has no attitude: |q| is not near 1");
+    if (!(std::abs(q.norm() - 1.0) <= kUnitTolerance)) {
+      reader.Fail(reader.line(),
+                  fmt::format("q_w..q_z is not a unit quaternion: its norm is {}", q.norm()));
+    }
     q.normalize();
     r.q = {q.w(), q.x(), q.y(), q.z()};
-    r.sun_B = {*reader.Number(kSunX), *reader.Number(kSunY), *reader.Number(kSunZ)};
-    r.fraction = *reader.Number(kFraction);
+    if (rows.empty()) first_q = q;
+    r.sun_B = reader.Unit(kSunX);
+    r.fraction = reader.NumberIn(kFraction, 0.0, 1.0);
     for (int k = 0; k < 4; ++k) r.currents[k] = *reader.Number(static_cast<Col>(kI1 + k));
     r.thrusters = ThrusterMask(reader, thruster_count);
-    r.mode = IndexOf(&modes, reader.Text(kMode));
-    r.fdir = IndexOf(&fdir_states, reader.Text(kFdir));
-    r.lit = static_cast<int>(*reader.Number(kLit));
+    r.mode = IndexOf(&modes, Mode(reader));
+    r.fdir = IndexOf(&fdir_states, FdirState(reader));
+    const double lit = reader.NumberIn(kLit, 0.0, 4.0);
+    if (lit != std::floor(lit))
+      reader.Fail(reader.line(), fmt::format("lit = {} is not 0..4", lit));
+    r.lit = static_cast<int>(lit);
+    // A body in view: all four of its columns, or none.
     const auto body = [&reader](int first, bool* any) {
       std::array<double, 4> v{0.0, 0.0, 0.0, 0.0};
-      const std::optional<double> radius = reader.Number(static_cast<Col>(first + 3), true);
-      if (!radius) return v;
-      for (int k = 0; k < 3; ++k) v[k] = *reader.Number(static_cast<Col>(first + k));
-      v[3] = *radius;
+      int given = 0;
+      for (int k = 0; k < 4; ++k) given += reader.Text(static_cast<Col>(first + k)).empty() ? 0 : 1;
+      if (given == 0) return v;
+      if (given != 4) {
+        reader.Fail(reader.line(), fmt::format("has {} of {}..{}: all four or none", given,
+                                               kNames[first], kNames[first + 3]));
+      }
+      const Eigen::Vector3d direction = reader.Unit(static_cast<Col>(first));
+      v = {direction.x(), direction.y(), direction.z(),
+           reader.NumberIn(static_cast<Col>(first + 3), 1e-12, 90.0)};
       *any = true;
       return v;
     };
@@ -356,12 +446,24 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
     alpha_true.push_back(Round(*reader.Number(kAlphaTrue), kAngleDecimals));
     const std::optional<double> est = reader.Number(kAlphaEst, true);
     alpha_est.push_back(est ? io::Json(Round(*est, kAngleDecimals)) : io::Json(nullptr));
+    if (rows.size() == 1) first_w = {*reader.Number(kWx), *reader.Number(kWy), *reader.Number(kWz)};
     wx.push_back(Round(*reader.Number(kWx), kRateDecimals));
     wy.push_back(Round(*reader.Number(kWy), kRateDecimals));
     wz.push_back(Round(*reader.Number(kWz), kRateDecimals));
     fuel.push_back(Round(*reader.Number(kFuel), kFuelDecimals));
   }
   if (rows.empty()) reader.Fail(2, "is missing: the trace has a header and no rows");
+  // A trace of another run (another case, another configuration) is drawn with this
+  // configuration's geometry: said, not refused (a plant's trace, an edited configuration).
+  const double turned_rad = first_q.angularDistance(scenario.q_NB.normalized());
+  const double rate_off_deg_s = (first_w - RadToDeg(1.0) * scenario.w_NB_B).cwiseAbs().maxCoeff();
+  if (warning != nullptr && (turned_rad > 1e-6 || rate_off_deg_s > 1e-6)) {
+    *warning = fmt::format(
+        "--trace {}: its first row is not where this configuration's run starts (attitude {:.3g} "
+        "deg away, rate {:.3g} deg/s): the page draws this configuration's spacecraft; give the "
+        "run's own --config, --set and --case",
+        ShownPath(std::string(trace_name)), RadToDeg(turned_rad), rate_off_deg_s);
+  }
 
   // The scene's frames: evenly spaced rows, the last always; each with every thruster that
   // fired since the frame before.
@@ -468,13 +570,20 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
 
 std::size_t WriteReplay(const sim::Scenario& scenario, const std::string& trace_path,
                         const std::string& out_path, const ReplayText& text, long frames) {
+  std::error_code error;
+  if (fs::equivalent(trace_path, out_path, error)) {
+    throw UsageError(fmt::format("--out {} is the trace itself: give the page another path",
+                                 ShownPath(out_path)));
+  }
   std::string csv;
   try {
     csv = io::ReadRegularFile(trace_path);
   } catch (const io::FileError& e) {
     throw UsageError(fmt::format("--trace {}: {}", ShownPath(trace_path), e.what()));
   }
-  const std::string page = ReplayPage(scenario, csv, trace_path, text, frames);
+  std::string warning;
+  const std::string page = ReplayPage(scenario, csv, trace_path, text, frames, &warning);
+  if (!warning.empty()) fmt::print(stderr, "heliotrope: warning: {}\n", warning);
   WriteFileAtomically(out_path, page);
   return page.size();
 }

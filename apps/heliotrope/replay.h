@@ -25,13 +25,16 @@ struct ReplayText {
 /// The page for `trace_csv` (trace.csv's text, as `simulate --out` writes it) of a run of
 /// `scenario`. Throws UsageError naming `trace_name`, the row and the column, for a trace
 /// that is not one (a column missing, a value that is not a finite number, a thruster the
-/// scenario does not have, no rows, time going back).
+/// scenario does not have, no rows, time going back). `warning`, when given, is set when the
+/// trace does not start where the scenario's run starts (its first attitude or rate differ):
+/// it is likely another run's, drawn with this scenario's geometry.
 std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv,
                        std::string_view trace_name, const ReplayText& text,
-                       long frames = kReplayFrames);
+                       long frames = kReplayFrames, std::string* warning = nullptr);
 
 /// Reads the trace at `trace_path` and writes its page to `out_path` (through an
-/// AtomicFile); returns the page's size in bytes.
+/// AtomicFile), printing ReplayPage's warning to stderr; returns the page's size in bytes.
+/// UsageError when `out_path` is the trace itself.
 std::size_t WriteReplay(const sim::Scenario& scenario, const std::string& trace_path,
                         const std::string& out_path, const ReplayText& text,
                         long frames = kReplayFrames);

@@ -160,6 +160,7 @@ const placeDisc = (group, list, j) => {
   group.lookAt(new THREE.Vector3());
 };
 const hud = document.getElementById('hud');
+let hudText = '';
 const percent = (x) => (100 * x).toFixed(x > 0 && x < 0.995 ? 1 : 0) + ' %';
 
 function show(j) {
@@ -200,16 +201,25 @@ function show(j) {
       fraction <= 0            ? 'in eclipse (umbra)' :
                                  'in eclipse: ' + percent(fraction) + ' of the disc';
   const fdir = data.fdir_states[frames.fdir[frame]];
-  hud.innerHTML = '<div class="big">t = ' + plots.t[row].toFixed(1) + ' s · ' +
-      data.modes[frames.mode[frame]].replace('_', ' ') + '</div>' +
-      'α true ' + plots.alpha_true_deg[row].toFixed(2) + '°, estimated ' +
-      (estimate === null ? '—' : estimate.toFixed(2) + '°') + ' · cells lit ' + frames.lit[frame] +
-      ' · Sun ' + shadow + '<br>' +
-      'ω ' + [0, 1, 2].map((a) => plots.w_deg_s[a][row].toFixed(3)).join(', ') + ' °/s · fuel ' +
-      (1000 * plots.fuel_kg[row]).toFixed(2) + ' g · firing ' +
-      (fired.length ? fired.join(', ') : 'none') + (fdir !== 'ok' ? ' · FDIR ' + fdir : '') +
-      '<br>view: ' + (inertial ? 'inertial frame N' : 'body axes B fixed on screen') +
-      (webgl ? '' : '<br>This browser gives no WebGL context: the 3-D scene is not drawn.');
+  // Text, never markup: the trace's words are shown as they are.
+  const lines = [
+    't = ' + plots.t[row].toFixed(1) + ' s · ' + data.modes[frames.mode[frame]],
+    'α true ' + plots.alpha_true_deg[row].toFixed(2) + '°, estimated ' +
+        (estimate === null ? '—' : estimate.toFixed(2) + '°') + ' · cells lit ' +
+        frames.lit[frame] + ' · Sun ' + shadow,
+    'ω ' + [0, 1, 2].map((a) => plots.w_deg_s[a][row].toFixed(3)).join(', ') + ' °/s · fuel ' +
+        (1000 * plots.fuel_kg[row]).toFixed(2) + ' g · firing ' +
+        (fired.length ? fired.join(', ') : 'none') + (fdir !== 'ok' ? ' · FDIR ' + fdir : ''),
+    'view: ' + (inertial ? 'inertial frame N' : 'body axes B fixed on screen'),
+  ];
+  if (!webgl) lines.push('This browser gives no WebGL context: the 3-D scene is not drawn.');
+  hud.replaceChildren(...lines.map((text, k) => {
+    const line = document.createElement('div');
+    if (k === 0) line.className = 'big';
+    line.textContent = text;
+    return line;
+  }));
+  hudText = lines.join('\n');
   slider.value = String(frame);
   drawPlots(plots.t[row]);
 }
@@ -329,7 +339,7 @@ plotSpecs.forEach((p) => p.canvas.addEventListener('click', (e) => {
   const t = tFirst + span * (e.offsetX - margin.left) / (w - margin.left - margin.right);
   playing = false;
   updatePlay();
-  show(frameAt(t));
+  show(nearestFrame(t));
   render();
 }));
 
@@ -352,6 +362,11 @@ function frameAt(t) {
       hi = mid - 1;
   }
   return lo;
+}
+// The frame nearest to t.
+function nearestFrame(t) {
+  const j = frameAt(t);
+  return j + 1 < frameCount && frameTime[j + 1] - t < t - frameTime[j] ? j + 1 : j;
 }
 function updatePlay() {
   playButton.textContent = playing ? 'Pause' : 'Play';
@@ -418,7 +433,7 @@ resize();
 // replay.html#t=60 opens at t = 60 s (and #t=60&view=inertial in the inertial frame).
 const asked = /(?:^#|&)t=([0-9.eE+-]+)/.exec(window.location.hash);
 if (/(?:^#|&)view=inertial\b/.test(window.location.hash)) toggleFrame();
-show(asked && isFinite(Number(asked[1])) ? frameAt(Number(asked[1])) : 0);
+show(asked && isFinite(Number(asked[1])) ? nearestFrame(Number(asked[1])) : 0);
 simTime = frameTime[frame];
 render();
 requestAnimationFrame(loop);
@@ -451,7 +466,7 @@ function measure() {
     sun_target_deg: angle,
     moon_visible: moonDisc.visible,
     earth_visible: earthDisc.visible,
-    hud: hud.textContent
+    hud: hudText
   };
 }
 function drawnPixels() {

@@ -239,6 +239,17 @@ def test_the_scene_is_decimated_and_keeps_every_firing(tmp_path):
             assert frames["i"][4 * j + k] == pytest.approx(float(rows[i][f"i_{k + 1}"]), abs=1e-6)
 
 
+def test_a_trace_of_another_run_is_drawn_with_a_warning(tmp_path):
+    run("simulate", "--case", "3", "--out", str(tmp_path))
+    trace, page = str(tmp_path / "trace.csv"), str(tmp_path / "replay.html")
+    r = run("replay", "--case", "3", "--trace", trace, "--out", page)
+    assert "warning" not in r.stderr, r.stderr
+    r = run("replay", "--trace", trace, "--out", page)
+    assert "heliotrope: warning: --trace " in r.stderr and "give the run's own" in r.stderr
+    r = run("replay", "--case", "4", "--trace", trace, "--out", page)
+    assert "not where this configuration's run starts" in r.stderr
+
+
 def test_a_lunar_orbit_draws_the_moon(tmp_path):
     run("simulate", "--config", LUNAR, "--out", str(tmp_path))
     rows = rows_of(tmp_path / "trace.csv")
@@ -285,6 +296,22 @@ def test_bad_traces_and_options_are_refused_with_the_reason(tmp_path):
     refused(with_cell(7, "thrusters", "2+"), "line 8", "thrusters = '2+'")
     refused(with_cell(9, "t_s", "-1"), "line 10", "back in time")
     refused("".join(lines[:4]) + "1,2\n", "line 5", "fields")
+    refused("".join(lines[:4]) + "\n" + "".join(lines[4:]), "line 5 is empty")
+    # Words the page would show are the trace's own words, nothing else.
+    refused(with_cell(6, "mode", "<img src=x onerror=alert(1)>"), "line 7", "mode = '<img",
+            "not one of rate_damping")
+    refused(with_cell(6, "fdir", "ok<b>"), "line 7", "fdir = 'ok<b>'")
+    refused(with_cell(6, "fdir", ""), "line 7", "fdir = ''")
+    # Numbers a run cannot write.
+    refused(with_cell(5, "w_x_deg_s", "1e308"), "line 6", "w_x_deg_s = 1e+308 is beyond")
+    refused(with_cell(5, "q_w", "2"), "line 6", "not a unit quaternion")
+    refused(with_cell(5, "sun_b_x", "0"), "line 6", "sun_b_x..sun_b_z is not a unit vector")
+    refused(with_cell(5, "sun_fraction", "2"), "line 6", "sun_fraction = 2 is not allowed: 0..1")
+    refused(with_cell(5, "lit", "2.5"), "line 6", "lit = 2.5")
+    refused(with_cell(5, "lit", "-1"), "line 6", "lit = -1")
+    refused(with_cell(7, "thrusters", "3+3"), "line 8", "increasing")
+    refused(with_cell(7, "thrusters", "03"), "line 8", "thrusters = '03'")
+    refused(with_cell(7, "moon_b_x", "1"), "line 8", "has 1 of moon_b_x..moon_radius_deg")
     # The thrusters of another configuration: that one has six (the trace fires up to 12).
     fired = max((max(int(k) for k in r["thrusters"].split("+")) for r in rows_of(trace)
                  if r["thrusters"] != "none"))
@@ -294,6 +321,20 @@ def test_bad_traces_and_options_are_refused_with_the_reason(tmp_path):
             "[0,0,1, 1,0,0, 5,0.01,220], [0,0,-1, 1,0,0, 5,0.01,220],"
             "[1,0,0, 0,1,0, 5,0.01,220], [-1,0,0, 0,1,0, 5,0.01,220]]", check=False)
     assert r.returncode == 2 and "the configuration has 6" in r.stderr, r.stderr
+    # Blank lines at the end and a byte-order mark at the start are no rows.
+    for text in ("".join(lines) + "\n\n", "\ufeff" + "".join(lines),
+                 "".join(lines).replace("\n", "\r\n") + "\r\n"):
+        ok = tmp_path / "ok.csv"
+        ok.write_text(text)
+        run("replay", "--trace", str(ok), "--out", str(tmp_path / "ok.html"))
+    # The page never replaces its trace, nor a device.
+    before = trace.read_bytes()
+    r = run("replay", "--trace", str(trace), "--out", str(trace), check=False)
+    assert r.returncode == 2 and "is the trace itself" in r.stderr, r.stderr
+    assert trace.read_bytes() == before
+    r = run("replay", "--trace", str(trace), "--out", "/dev/null", check=False)
+    assert r.returncode == 2 and "character device" in r.stderr, r.stderr
+    assert os.path.exists("/dev/null") and not os.path.isfile("/dev/null")
     # Missing files and options.
     r = run("replay", "--trace", str(tmp_path / "none.csv"), "--out", str(tmp_path / "y.html"),
             check=False)
