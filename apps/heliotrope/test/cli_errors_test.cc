@@ -109,6 +109,25 @@ TEST(CliErrorsTest, EveryCommandRefusesAMissingOrUnreadableConfigWithOneLine) {
   ExpectNothingWritten();
 }
 
+// The finished file is renamed into place: a device or a FIFO there would be replaced by it,
+// so each file command refuses one before any work.
+TEST(CliErrorsTest, AnOutputFileThatIsADeviceOrAFifoIsRefused) {
+  const fs::path fifo = TempDir() / "a_fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  for (const std::string& target : {std::string("/dev/null"), fifo.string()}) {
+    const std::string kind = target == "/dev/null" ? "a character device" : "a FIFO";
+    for (const char* command :
+         {"errmap --alpha-step 2 --phi-step 2 --out ", "characteristic --step 1 --out ",
+          "compare --alpha-step 5 --phi-step 5 --out "}) {
+      ExpectUsageError(command + target, {"--out " + target, "is " + kind, "not a regular file"});
+    }
+  }
+  EXPECT_FALSE(fs::is_regular_file("/dev/null"));
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  fs::remove(fifo);
+  ExpectNothingWritten();
+}
+
 TEST(CliErrorsTest, AnUnwritableOutputFolderIsOneLineNamingThePathAndLeavesNothing) {
   // As root a read-only folder can still be written: a path beneath a regular file cannot.
   const fs::path file = TempDir() / "a_file";
