@@ -367,42 +367,56 @@ constexpr int kFuelDecimals = 7;   // [kg]
 constexpr int kUnitDecimals = 6;   // quaternions, directions, currents, fractions
 constexpr int kTimeDecimals = 6;   // [s]
 
-}  // namespace
+// One trace row, as the page uses it.
+struct Sample {
+  double t_s;
+  std::array<double, 4> q;  // q_NB, scalar first, unit
+  Eigen::Vector3d sun_B;    // unit
+  double fraction;
+  std::array<double, 4> currents;     // [I_max]
+  std::uint32_t thrusters;            // bit k: thruster k + 1 fires
+  int mode, fdir, lit;                // mode and fdir: indices into Trace's names
+  std::array<double, 4> moon, earth;  // direction in B and radius [deg]; all 0: not known
+  double alpha_true_deg;
+  std::optional<double> alpha_est_deg;
+  Eigen::Vector3d w_deg_s;
+  double fuel_kg;
+};
 
-std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv,
-                       std::string_view trace_name, const ReplayText& text, long frames,
-                       std::string* warning) {
-  if (frames < kReplayMinFrames || frames > kReplayMaxFrames) {
-    throw UsageError(fmt::format("--frames {} is not allowed: {}..{}", frames, kReplayMinFrames,
-                                 kReplayMaxFrames));
-  }
-  TraceReader reader(trace_csv, trace_name);
-  const int thruster_count = static_cast<int>(scenario.thrusters.size());
-  // Every row, for the plots and the scene.
-  struct Row {
-    double t_s;
-    std::array<double, 4> q;
-    Eigen::Vector3d sun_B;
-    double fraction;
-    std::array<double, 4> currents;
-    std::uint32_t thrusters;
-    int mode, fdir, lit;
-    std::array<double, 4> moon, earth;  // direction in B and radius [deg]; radius 0 unknown
-  };
-  std::vector<Row> rows;
-  io::Json t = io::Json::array(), alpha_true = io::Json::array(), alpha_est = io::Json::array(),
-           wx = io::Json::array(), wy = io::Json::array(), wz = io::Json::array(),
-           fuel = io::Json::array();
-  std::vector<std::string> modes, fdir_states;
+// A trace, read and checked.
+struct Trace {
+  std::vector<Sample> rows;
+  std::vector<std::string> modes, fdir_states;  // each word once, in order of appearance
   bool any_moon = false, any_earth = false;
-  Eigen::Quaterniond first_q = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d first_w = Eigen::Vector3d::Zero();  // [deg/s]
+};
+
+// A body in view, from its four columns from `first`: all four, or none (then all 0).
+std::array<double, 4> BodyInView(const TraceReader& reader, int first, bool* any) {
+  std::array<double, 4> v{0.0, 0.0, 0.0, 0.0};
+  int given = 0;
+  for (int k = 0; k < 4; ++k) given += reader.Text(static_cast<Col>(first + k)).empty() ? 0 : 1;
+  if (given == 0) return v;
+  if (given != 4) {
+    reader.Fail(reader.line(), fmt::format("has {} of {}..{}: all four or none", given,
+                                           kNames[first], kNames[first + 3]));
+  }
+  const Eigen::Vector3d direction = reader.Unit(static_cast<Col>(first));
+  v = {direction.x(), direction.y(), direction.z(),
+       reader.NumberIn(static_cast<Col>(first + 3), 1e-12, 90.0)};
+  *any = true;
+  return v;
+}
+
+// Every row of `csv`, checked (TraceReader names the line and the column of a bad one).
+Trace ReadTrace(std::string_view csv, std::string_view name, int thruster_count) {
+  TraceReader reader(csv, name);
+  Trace trace;
   while (reader.Next()) {
-    Row r{};
+    Sample r{};
     r.t_s = *reader.Number(kT);
-    if (!rows.empty() && r.t_s < rows.back().t_s) {
-      reader.Fail(reader.line(),
-                  fmt::format("goes back in time: t_s = {} after {}", r.t_s, rows.back().t_s));
+    if (!trace.rows.empty() && r.t_s < trace.rows.back().t_s) {
+      reader.Fail(reader.line(), fmt::format("goes back in time: t_s = {} after {}", r.t_s,
+                                             trace.rows.back().t_s));
     }
     Eigen::Quaterniond q(*reader.Number(kQw), *reader.Number(kQx), *reader.Number(kQy),
                          *reader.Number(kQz));
@@ -412,61 +426,72 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
     }
     q.normalize();
     r.q = {q.w(), q.x(), q.y(), q.z()};
-    if (rows.empty()) first_q = q;
     r.sun_B = reader.Unit(kSunX);
     r.fraction = reader.NumberIn(kFraction, 0.0, 1.0);
     for (int k = 0; k < 4; ++k) r.currents[k] = *reader.Number(static_cast<Col>(kI1 + k));
     r.thrusters = ThrusterMask(reader, thruster_count);
-    r.mode = IndexOf(&modes, Mode(reader));
-    r.fdir = IndexOf(&fdir_states, FdirState(reader));
+    r.mode = IndexOf(&trace.modes, Mode(reader));
+    r.fdir = IndexOf(&trace.fdir_states, FdirState(reader));
     const double lit = reader.NumberIn(kLit, 0.0, 4.0);
     if (lit != std::floor(lit))
       reader.Fail(reader.line(), fmt::format("lit = {} is not 0..4", lit));
     r.lit = static_cast<int>(lit);
-    // A body in view: all four of its columns, or none.
-    const auto body = [&reader](int first, bool* any) {
-      std::array<double, 4> v{0.0, 0.0, 0.0, 0.0};
-      int given = 0;
-      for (int k = 0; k < 4; ++k) given += reader.Text(static_cast<Col>(first + k)).empty() ? 0 : 1;
-      if (given == 0) return v;
-      if (given != 4) {
-        reader.Fail(reader.line(), fmt::format("has {} of {}..{}: all four or none", given,
-                                               kNames[first], kNames[first + 3]));
-      }
-      const Eigen::Vector3d direction = reader.Unit(static_cast<Col>(first));
-      v = {direction.x(), direction.y(), direction.z(),
-           reader.NumberIn(static_cast<Col>(first + 3), 1e-12, 90.0)};
-      *any = true;
-      return v;
-    };
-    r.moon = body(kMoonX, &any_moon);
-    r.earth = body(kEarthX, &any_earth);
-    rows.push_back(r);
-    t.push_back(Round(r.t_s, kTimeDecimals));
-    alpha_true.push_back(Round(*reader.Number(kAlphaTrue), kAngleDecimals));
-    const std::optional<double> est = reader.Number(kAlphaEst, true);
-    alpha_est.push_back(est ? io::Json(Round(*est, kAngleDecimals)) : io::Json(nullptr));
-    if (rows.size() == 1) first_w = {*reader.Number(kWx), *reader.Number(kWy), *reader.Number(kWz)};
-    wx.push_back(Round(*reader.Number(kWx), kRateDecimals));
-    wy.push_back(Round(*reader.Number(kWy), kRateDecimals));
-    wz.push_back(Round(*reader.Number(kWz), kRateDecimals));
-    fuel.push_back(Round(*reader.Number(kFuel), kFuelDecimals));
+    r.moon = BodyInView(reader, kMoonX, &trace.any_moon);
+    r.earth = BodyInView(reader, kEarthX, &trace.any_earth);
+    r.alpha_true_deg = *reader.Number(kAlphaTrue);
+    r.alpha_est_deg = reader.Number(kAlphaEst, true);
+    r.w_deg_s = {*reader.Number(kWx), *reader.Number(kWy), *reader.Number(kWz)};
+    r.fuel_kg = *reader.Number(kFuel);
+    trace.rows.push_back(r);
   }
-  if (rows.empty()) reader.Fail(2, "is missing: the trace has a header and no rows");
-  // A trace of another run (another case, another configuration) is drawn with this
-  // configuration's geometry: said, not refused (a plant's trace, an edited configuration).
-  const double turned_rad = first_q.angularDistance(scenario.q_NB.normalized());
-  const double rate_off_deg_s = (first_w - RadToDeg(1.0) * scenario.w_NB_B).cwiseAbs().maxCoeff();
-  if (warning != nullptr && (turned_rad > 1e-6 || rate_off_deg_s > 1e-6)) {
-    *warning = fmt::format(
-        "--trace {}: its first row is not where this configuration's run starts (attitude {:.3g} "
-        "deg away, rate {:.3g} deg/s): the page draws this configuration's spacecraft; give the "
-        "run's own --config, --set and --case",
-        ShownPath(std::string(trace_name)), RadToDeg(turned_rad), rate_off_deg_s);
-  }
+  if (trace.rows.empty()) reader.Fail(2, "is missing: the trace has a header and no rows");
+  return trace;
+}
 
-  // The scene's frames: evenly spaced rows, the last always; each with every thruster that
-  // fired since the frame before.
+// Empty, or why the trace looks like another run's: its first row is not where the
+// scenario's run starts (another case, another configuration). Such a trace is drawn with
+// the scenario's geometry: said, not refused (a plant's trace, an edited configuration).
+std::string OtherRunWarning(const Trace& trace, const sim::Scenario& scenario,
+                            std::string_view name) {
+  const Sample& first = trace.rows.front();
+  const Eigen::Quaterniond q(first.q[0], first.q[1], first.q[2], first.q[3]);
+  const double turned_rad = q.angularDistance(scenario.q_NB.normalized());
+  const double rate_off_deg_s =
+      (first.w_deg_s - RadToDeg(1.0) * scenario.w_NB_B).cwiseAbs().maxCoeff();
+  if (turned_rad <= 1e-6 && rate_off_deg_s <= 1e-6) return "";
+  return fmt::format(
+      "--trace {}: its first row is not where this configuration's run starts (attitude {:.3g} "
+      "deg away, rate {:.3g} deg/s): the page draws this configuration's spacecraft; give the "
+      "run's own --config, --set and --case",
+      ShownPath(std::string(name)), RadToDeg(turned_rad), rate_off_deg_s);
+}
+
+// The plots' data: every row.
+io::Json PlotsJson(const Trace& trace) {
+  io::Json t = io::Json::array(), alpha_true = io::Json::array(), alpha_est = io::Json::array(),
+           wx = io::Json::array(), wy = io::Json::array(), wz = io::Json::array(),
+           fuel = io::Json::array();
+  for (const Sample& r : trace.rows) {
+    t.push_back(Round(r.t_s, kTimeDecimals));
+    alpha_true.push_back(Round(r.alpha_true_deg, kAngleDecimals));
+    alpha_est.push_back(r.alpha_est_deg ? io::Json(Round(*r.alpha_est_deg, kAngleDecimals))
+                                        : io::Json(nullptr));
+    wx.push_back(Round(r.w_deg_s.x(), kRateDecimals));
+    wy.push_back(Round(r.w_deg_s.y(), kRateDecimals));
+    wz.push_back(Round(r.w_deg_s.z(), kRateDecimals));
+    fuel.push_back(Round(r.fuel_kg, kFuelDecimals));
+  }
+  return {{"t", t},
+          {"alpha_true_deg", alpha_true},
+          {"alpha_est_deg", alpha_est},
+          {"w_deg_s", {wx, wy, wz}},
+          {"fuel_kg", fuel}};
+}
+
+// The scene's frames: at most `frames` evenly spaced rows, the first and the last always;
+// each with every thruster that fired since the frame before.
+io::Json SceneJson(const Trace& trace, long frames) {
+  const std::vector<Sample>& rows = trace.rows;
   const std::size_t n = rows.size();
   const std::size_t count = std::min(n, static_cast<std::size_t>(frames));
   io::Json f_row = io::Json::array(), f_q = io::Json::array(), f_sun = io::Json::array(),
@@ -482,7 +507,7 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
     std::uint32_t fired = 0;
     for (std::size_t k = covered; k <= i; ++k) fired |= rows[k].thrusters;
     covered = i + 1;
-    const Row& r = rows[i];
+    const Sample& r = rows[i];
     f_row.push_back(i);
     for (double v : r.q) f_q.push_back(Round(v, kUnitDecimals));
     for (int k = 0; k < 3; ++k) f_sun.push_back(Round(r.sun_B[k], kUnitDecimals));
@@ -493,41 +518,33 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
     f_fdir.push_back(r.fdir);
     f_lit.push_back(r.lit);
     for (int k = 0; k < 4; ++k) {
-      if (any_moon) f_moon.push_back(Round(r.moon[k], k < 3 ? kUnitDecimals : kAngleDecimals));
-      if (any_earth) f_earth.push_back(Round(r.earth[k], k < 3 ? kUnitDecimals : kAngleDecimals));
+      const int decimals = k < 3 ? kUnitDecimals : kAngleDecimals;
+      if (trace.any_moon) f_moon.push_back(Round(r.moon[k], decimals));
+      if (trace.any_earth) f_earth.push_back(Round(r.earth[k], decimals));
     }
   }
   io::Json scene = {{"row", f_row},           {"q", f_q},       {"sun", f_sun},
                     {"fraction", f_fraction}, {"i", f_i},       {"thrusters", f_thr},
                     {"mode", f_mode},         {"fdir", f_fdir}, {"lit", f_lit}};
-  if (any_moon) scene["moon"] = f_moon;
-  if (any_earth) scene["earth"] = f_earth;
-  const io::Json data = {{"title", text.title},
-                         {"command", text.command},
-                         {"i_max", scenario.sensor.i_max},
-                         {"modes", modes},
-                         {"fdir_states", fdir_states},
-                         {"geometry", Geometry(scenario)},
-                         {"plots",
-                          {{"t", t},
-                           {"alpha_true_deg", alpha_true},
-                           {"alpha_est_deg", alpha_est},
-                           {"w_deg_s", {wx, wy, wz}},
-                           {"fuel_kg", fuel}}},
-                         {"frames", scene}};
+  if (trace.any_moon) scene["moon"] = f_moon;
+  if (trace.any_earth) scene["earth"] = f_earth;
+  return scene;
+}
+
+// The page template with its fields {{NAME}} filled in one pass (no value is searched for a
+// field): the title (HTML-escaped), three.js, its controls, `data` and the page's script.
+std::string FilledPage(const std::string& title_text, const io::Json& data) {
   // Inlined in a <script> element: no '<' may close it (JSON has '<' only in strings).
-  std::string json = data.dump();
-  std::string safe;
-  safe.reserve(json.size());
-  for (char c : json) {
+  std::string json;
+  for (char c : data.dump()) {
     if (c == '<') {
-      safe += "\\u003c";
+      json += "\\u003c";
     } else {
-      safe += c;
+      json += c;
     }
   }
-  std::string title;  // HTML-escaped
-  for (char c : text.title) {
+  std::string title;
+  for (char c : title_text) {
     if (c == '<') {
       title += "&lt;";
     } else if (c == '&') {
@@ -538,10 +555,9 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
       title += c;
     }
   }
-  // The template's fields {{NAME}}, filled in one pass (no value is searched for a field).
   const std::string_view page_template = replay_assets::kPage;
   std::string page;
-  page.reserve(page_template.size() + replay_assets::kThree.size() + safe.size() + title.size());
+  page.reserve(page_template.size() + replay_assets::kThree.size() + json.size() + title.size());
   std::size_t at = 0;
   while (true) {
     const std::size_t open = page_template.find("{{", at);
@@ -556,7 +572,7 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
     } else if (field == "CONTROLS") {
       page += replay_assets::kControls;
     } else if (field == "DATA") {
-      page += safe;
+      page += json;
     } else if (field == "APP") {
       page += replay_assets::kApp;
     } else {
@@ -566,6 +582,27 @@ std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv
   }
   page += page_template.substr(at);
   return page;
+}
+
+}  // namespace
+
+std::string ReplayPage(const sim::Scenario& scenario, std::string_view trace_csv,
+                       std::string_view trace_name, const ReplayText& text, long frames,
+                       std::string* warning) {
+  if (frames < kReplayMinFrames || frames > kReplayMaxFrames) {
+    throw UsageError(fmt::format("--frames {} is not allowed: {}..{}", frames, kReplayMinFrames,
+                                 kReplayMaxFrames));
+  }
+  const Trace trace = ReadTrace(trace_csv, trace_name, static_cast<int>(scenario.thrusters.size()));
+  if (warning != nullptr) *warning = OtherRunWarning(trace, scenario, trace_name);
+  return FilledPage(text.title, {{"title", text.title},
+                                 {"command", text.command},
+                                 {"i_max", scenario.sensor.i_max},
+                                 {"modes", trace.modes},
+                                 {"fdir_states", trace.fdir_states},
+                                 {"geometry", Geometry(scenario)},
+                                 {"plots", PlotsJson(trace)},
+                                 {"frames", SceneJson(trace, frames)}});
 }
 
 std::size_t WriteReplay(const sim::Scenario& scenario, const std::string& trace_path,
