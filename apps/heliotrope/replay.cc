@@ -531,30 +531,40 @@ io::Json SceneJson(const Trace& trace, long frames) {
   return scene;
 }
 
+// `text` with each character that `replacement` gives a text for replaced by that text.
+template <typename Replacement>
+std::string Escaped(std::string_view text, Replacement replacement) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    const std::string_view instead = replacement(c);
+    if (instead.empty()) {
+      out += c;
+    } else {
+      out += instead;
+    }
+  }
+  return out;
+}
+
 // The page template with its fields {{NAME}} filled in one pass (no value is searched for a
 // field): the title (HTML-escaped), three.js, its controls, `data` and the page's script.
 std::string FilledPage(const std::string& title_text, const io::Json& data) {
   // Inlined in a <script> element: no '<' may close it (JSON has '<' only in strings).
-  std::string json;
-  for (char c : data.dump()) {
-    if (c == '<') {
-      json += "\\u003c";
-    } else {
-      json += c;
+  const std::string json =
+      Escaped(data.dump(), [](char c) -> std::string_view { return c == '<' ? "\\u003c" : ""; });
+  const std::string title = Escaped(title_text, [](char c) -> std::string_view {
+    switch (c) {
+      case '<':
+        return "&lt;";
+      case '>':
+        return "&gt;";
+      case '&':
+        return "&amp;";
+      default:
+        return "";
     }
-  }
-  std::string title;
-  for (char c : title_text) {
-    if (c == '<') {
-      title += "&lt;";
-    } else if (c == '&') {
-      title += "&amp;";
-    } else if (c == '>') {
-      title += "&gt;";
-    } else {
-      title += c;
-    }
-  }
+  });
   const std::string_view page_template = replay_assets::kPage;
   std::string page;
   page.reserve(page_template.size() + replay_assets::kThree.size() + json.size() + title.size());
