@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -158,8 +157,7 @@ class TraceReader {
     const std::string_view text = Text(c);
     if (text.empty() && optional) return std::nullopt;
     double value = 0.0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+    if (!io::ParseNumber(text, &value) || !std::isfinite(value)) {
       Fail(line_, fmt::format("{} = '{}' is not a finite number", kNames[c], io::Shorten(text)));
     }
     if (std::abs(value) > kLargest) {
@@ -268,9 +266,7 @@ std::uint32_t ThrusterMask(const TraceReader& reader, int count) {
     const std::size_t plus = std::min(text.find('+', start), text.size());
     const std::string_view item = text.substr(start, plus - start);
     int k = 0;
-    const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), k);
-    if (error != std::errc() || end != item.data() + item.size() || item.starts_with('0') ||
-        k < 1 || k > 32 || k <= last) {
+    if (!io::ParseNumber(item, &k) || item.starts_with('0') || k < 1 || k > 32 || k <= last) {
       reader.Fail(reader.line(), fmt::format("thrusters = '{}' is not 'none' or thruster numbers "
                                              "from 1, increasing, joined by '+'",
                                              io::Shorten(text)));

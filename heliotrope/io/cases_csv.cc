@@ -2,12 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cmath>
 #include <map>
 
 #include "heliotrope/fault/fault.h"
 #include "heliotrope/fault/fdir.h"
+#include "heliotrope/io/format.h"
 
 namespace heliotrope::io {
 
@@ -56,13 +56,6 @@ std::string FormatCaseRow(const campaign::CaseRecord& c) {
 }
 
 namespace {
-
-template <typename T>
-bool ParseNumber(std::string_view text, T* value) {
-  if (text.empty()) return false;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), *value);
-  return ec == std::errc() && ptr == text.data() + text.size();
-}
 
 // A finite number in [low, high].
 bool ParseIn(std::string_view text, double low, double high, double* value) {

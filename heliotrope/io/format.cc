@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cmath>
 
 namespace heliotrope::io {
@@ -76,10 +75,7 @@ std::optional<std::vector<double>> ParseNumberList(std::string_view text, std::s
     while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
     if (!item.empty() && item.front() == '+') item.remove_prefix(1);
     double value = 0.0;
-    const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-    if (item.empty() || ec != std::errc() || ptr != item.data() + item.size()) {
-      return std::nullopt;
-    }
+    if (!ParseNumber(item, &value)) return std::nullopt;
     values.push_back(value);
     start = end + 1;
   }

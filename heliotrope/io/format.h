@@ -2,6 +2,7 @@
 /// Text formats shared by the CLI's writers and readers: numbers in shortest round-trip
 /// form (what fmt's "{}" gives), JSON strings, and comma-separated number lists.
 
+#include <charconv>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -27,6 +28,15 @@ inline constexpr std::size_t kEchoBytes = 80;
 /// at most `max_bytes` long, otherwise its first `max_bytes` (cut before a UTF-8 character,
 /// never inside one) followed by "… (N bytes)", N the whole length.
 std::string Shorten(std::string_view text, std::size_t max_bytes = kEchoBytes);
+
+/// Reads `text` as one number of type T: true when the whole text is that number as
+/// std::from_chars reads it (no spaces, no '+'; "nan" and "inf" for a floating-point T).
+template <typename T>
+bool ParseNumber(std::string_view text, T* value) {
+  if (text.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return ec == std::errc() && ptr == text.data() + text.size();
+}
 
 /// Parses "a,b,c" into numbers (spaces around items allowed; "nan" and "inf" accepted, so
 /// that bad readings can be passed on and judged). Returns nothing when an item is not a
