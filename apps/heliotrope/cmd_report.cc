@@ -189,9 +189,8 @@ class Report {
 
   // With an orbit, the orbit's pages (docs/report.md): each case's place in its orbit at the
   // start (campaign_phase.csv) and one turn through an eclipse. Without one, nothing.
-  void WriteOrbitPages(long cases) {
+  void WriteOrbitPages(const std::vector<campaign::CaseRecord>& records) {
     if (!orbit_) return;
-    const std::vector<campaign::CaseRecord> records = CampaignRecords(cases);
     WritePhases(records);
     WriteEclipseTurn(records);
     WriteAlbedoOrbit();
@@ -200,8 +199,8 @@ class Report {
   // The campaign's worst case (campaign::Summarize's first that can be flown again: a case
   // whose scenario could not be made has no run to show), rerun alone with its trace and
   // its replay, in DIR/worst_case.
-  void WriteWorstCase(long cases) {
-    const campaign::CampaignSummary summary = campaign::Summarize(CampaignRecords(cases));
+  void WriteWorstCase(const std::vector<campaign::CaseRecord>& records) {
+    const campaign::CampaignSummary summary = campaign::Summarize(records);
     for (const campaign::CaseRecord& worst : summary.worst) {
       sim::Scenario s;
       try {
@@ -436,8 +435,9 @@ void Run(const ReportOptions& o) {
   report.WriteStudies();
   report.WriteTurns();
   report.RunReportCampaign(cases);
-  report.WriteOrbitPages(cases);
-  report.WriteWorstCase(cases);
+  const std::vector<campaign::CaseRecord> records = report.CampaignRecords(cases);
+  report.WriteOrbitPages(records);
+  report.WriteWorstCase(records);
   report.WriteEnvelopes();
   report.ComparePaperFigures();
   report.WriteManifest(cases);
