@@ -18,7 +18,7 @@ namespace heliotrope::io {
 /// i_1..4 what the cells read [I_max]; thrusters the thrusters that fire in the cycle,
 /// numbered from 1 and joined by '+' ("3+9"), or "none"; moon_b and earth_b the bodies'
 /// directions in B and moon_radius_deg, earth_radius_deg their discs' angular radii, empty
-/// without an orbit (docs/environment.md).
+/// without an orbit (docs/control.md, "The trace").
 inline constexpr const char* kTraceHeader =
     "t_s,alpha_true_deg,phi_true_deg,alpha_est_deg,phi_est_deg,sun_b_x,sun_b_y,sun_b_z,"
     "w_x_deg_s,w_y_deg_s,w_z_deg_s,q_w,q_x,q_y,q_z,mode,lit,fuel_kg,sun_fraction,fdir,"
